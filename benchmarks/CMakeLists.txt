@@ -1,0 +1,13 @@
+# Google Benchmark programs, built into build/bin/ beside cubeswarm.
+file(GLOB CUBESWARM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${CUBESWARM_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/benchmarks)
+  target_link_libraries(${name} PRIVATE benchmark::benchmark)
+  foreach(lib cubeswarm_graph cubeswarm_env cubeswarm_gnn cubeswarm_ppo)
+    if(TARGET ${lib})
+      target_link_libraries(${name} PRIVATE ${lib})
+    endif()
+  endforeach()
+endforeach()

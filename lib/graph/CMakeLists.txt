@@ -1,0 +1,6 @@
+add_library(cubeswarm_graph
+  ensemble.cpp
+  connectivity.cpp
+  stencil.cpp
+)
+target_include_directories(cubeswarm_graph PUBLIC ${CMAKE_SOURCE_DIR}/lib)

@@ -1,0 +1,14 @@
+# Command-line helpers shared by all subcommands (argument parsing, JSON-lines driver, atomic files).
+add_library(cubeswarm_cli cubeswarm/cli.cpp)
+target_include_directories(cubeswarm_cli PUBLIC ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/lib)
+target_link_libraries(cubeswarm_cli PUBLIC cubeswarm_graph nlohmann_json::nlohmann_json)
+
+# Each cmd_*.cpp registers one subcommand with the dispatcher in main.cpp.
+file(GLOB CUBESWARM_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cubeswarm/cmd_*.cpp)
+add_executable(cubeswarm cubeswarm/main.cpp ${CUBESWARM_COMMANDS})
+target_link_libraries(cubeswarm PRIVATE cubeswarm_cli)
+foreach(lib cubeswarm_env cubeswarm_gnn cubeswarm_ppo)
+  if(TARGET ${lib})
+    target_link_libraries(cubeswarm PRIVATE ${lib})
+  endif()
+endforeach()
