@@ -50,19 +50,22 @@ std::vector<std::uint8_t> cut_vertices(const Ensemble& ensemble) {
   return result;
 }
 
-bool locally_removable(const Ensemble& ensemble, int cube, int radius) {
+namespace {
+
+// Breadth-first search from one face neighbour of `cube`, avoiding it, over the cubes that `admit`
+// accepts; true iff all face neighbours are reached. `slot` maps an admitted cell to a visited-flag
+// index in [0, slots).
+template <class Admit, class Slot>
+bool neighbours_reach_each_other(const Ensemble& ensemble, int cube, std::size_t slots, Admit admit, Slot slot) {
   const auto& faces = ensemble.neighbours(cube);
   int wanted = 0;
   for (int f : faces) wanted += f != kNoCube;
   if (wanted <= 1) return true;
-  const Cell centre = ensemble.position(cube);
-  // Visited cells of the (2r+1)² window, indexed relative to the centre.
-  const int side = 2 * radius + 1;
-  std::vector<char> seen(std::size_t(side) * side, 0);
-  auto slot = [&](Cell c) { return std::size_t(c.y - centre.y + radius) * side + (c.x - centre.x + radius); };
-  seen[slot(centre)] = 1;
-  std::vector<int> queue;
-  queue.reserve(side * side);
+  thread_local std::vector<char> seen;
+  thread_local std::vector<int> queue;
+  seen.assign(slots, 0);
+  queue.clear();
+  seen[slot(ensemble.position(cube))] = 1;
   const int start = *std::find_if(faces.begin(), faces.end(), [](int f) { return f != kNoCube; });
   queue.push_back(start);
   seen[slot(ensemble.position(start))] = 1;
@@ -71,13 +74,29 @@ bool locally_removable(const Ensemble& ensemble, int cube, int radius) {
     for (int w : ensemble.neighbours(queue[head])) {
       if (w == kNoCube) continue;
       const Cell c = ensemble.position(w);
-      if (chebyshev(c, centre) > radius || seen[slot(c)]) continue;
+      if (!admit(c) || seen[slot(c)]) continue;
       seen[slot(c)] = 1;
       if (std::find(faces.begin(), faces.end(), w) != faces.end()) ++reached;
       queue.push_back(w);
     }
   }
   return reached == wanted;
+}
+
+}  // namespace
+
+bool removable(const Ensemble& ensemble, int cube) {
+  return neighbours_reach_each_other(
+      ensemble, cube, std::size_t(ensemble.size()), [](Cell) { return true; },
+      [&](Cell c) { return std::size_t(ensemble.cube_at(c)); });
+}
+
+bool locally_removable(const Ensemble& ensemble, int cube, int radius) {
+  const Cell centre = ensemble.position(cube);
+  const int side = 2 * radius + 1;
+  return neighbours_reach_each_other(
+      ensemble, cube, std::size_t(side) * side, [&](Cell c) { return chebyshev(c, centre) <= radius; },
+      [&](Cell c) { return std::size_t(c.y - centre.y + radius) * side + (c.x - centre.x + radius); });
 }
 
 std::vector<int> connected_components(const Ensemble& ensemble) {

@@ -18,9 +18,14 @@ struct CutVertexScratch {
 };
 void cut_vertices(const Ensemble& ensemble, std::vector<std::uint8_t>& result, CutVertexScratch& scratch);
 
+/// The global connectivity check for one cube: true iff the other cubes stay face-connected when
+/// `cube` is removed (it is not a cut vertex). A breadth-first search from one face neighbour that stops
+/// once all face neighbours are reached: O(N) worst case.
+bool removable(const Ensemble& ensemble, int cube);
+
 /// The local connectivity check of SPEC §2: true iff all face neighbours of `cube` reach each other
 /// by a search that avoids `cube` and only visits cubes within Chebyshev distance `radius` of it.
-/// Never looser than the global check; O(radius²).
+/// Never looser than the global check; O(radius²), no allocation after the first call on a thread.
 bool locally_removable(const Ensemble& ensemble, int cube, int radius);
 
 /// Connected-component label of every cube (labels 0, 1, ... in order of the lowest cube index).

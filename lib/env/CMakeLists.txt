@@ -1,0 +1,13 @@
+# The pivoting-cube environment: move rules, overlap, targets, initial configurations, episodes,
+# batched environments, the optimal solver and SVG rendering. No torch here.
+add_library(cubeswarm_env
+  moves.cpp
+  overlap.cpp
+  target.cpp
+  initial.cpp
+  reward.cpp
+  environment.cpp
+  vec_env.cpp
+)
+target_include_directories(cubeswarm_env PUBLIC ${CMAKE_SOURCE_DIR}/lib)
+target_link_libraries(cubeswarm_env PUBLIC cubeswarm_graph PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,65 @@
+#include "env/environment.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "env/initial.hpp"
+
+namespace cubeswarm::env {
+
+Environment::Environment(Target target, int max_steps)
+    : target_(std::move(target)),
+      max_steps_(max_steps > 0 ? max_steps : target_.max_steps),
+      ensemble_(target_.cells),
+      overlap_(target_.cells) {
+  if (max_steps_ <= 0) throw std::invalid_argument("episode step limit must be positive");
+  reset(target_.cells);
+}
+
+void Environment::reset(const std::vector<graph::Cell>& cells) {
+  if (int(cells.size()) != target_.size())
+    throw std::invalid_argument("configuration has " + std::to_string(cells.size()) + " cubes, target '" +
+                                target_.name + "' has " + std::to_string(target_.size()));
+  if (std::string err = graph::validate_cells(cells, true); !err.empty()) throw std::invalid_argument(err);
+  ensemble_ = graph::Ensemble(cells);
+  overlap_.reset(cells);
+  steps_ = 0;
+  global_mask_valid_ = false;
+}
+
+void Environment::reset_random_growth(Rng& rng) { reset(random_growth(target_, rng)); }
+
+void Environment::reset_perturbed(int moves, Rng& rng) { reset(perturbed_target(target_, moves, rng)); }
+
+const std::vector<std::uint8_t>& Environment::legal_mask(Connectivity connectivity) {
+  std::vector<std::uint8_t>& mask = connectivity.is_global() ? global_mask_ : local_mask_;
+  if (connectivity.is_global() && global_mask_valid_) return mask;
+  mask.resize(num_actions());
+  legal_.compute(ensemble_, connectivity, mask.data());
+  if (connectivity.is_global()) global_mask_valid_ = true;
+  return mask;
+}
+
+StepResult Environment::step(int action) {
+  if (done()) throw std::logic_error("step after the end of the episode (reset first)");
+  if (action < 0 || action >= num_actions())
+    throw std::invalid_argument("action " + std::to_string(action) + " out of range [0, " +
+                                std::to_string(num_actions()) + ")");
+  StepResult result;
+  const int previous = overlap();
+  result.legal = legal_mask(Connectivity::global())[action] != 0;
+  if (result.legal) {
+    const Move move = move_of_legal_action(ensemble_, action);
+    apply(ensemble_, move);
+    overlap_.move(move.from, move.to);
+    global_mask_valid_ = false;
+  }
+  ++steps_;
+  result.overlap = overlap();
+  result.reward = reward(result.overlap, previous, num_cubes(), max_steps_);
+  result.terminated = terminated();
+  result.truncated = truncated();
+  return result;
+}
+
+}  // namespace cubeswarm::env

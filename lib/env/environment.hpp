@@ -1,0 +1,67 @@
+#pragma once
+// One episode of the pivoting-cube task (SPEC §3): the ensemble, its overlap with the target, the
+// step counter, reward, termination (O = N) and truncation (S_max steps).
+#include <cstdint>
+#include <vector>
+
+#include "env/moves.hpp"
+#include "env/overlap.hpp"
+#include "env/random.hpp"
+#include "env/reward.hpp"
+#include "env/target.hpp"
+#include "graph/ensemble.hpp"
+
+namespace cubeswarm::env {
+
+struct StepResult {
+  double reward = 0;
+  bool terminated = false;  // O(t) = N
+  bool truncated = false;   // S_max steps without reaching the target
+  int overlap = 0;          // O(t)
+  bool legal = false;       // false: the action was illegal (global check) and changed nothing
+};
+
+class Environment {
+ public:
+  /// `max_steps` <= 0 takes the target's S_max.
+  explicit Environment(Target target, int max_steps = 0);
+
+  /// Starts an episode from `cells` (as many cubes as the target, distinct, face-connected); throws
+  /// std::invalid_argument saying what is wrong.
+  void reset(const std::vector<graph::Cell>& cells);
+  void reset_random_growth(Rng& rng);            // SPEC §3 random growth
+  void reset_perturbed(int moves, Rng& rng);     // the target after `moves` random legal moves
+
+  /// Action a in [0, 2N). Legal (global check): the move is made. Illegal: nothing changes, but it still
+  /// counts as a step and is rewarded with O(t) = O(t-1). Throws std::logic_error after the episode
+  /// ended and std::invalid_argument for an out-of-range action.
+  StepResult step(int action);
+
+  /// Legal-action mask over 2N actions. The global mask is cached until the next move.
+  const std::vector<std::uint8_t>& legal_mask(Connectivity connectivity = Connectivity::global());
+
+  const graph::Ensemble& ensemble() const { return ensemble_; }
+  const Target& target() const { return target_; }
+  int num_cubes() const { return target_.size(); }
+  int num_actions() const { return 2 * target_.size(); }
+  int overlap() const { return overlap_.value(); }
+  int steps() const { return steps_; }
+  int max_steps() const { return max_steps_; }
+  bool terminated() const { return env::terminates(overlap(), num_cubes()); }
+  bool truncated() const { return env::truncates(overlap(), num_cubes(), steps_, max_steps_); }
+  bool done() const { return terminated() || truncated(); }
+  /// A placement of the target reaching the current overlap (for drawing its outline).
+  Placement best_placement() const { return overlap_.best_placement(); }
+
+ private:
+  Target target_;
+  int max_steps_;
+  graph::Ensemble ensemble_;
+  OverlapTracker overlap_;
+  int steps_ = 0;
+  LegalMoves legal_;
+  std::vector<std::uint8_t> global_mask_, local_mask_;
+  bool global_mask_valid_ = false;
+};
+
+}  // namespace cubeswarm::env

@@ -1,0 +1,97 @@
+#pragma once
+// The move rules of SPEC §2: the 16 manoeuvres of the table (first fit wins), the connectivity
+// condition (global: cut vertices; local: search within a Chebyshev window of radius r), the
+// legal-action mask over all 2N actions, and applying a move.
+//
+// The 5×5 surrounding of a cube is a 24-bit word: bit k set iff surrounding cell k of SPEC §2 (row by
+// row from dy = +2, left to right, skipping the cube itself) is occupied. Each manoeuvre is then two bit
+// masks, and the mask costs O(1) per cube after one O(N) cut-vertex pass.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "graph/connectivity.hpp"
+#include "graph/ensemble.hpp"
+
+namespace cubeswarm::env {
+
+enum Direction : int { kCounterClockwise = 0, kClockwise = 1 };
+
+/// Action a in [0, 2N): cube a / 2, direction a % 2 (SPEC §1).
+constexpr int action_of(int cube, int direction) { return 2 * cube + direction; }
+constexpr int cube_of(int action) { return action / 2; }
+constexpr int direction_of(int action) { return action % 2; }
+
+/// Bit index (0..23) of the surrounding cell at `offset` (|dx|, |dy| <= 2, not (0, 0)).
+constexpr int surrounding_bit(graph::Cell offset) {
+  const int k = (2 - offset.y) * 5 + (offset.x + 2);
+  return k > 12 ? k - 1 : k;
+}
+/// Inverse of surrounding_bit.
+constexpr graph::Cell surrounding_offset(int bit) {
+  const int k = bit >= 12 ? bit + 1 : bit;
+  return {k % 5 - 2, 2 - k / 5};
+}
+
+struct Manoeuvre {
+  int row;                    // the row number '#' of the SPEC §2 table
+  Direction direction;
+  std::uint32_t occupied;     // surrounding bits that must be occupied
+  std::uint32_t empty;        // surrounding bits that must be empty
+  graph::Cell displacement;   // where the cube goes, relative to where it is
+};
+
+/// The manoeuvres of one direction in their order of trial (SPEC §2).
+const std::array<Manoeuvre, 8>& manoeuvres(int direction);
+
+/// The 24-bit occupancy word of the 5×5 surrounding of `cube`.
+std::uint32_t surrounding_word(const graph::Ensemble& ensemble, int cube);
+
+/// The first manoeuvre of `direction` that fits `word`, or nullptr.
+const Manoeuvre* first_fitting_manoeuvre(std::uint32_t word, int direction);
+
+/// Which connectivity check condition 1 uses: global (cut vertices of the whole face graph) or the
+/// local search within Chebyshev radius `radius` (SPEC §2, test time).
+struct Connectivity {
+  int radius = -1;  // < 0: global
+  static constexpr Connectivity global() { return {-1}; }
+  static constexpr Connectivity local(int r) { return {r}; }
+  bool is_global() const { return radius < 0; }
+};
+
+/// A move of `cube` from `from` to `to` (positions before and after).
+struct Move {
+  int cube = 0;
+  int direction = 0;
+  graph::Cell from, to;
+};
+
+/// Computes legal-action masks, reusing its scratch buffers between calls.
+class LegalMoves {
+ public:
+  /// mask[a] = 1 iff action a is legal, for all a in [0, 2N); `mask` must hold 2N bytes.
+  /// Global: O(N). Local radius r: O(N) plus O(r²) per cube whose manoeuvre fits.
+  void compute(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask);
+  std::vector<std::uint8_t> compute(const graph::Ensemble& ensemble, Connectivity connectivity);
+
+ private:
+  std::vector<std::uint8_t> cut_;
+  graph::CutVertexScratch scratch_;
+};
+
+/// The move that action `action` makes under `connectivity`, or nullopt when it is illegal.
+/// A single check: O(N) for the global condition, O(r²) for the local one.
+std::optional<Move> legal_move(const graph::Ensemble& ensemble, int action, Connectivity connectivity);
+
+/// The move of a legal action (the caller knows it is legal, e.g. from a mask): manoeuvre only, O(1).
+/// Throws std::invalid_argument if no manoeuvre fits.
+Move move_of_legal_action(const graph::Ensemble& ensemble, int action);
+
+/// Every legal move, sorted by cube then direction.
+std::vector<Move> legal_moves(const graph::Ensemble& ensemble, Connectivity connectivity);
+
+/// Applies a move (as returned above) to the ensemble.
+inline void apply(graph::Ensemble& ensemble, const Move& move) { ensemble.move(move.cube, move.to); }
+
+}  // namespace cubeswarm::env

@@ -1,0 +1,66 @@
+#pragma once
+// Overlap with the target (SPEC §3): the largest number of cubes that coincide with the target over
+// all 8 symmetries of the square and all translations of the target.
+//
+// OverlapTracker keeps, for every placement (symmetry s, translation t) that can cover a cube, the
+// number of cubes it covers, in one dense window of translations per symmetry, plus a histogram of
+// those counts so the maximum is known at once. A cube leaving or entering a cell changes the counts of
+// the 8·T placements covering that cell, so a move costs O(T) (T = target size), independent of the
+// grid area. The window grows (copying counts, amortised by a proportional margin) when cubes wander.
+#include <cstdint>
+#include <vector>
+
+#include "graph/cell.hpp"
+
+namespace cubeswarm::env {
+
+/// Target cell q is placed at apply_symmetry(symmetry, q) + translation.
+struct Placement {
+  int symmetry = 0;
+  graph::Cell translation;
+};
+
+class OverlapTracker {
+ public:
+  explicit OverlapTracker(std::vector<graph::Cell> target_cells);
+
+  /// Counts from scratch for `cells`: O(8·T·N) plus the window area.
+  void reset(const std::vector<graph::Cell>& cells);
+  /// One cube moved from `from` (occupied before) to `to`: O(T) amortised.
+  void move(graph::Cell from, graph::Cell to);
+
+  /// The overlap: the largest count over all placements (0 for an empty ensemble).
+  int value() const { return max_count_; }
+  /// A placement reaching value(): O(window area).
+  Placement best_placement() const;
+  const std::vector<graph::Cell>& target_cells() const { return target_; }
+
+ private:
+  // Counts for one symmetry: count[(t.y - origin.y) * width + (t.x - origin.x)].
+  struct Plane {
+    std::vector<graph::Cell> cells;      // the target under this symmetry
+    graph::Cell low, high;               // bounding box of `cells`
+    graph::Cell origin;                  // lowest translation in the window
+    int width = 0, height = 0;
+    std::vector<std::int32_t> count;
+    std::vector<std::int64_t> flat;      // flat index offset of each target cell in the window
+  };
+  void fit_window(Plane& plane, graph::Cell low_translation, graph::Cell high_translation, bool keep_counts);
+  void add(graph::Cell cell, int delta);
+  void raise(std::int32_t& count);
+  void lower(std::int32_t& count);
+
+  std::vector<graph::Cell> target_;
+  std::vector<Plane> planes_;
+  std::vector<std::int64_t> histogram_;  // histogram_[k] = number of placements covering k >= 1 cubes
+  int max_count_ = 0;
+};
+
+/// One-shot overlap of `cells` with `target_cells` (via OverlapTracker).
+int overlap(const std::vector<graph::Cell>& cells, const std::vector<graph::Cell>& target_cells);
+
+/// Reference implementation for tests: every symmetry, every translation in the bounding range, every
+/// target cell looked up in a set. O(8 · area · T).
+int overlap_brute_force(const std::vector<graph::Cell>& cells, const std::vector<graph::Cell>& target_cells);
+
+}  // namespace cubeswarm::env

@@ -1,0 +1,53 @@
+#pragma once
+// Target shapes (SPEC §3): the four built-ins, user shapes from ASCII-art or JSON files, and the
+// episode budgets that go with them.
+#include <string>
+#include <vector>
+
+#include "graph/cell.hpp"
+
+namespace cubeswarm::env {
+
+/// A connected, non-empty target shape, translated so that its cells have min x = min y = 0.
+/// Cell order is the reading order of the source (ASCII: row by row from the top; JSON: as listed).
+struct Target {
+  std::string name;
+  std::vector<graph::Cell> cells;
+  int max_steps = 0;       // S_max of an episode
+  long long train_steps = 0;  // the paper's training budget (environment steps)
+  int size() const { return int(cells.size()); }
+};
+
+/// Names of the built-in targets: line, table, chair, sunshield.
+const std::vector<std::string>& builtin_target_names();
+/// The ASCII art of a built-in (the same text as data/targets/NAME.txt). Throws std::invalid_argument.
+const std::string& builtin_target_ascii(const std::string& name);
+/// A built-in target with the paper's budgets (line 300 / 40 000; table, chair 800 / 100 000;
+/// sunshield 2000 / 120 000). Throws std::invalid_argument for an unknown name.
+Target builtin_target(const std::string& name);
+
+/// Budgets for a user shape of n cubes: S_max = 100·n, training steps 100 000 (our choice; the paper
+/// only has the built-ins).
+int default_max_steps(int n);
+inline constexpr long long kDefaultTrainSteps = 100000;
+
+/// Parses ASCII art: '#' a cube, '.' or ' ' empty, row 0 at the top; trailing blank lines are ignored.
+/// `source` names the text in error messages (a file name). Throws std::invalid_argument naming the
+/// source, line and column of the problem (unexpected character, no cubes, a cube not face-connected to
+/// the first one).
+Target parse_ascii_target(const std::string& text, const std::string& name, const std::string& source);
+/// Parses `{"cells": [[x, y], ...]}` (any translation); throws std::invalid_argument naming the source
+/// and the offending element.
+Target parse_json_target(const std::string& text, const std::string& name, const std::string& source);
+
+/// "NAME|FILE": a built-in name, else a file (*.json as JSON, anything else as ASCII art) whose stem
+/// becomes the name. Throws std::invalid_argument with a message saying which and why.
+Target resolve_target(const std::string& name_or_file);
+
+/// The ASCII art of a set of cells (row 0 = largest y), as parse_ascii_target reads it.
+std::string to_ascii(const std::vector<graph::Cell>& cells);
+
+/// Translates cells so that min x = min y = 0 (order kept).
+std::vector<graph::Cell> normalised(std::vector<graph::Cell> cells);
+
+}  // namespace cubeswarm::env

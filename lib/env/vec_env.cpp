@@ -1,0 +1,87 @@
+#include "env/vec_env.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "env/describe.hpp"
+#include "env/initial.hpp"
+
+namespace cubeswarm::env {
+
+VecEnv::VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps, InitialDistribution initial)
+    : target_(std::move(target)), initial_(initial) {
+  if (num_envs < 1) throw std::invalid_argument("VecEnv needs at least one environment");
+  for (int e = 0; e < num_envs; ++e) {
+    envs_.emplace_back(target_, max_steps);
+    rngs_.emplace_back(derive_seed(seed, std::uint64_t(e)));
+    finals_.emplace_back(target_.cells);
+  }
+  returns_.assign(num_envs, 0);
+  masks_.assign(std::size_t(num_envs) * num_actions(), 0);
+  terminated_.assign(num_envs, 0);
+  truncated_.assign(num_envs, 0);
+  rewards_.assign(num_envs, 0);
+}
+
+void VecEnv::start_episode(int e) {
+  Environment& env = envs_[e];
+  if (initial_.kind == InitialDistribution::kRandomGrowth) {
+    env.reset_random_growth(rngs_[e]);
+  } else {
+    constexpr int kMaxRedraws = 1000;
+    int attempt = 0;
+    do {
+      if (++attempt > kMaxRedraws)
+        throw std::runtime_error("perturbing target '" + target_.name + "' by " + std::to_string(initial_.moves) +
+                                 " moves leads back onto the target in " + std::to_string(kMaxRedraws) + " draws");
+      env.reset_perturbed(initial_.moves, rngs_[e]);
+    } while (env.terminated());
+  }
+  returns_[e] = 0;
+}
+
+void VecEnv::write_mask(int e) {
+  const std::vector<std::uint8_t>& m = envs_[e].legal_mask(Connectivity::global());
+  if (std::find(m.begin(), m.end(), std::uint8_t(1)) == m.end())
+    throw std::runtime_error("environment " + std::to_string(e) + ": no legal action in configuration " +
+                             describe_cells(envs_[e].ensemble().positions()));
+  std::copy(m.begin(), m.end(), masks_.begin() + std::size_t(e) * num_actions());
+}
+
+void VecEnv::reset() {
+  finished_.clear();
+  for (int e = 0; e < num_envs(); ++e) {
+    start_episode(e);
+    rewards_[e] = 0;
+    terminated_[e] = truncated_[e] = 0;
+    write_mask(e);
+  }
+}
+
+void VecEnv::step(const std::int64_t* actions) {
+  finished_.clear();
+  for (int e = 0; e < num_envs(); ++e) {
+    Environment& env = envs_[e];
+    const StepResult r = env.step(int(actions[e]));
+    rewards_[e] = float(r.reward);
+    terminated_[e] = r.terminated;
+    truncated_[e] = r.truncated;
+    returns_[e] += r.reward;
+    if (r.terminated || r.truncated) {
+      finals_[e] = env.ensemble();
+      finished_.push_back({e, returns_[e], env.steps(), r.terminated, r.overlap});
+      start_episode(e);
+    }
+    write_mask(e);
+  }
+}
+
+void VecEnv::step(const std::vector<std::int64_t>& actions) {
+  if (int(actions.size()) != num_envs())
+    throw std::invalid_argument("VecEnv::step: " + std::to_string(actions.size()) + " actions for " +
+                                std::to_string(num_envs()) + " environments");
+  step(actions.data());
+}
+
+}  // namespace cubeswarm::env

@@ -1,0 +1,85 @@
+#pragma once
+// A batch of E environments of one target stepped together (EnvPool style) for PPO. After reset() and
+// every step() the preallocated buffers hold, per environment: the current ensemble, the global-check
+// legal mask (uint8 [E][2N]), reward (float [E]), terminated / truncated (uint8 [E]). Finished
+// environments are reset automatically; the ensemble they ended in stays readable (final_ensemble) so
+// PPO can bootstrap truncated episodes with V(final), and each finished episode leaves its statistics.
+#include <cstdint>
+#include <vector>
+
+#include "env/environment.hpp"
+#include "env/random.hpp"
+#include "env/target.hpp"
+#include "graph/ensemble.hpp"
+
+namespace cubeswarm::env {
+
+/// Where episodes start: random growth, or the target perturbed by `moves` random legal moves
+/// (redrawn when the moves lead back onto the target, since such an episode would have no step).
+struct InitialDistribution {
+  enum Kind { kRandomGrowth, kPerturbed } kind = kRandomGrowth;
+  int moves = 0;
+  static InitialDistribution random_growth() { return {kRandomGrowth, 0}; }
+  static InitialDistribution perturbed(int m) { return {kPerturbed, m}; }
+};
+
+struct EpisodeStats {
+  int env = 0;          // which environment
+  double return_ = 0;   // undiscounted sum of rewards
+  int length = 0;       // steps
+  bool success = false; // terminated (reached the target)
+  int final_overlap = 0;
+};
+
+class VecEnv {
+ public:
+  /// Environment e draws from its own stream Rng(derive_seed(seed, e)). `max_steps` <= 0: target's S_max.
+  VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps = 0,
+         InitialDistribution initial = InitialDistribution::random_growth());
+
+  /// Takes effect at each environment's next (auto-)reset; the curriculum hook.
+  void set_initial_distribution(InitialDistribution initial) { initial_ = initial; }
+  InitialDistribution initial_distribution() const { return initial_; }
+
+  /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
+  void reset();
+  /// actions[e] in [0, 2N) for every e. Steps all environments, auto-resets the finished ones and fills
+  /// the buffers. Throws std::runtime_error naming the configuration if some state has no legal action.
+  void step(const std::int64_t* actions);
+  void step(const std::vector<std::int64_t>& actions);
+
+  int num_envs() const { return int(envs_.size()); }
+  int num_cubes() const { return target_.size(); }
+  int num_actions() const { return 2 * target_.size(); }
+  const Target& target() const { return target_; }
+
+  /// The current ensemble (after an auto-reset: the new episode's first state).
+  const graph::Ensemble& ensemble(int e) const { return envs_[e].ensemble(); }
+  /// The ensemble an episode ended in; valid for e whose terminated or truncated flag is set.
+  const graph::Ensemble& final_ensemble(int e) const { return finals_[e]; }
+  const Environment& environment(int e) const { return envs_[e]; }
+
+  const std::uint8_t* masks() const { return masks_.data(); }  // [E][2N]
+  const std::uint8_t* mask(int e) const { return masks_.data() + std::size_t(e) * num_actions(); }
+  const float* rewards() const { return rewards_.data(); }
+  const std::uint8_t* terminated() const { return terminated_.data(); }
+  const std::uint8_t* truncated() const { return truncated_.data(); }
+  /// Episodes that ended during the last step() (in environment order).
+  const std::vector<EpisodeStats>& finished_episodes() const { return finished_; }
+
+ private:
+  void start_episode(int e);
+  void write_mask(int e);
+
+  Target target_;
+  InitialDistribution initial_;
+  std::vector<Environment> envs_;
+  std::vector<Rng> rngs_;
+  std::vector<graph::Ensemble> finals_;
+  std::vector<double> returns_;
+  std::vector<std::uint8_t> masks_, terminated_, truncated_;
+  std::vector<float> rewards_;
+  std::vector<EpisodeStats> finished_;
+};
+
+}  // namespace cubeswarm::env
