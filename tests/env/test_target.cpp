@@ -1,0 +1,100 @@
+#include "env/target.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace cubeswarm::env {
+namespace {
+
+using graph::Cell;
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no exception)";
+}
+
+std::string temp_file(const std::string& name, const std::string& content) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << content;
+  return path;
+}
+
+TEST(Target, BuiltinsHaveThePaperSizesAndBudgets) {
+  EXPECT_EQ(builtin_target("line").size(), 9);
+  EXPECT_EQ(builtin_target("table").size(), 9);
+  EXPECT_EQ(builtin_target("chair").size(), 9);
+  EXPECT_EQ(builtin_target("sunshield").size(), 11);
+  EXPECT_EQ(builtin_target("line").max_steps, 300);
+  EXPECT_EQ(builtin_target("line").train_steps, 40000);
+  EXPECT_EQ(builtin_target("chair").max_steps, 800);
+  EXPECT_EQ(builtin_target("table").train_steps, 100000);
+  EXPECT_EQ(builtin_target("sunshield").max_steps, 2000);
+  EXPECT_EQ(builtin_target("sunshield").train_steps, 120000);
+}
+
+TEST(Target, ChairCellsWithRowZeroOnTop) {
+  const Target chair = builtin_target("chair");
+  std::vector<Cell> cells = chair.cells, expected = {{0, 4}, {0, 3}, {0, 2}, {1, 2}, {2, 2},
+                                                      {0, 1}, {2, 1}, {0, 0}, {2, 0}};
+  EXPECT_EQ(cells, expected);
+}
+
+TEST(Target, DataFilesEqualTheEmbeddedBuiltins) {
+  for (const std::string& name : builtin_target_names()) {
+    std::ifstream file(std::string(CUBESWARM_DATA_DIR) + "/targets/" + name + ".txt");
+    ASSERT_TRUE(file) << name;
+    std::stringstream text;
+    text << file.rdbuf();
+    EXPECT_EQ(text.str(), builtin_target_ascii(name)) << name;
+  }
+}
+
+TEST(Target, AsciiArtWithSpacesDotsAndCarriageReturns) {
+  const Target t = parse_ascii_target("## \r\n.#\n\n", "hook", "test");
+  EXPECT_EQ(t.cells, (std::vector<Cell>{{0, 1}, {1, 1}, {1, 0}}));
+  EXPECT_EQ(t.max_steps, default_max_steps(3));
+  EXPECT_EQ(to_ascii(t.cells), "##\n.#\n");
+}
+
+TEST(Target, AsciiErrorsNameTheSourceLineAndColumn) {
+  EXPECT_EQ(message_of([] { parse_ascii_target("##\n#x\n", "t", "f.txt"); }),
+            "f.txt:2:2: unexpected character 'x' (use '#' for a cube, '.' or space for empty)");
+  EXPECT_EQ(message_of([] { parse_ascii_target("...\n", "t", "f.txt"); }), "f.txt: no cubes ('#') in the target");
+  EXPECT_NE(message_of([] { parse_ascii_target("##.\n..#\n", "t", "f.txt"); }).find("f.txt:2:3: cube not face-connected"),
+            std::string::npos);
+}
+
+TEST(Target, JsonShapesAreNormalisedAndValidated) {
+  const Target t = parse_json_target(R"({"cells": [[5, 5], [6, 5], [6, 6]]})", "j", "j.json");
+  EXPECT_EQ(t.cells, (std::vector<Cell>{{0, 0}, {1, 0}, {1, 1}}));
+  EXPECT_NE(message_of([] { parse_json_target("{", "j", "j.json"); }).find("j.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(message_of([] { parse_json_target(R"({"cells": [[0, 0], [0, "a"]]})", "j", "j.json"); }).find("cells[1]"),
+            std::string::npos);
+  EXPECT_NE(message_of([] { parse_json_target(R"({"cells": []})", "j", "j.json"); }).find("empty"), std::string::npos);
+  EXPECT_NE(message_of([] { parse_json_target(R"({"cells": [[0, 0], [2, 0]]})", "j", "j.json"); }).find("disconnected"),
+            std::string::npos);
+  EXPECT_NE(message_of([] { parse_json_target(R"({"cell": []})", "j", "j.json"); }).find("expected"), std::string::npos);
+}
+
+TEST(Target, ResolvesNamesAndFiles) {
+  EXPECT_EQ(resolve_target("table").cells, builtin_target("table").cells);
+  const Target ascii = resolve_target(temp_file("elbow.txt", "#.\n##\n"));
+  EXPECT_EQ(ascii.name, "elbow");
+  EXPECT_EQ(ascii.size(), 3);
+  const Target json = resolve_target(temp_file("pair.json", R"({"cells": [[0, 0], [0, 1]]})"));
+  EXPECT_EQ(json.name, "pair");
+  EXPECT_EQ(json.size(), 2);
+  EXPECT_NE(message_of([] { resolve_target("no-such-target"); }).find("neither a built-in (line, table, chair, sunshield)"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace cubeswarm::env

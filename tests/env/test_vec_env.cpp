@@ -1,0 +1,111 @@
+#include "env/vec_env.hpp"
+
+#include <gtest/gtest.h>
+
+#include "env/moves.hpp"
+
+namespace cubeswarm::env {
+namespace {
+
+// Random legal actions from the batch's own masks.
+std::vector<std::int64_t> random_legal_actions(const VecEnv& v, Rng& rng) {
+  std::vector<std::int64_t> actions(v.num_envs());
+  for (int e = 0; e < v.num_envs(); ++e) {
+    std::vector<int> legal;
+    for (int a = 0; a < v.num_actions(); ++a)
+      if (v.mask(e)[a]) legal.push_back(a);
+    actions[e] = legal[uniform_below(rng, legal.size())];
+  }
+  return actions;
+}
+
+TEST(VecEnv, BuffersHoldMasksOfTheCurrentEnsembles) {
+  VecEnv v(builtin_target("chair"), 6, 123);
+  v.reset();
+  Rng rng(1);
+  LegalMoves legal;
+  for (int t = 0; t < 50; ++t) {
+    for (int e = 0; e < v.num_envs(); ++e) {
+      const std::vector<std::uint8_t> expected = legal.compute(v.ensemble(e), Connectivity::global());
+      ASSERT_EQ(std::vector<std::uint8_t>(v.mask(e), v.mask(e) + v.num_actions()), expected);
+    }
+    v.step(random_legal_actions(v, rng));
+  }
+}
+
+TEST(VecEnv, SeededBatchesReproduceAndEnvironmentsDiffer) {
+  VecEnv a(builtin_target("table"), 4, 99), b(builtin_target("table"), 4, 99);
+  a.reset();
+  b.reset();
+  EXPECT_NE(a.ensemble(0).positions(), a.ensemble(1).positions());
+  Rng ra(5), rb(5);
+  for (int t = 0; t < 100; ++t) {
+    a.step(random_legal_actions(a, ra));
+    b.step(random_legal_actions(b, rb));
+    for (int e = 0; e < 4; ++e) ASSERT_EQ(a.ensemble(e).positions(), b.ensemble(e).positions());
+    ASSERT_EQ(std::vector<float>(a.rewards(), a.rewards() + 4), std::vector<float>(b.rewards(), b.rewards() + 4));
+  }
+}
+
+TEST(VecEnv, TruncatedEpisodesAutoResetAndKeepTheFinalEnsemble) {
+  const int max_steps = 7;
+  VecEnv v(builtin_target("line"), 3, 4, max_steps);
+  v.reset();
+  Rng rng(3);
+  int finished = 0;
+  for (int t = 1; t <= 3 * max_steps; ++t) {
+    std::vector<std::vector<graph::Cell>> before;
+    for (int e = 0; e < 3; ++e) before.push_back(v.ensemble(e).positions());
+    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+    v.step(actions);
+    for (const EpisodeStats& s : v.finished_episodes()) {
+      ++finished;
+      const int e = s.env;
+      EXPECT_TRUE(v.terminated()[e] || v.truncated()[e]);
+      if (v.truncated()[e]) {
+        EXPECT_EQ(s.length, max_steps);
+        EXPECT_FALSE(s.success);
+        // The final ensemble is the one the last action led to, not the new episode's start.
+        graph::Ensemble expected(before[e]);
+        apply(expected, move_of_legal_action(expected, int(actions[e])));
+        EXPECT_EQ(v.final_ensemble(e).positions(), expected.positions());
+      }
+      EXPECT_EQ(v.environment(e).steps(), 0);
+    }
+  }
+  EXPECT_GE(finished, 9);
+}
+
+TEST(VecEnv, PerturbedCurriculumTerminatesWithSuccessStats) {
+  VecEnv v(builtin_target("line"), 2, 8);
+  v.set_initial_distribution(InitialDistribution::perturbed(1));
+  v.reset();
+  for (int e = 0; e < 2; ++e) EXPECT_EQ(v.environment(e).overlap(), 8);
+  // Undo the perturbation: the legal action that returns to the line.
+  std::vector<std::int64_t> actions(2);
+  for (int e = 0; e < 2; ++e)
+    for (int a = 0; a < v.num_actions(); ++a) {
+      if (!v.mask(e)[a]) continue;
+      Environment probe = v.environment(e);
+      if (probe.step(a).terminated) actions[e] = a;
+    }
+  v.step(actions);
+  ASSERT_EQ(v.finished_episodes().size(), 2u);
+  for (const EpisodeStats& s : v.finished_episodes()) {
+    EXPECT_TRUE(s.success);
+    EXPECT_EQ(s.length, 1);
+    EXPECT_EQ(s.final_overlap, 9);
+    EXPECT_EQ(v.rewards()[s.env], 1.0f);
+    EXPECT_TRUE(v.terminated()[s.env]);
+    EXPECT_FALSE(v.truncated()[s.env]);
+  }
+}
+
+TEST(VecEnv, WrongNumberOfActionsIsRejected) {
+  VecEnv v(builtin_target("line"), 2, 1);
+  v.reset();
+  EXPECT_THROW(v.step(std::vector<std::int64_t>{0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cubeswarm::env
