@@ -8,6 +8,7 @@ add_library(cubeswarm_env
   reward.cpp
   environment.cpp
   vec_env.cpp
+  solver.cpp
 )
 target_include_directories(cubeswarm_env PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(cubeswarm_env PUBLIC cubeswarm_graph PRIVATE nlohmann_json::nlohmann_json)

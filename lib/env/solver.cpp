@@ -1,0 +1,129 @@
+#include "env/solver.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "graph/ensemble.hpp"
+
+namespace cubeswarm::env {
+namespace {
+
+constexpr int kWidthShift = 48;
+
+std::string too_many(const Target& target) {
+  return "the optimal solver handles at most " + std::to_string(kMaxSolverCubes) + " cubes; target '" + target.name +
+         "' has " + std::to_string(target.size()) + " (the state space grows roughly 4x per cube)";
+}
+
+}  // namespace
+
+std::uint64_t canonical_key(const std::vector<graph::Cell>& cells) {
+  const graph::Bounds b = graph::bounds_of(cells);
+  const int w = b.width();
+  if (1LL * w * b.height() > kWidthShift || w >= 256)
+    throw std::invalid_argument("configuration too spread out for a canonical key (" + std::to_string(w) + " x " +
+                                std::to_string(b.height()) + ")");
+  std::uint64_t key = std::uint64_t(w) << kWidthShift;
+  for (graph::Cell c : cells) key |= std::uint64_t(1) << ((c.y - b.min_y) * w + (c.x - b.min_x));
+  return key;
+}
+
+std::vector<graph::Cell> cells_of_key(std::uint64_t key) {
+  const int w = int(key >> kWidthShift);
+  std::vector<graph::Cell> cells;
+  for (int bit = 0; bit < kWidthShift; ++bit)
+    if (key >> bit & 1) cells.push_back({bit % w, bit / w});
+  return cells;
+}
+
+OptimalSolver::OptimalSolver(const Target& target) : target_(target) {
+  if (target.size() > kMaxSolverCubes) throw std::invalid_argument(too_many(target));
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::uint64_t> frontier, next;
+  for (int s = 0; s < graph::kNumSymmetries; ++s) {
+    std::vector<graph::Cell> image;
+    for (graph::Cell c : target.cells) image.push_back(graph::apply_symmetry(s, c));
+    const std::uint64_t key = canonical_key(image);
+    if (distance_.emplace(key, 0).second) frontier.push_back(key);
+  }
+  LegalMoves legal;
+  std::vector<std::uint8_t> mask;
+  for (int d = 1; !frontier.empty(); ++d) {
+    if (d > std::numeric_limits<std::uint8_t>::max()) throw std::logic_error("optimal solver: distance overflow");
+    next.clear();
+    for (std::uint64_t key : frontier) {
+      std::vector<graph::Cell> cells = cells_of_key(key);
+      const graph::Ensemble ensemble(cells);
+      mask.resize(2 * cells.size());
+      legal.compute(ensemble, Connectivity::global(), mask.data());
+      for (int a = 0; a < int(mask.size()); ++a) {
+        if (!mask[a]) continue;
+        const Move m = move_of_legal_action(ensemble, a);
+        cells[m.cube] = m.to;
+        const std::uint64_t neighbour = canonical_key(cells);
+        cells[m.cube] = m.from;
+        if (distance_.emplace(neighbour, std::uint8_t(d)).second) next.push_back(neighbour);
+      }
+    }
+    if (!next.empty()) max_distance_ = d;
+    frontier.swap(next);
+  }
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void OptimalSolver::check(const std::vector<graph::Cell>& cells) const {
+  if (int(cells.size()) != target_.size())
+    throw std::invalid_argument("configuration has " + std::to_string(cells.size()) + " cubes, target '" +
+                                target_.name + "' has " + std::to_string(target_.size()));
+  if (std::string err = graph::validate_cells(cells, true); !err.empty()) throw std::invalid_argument(err);
+}
+
+std::optional<int> OptimalSolver::lookup(const std::vector<graph::Cell>& cells) const {
+  const auto it = distance_.find(canonical_key(cells));
+  if (it == distance_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<int> OptimalSolver::distance(const std::vector<graph::Cell>& cells) const {
+  check(cells);
+  return lookup(cells);
+}
+
+std::vector<Move> OptimalSolver::optimal_path(const std::vector<graph::Cell>& cells) const {
+  const std::optional<int> total = distance(cells);
+  if (!total) throw std::invalid_argument("configuration cannot reach target '" + target_.name + "'");
+  graph::Ensemble ensemble(cells);
+  std::vector<Move> path;
+  for (int left = *total; left > 0; --left) {
+    bool found = false;
+    for (const Move& m : legal_moves(ensemble, Connectivity::global())) {
+      std::vector<graph::Cell> next = ensemble.positions();
+      next[m.cube] = m.to;
+      if (lookup(next) == left - 1) {
+        path.push_back(m);
+        apply(ensemble, m);
+        found = true;
+        break;
+      }
+    }
+    if (!found) throw std::logic_error("optimal solver: no move decreases the distance (inconsistent table)");
+  }
+  return path;
+}
+
+std::shared_ptr<const OptimalSolver> cached_solver(const Target& target) {
+  if (target.size() > kMaxSolverCubes) throw std::invalid_argument(too_many(target));
+  static std::mutex mutex;
+  static std::map<std::uint64_t, std::shared_ptr<const OptimalSolver>> cache;
+  const std::uint64_t key = canonical_key(target.cells);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[key];
+  if (!slot) slot = std::make_shared<const OptimalSolver>(target);
+  return slot;
+}
+
+}  // namespace cubeswarm::env

@@ -1,0 +1,60 @@
+#pragma once
+// The optimal reference of SPEC §4: exact minimum numbers of moves to reach a target (in any of its 8
+// symmetric placements, any translation) for N <= 11, by one breadth-first search over the whole state
+// space of N-cube configurations up to translation, started from the target's placements.
+//
+// The search expands states by forward moves. That equals the search over reversed moves because every
+// legal move has a legal inverse (the state graph is undirected; tests/env checks this for every state
+// of the 9- and 11-cube spaces).
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "env/moves.hpp"
+#include "env/target.hpp"
+#include "graph/cell.hpp"
+
+namespace cubeswarm::env {
+
+inline constexpr int kMaxSolverCubes = 11;
+
+/// A configuration up to translation as a 64-bit key: the cells shifted to min x = min y = 0, as a
+/// bit grid of the bounding-box width w (bit y·w + x), with w in bits 48..55. Exact for N <= 11
+/// (w + h <= N + 1, so w·h <= 36 bits).
+std::uint64_t canonical_key(const std::vector<graph::Cell>& cells);
+std::vector<graph::Cell> cells_of_key(std::uint64_t key);  // sorted by (y, x)
+
+class OptimalSolver {
+ public:
+  /// Searches the whole state space. Throws std::invalid_argument for more than 11 cubes.
+  explicit OptimalSolver(const Target& target);
+
+  /// Minimum number of moves from `cells` to the target, nullopt when it cannot be reached. Throws
+  /// std::invalid_argument for a wrong number of cubes or an invalid configuration.
+  std::optional<int> distance(const std::vector<graph::Cell>& cells) const;
+  /// A shortest sequence of moves (cube indices of `cells`); empty when already at the target. Throws
+  /// std::invalid_argument when unreachable.
+  std::vector<Move> optimal_path(const std::vector<graph::Cell>& cells) const;
+
+  const Target& target() const { return target_; }
+  std::size_t num_states() const { return distance_.size(); }  // configurations reached, up to translation
+  int max_distance() const { return max_distance_; }
+  double build_seconds() const { return build_seconds_; }
+
+ private:
+  void check(const std::vector<graph::Cell>& cells) const;
+  std::optional<int> lookup(const std::vector<graph::Cell>& cells) const;
+
+  Target target_;
+  std::unordered_map<std::uint64_t, std::uint8_t> distance_;
+  int max_distance_ = 0;
+  double build_seconds_ = 0;
+};
+
+/// The solver of a target, built on first use and kept in memory per target shape (thread-safe).
+std::shared_ptr<const OptimalSolver> cached_solver(const Target& target);
+
+}  // namespace cubeswarm::env
