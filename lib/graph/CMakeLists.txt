@@ -2,5 +2,6 @@ add_library(cubeswarm_graph
   ensemble.cpp
   connectivity.cpp
   stencil.cpp
+  file_io.cpp
 )
 target_include_directories(cubeswarm_graph PUBLIC ${CMAKE_SOURCE_DIR}/lib)

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graph/ensemble.hpp"
+#include "graph/file_io.hpp"
 
 namespace cubeswarm::cli {
 
@@ -73,9 +74,7 @@ graph::Ensemble ensemble_from_json(const nlohmann::json& query);
 int answer_json_lines(std::istream& in, std::ostream& out,
                       const std::function<nlohmann::json(const nlohmann::json& query)>& answer);
 
-/// Writes `content` to `path` via a temporary file and rename, so a failure never leaves a
-/// half-written file. Throws std::runtime_error naming the path on failure.
-void write_file_atomically(const std::string& path, const std::string& content);
+using cubeswarm::write_file_atomically;  // graph/file_io.hpp
 std::string read_file(const std::string& path);  // throws InputError naming the path
 
 }  // namespace cubeswarm::cli
