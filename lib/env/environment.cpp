@@ -27,6 +27,14 @@ void Environment::reset(const std::vector<graph::Cell>& cells) {
   global_mask_valid_ = false;
 }
 
+void Environment::resume(const std::vector<graph::Cell>& cells, int steps) {
+  if (steps < 0 || steps >= max_steps_)
+    throw std::invalid_argument("cannot resume an episode at step " + std::to_string(steps) + " of " +
+                                std::to_string(max_steps_));
+  reset(cells);
+  steps_ = steps;
+}
+
 void Environment::reset_random_growth(Rng& rng) { reset(random_growth(target_, rng)); }
 
 void Environment::reset_perturbed(int moves, Rng& rng) { reset(perturbed_target(target_, moves, rng)); }

@@ -31,6 +31,8 @@ class Environment {
   void reset(const std::vector<graph::Cell>& cells);
   void reset_random_growth(Rng& rng);            // SPEC §3 random growth
   void reset_perturbed(int moves, Rng& rng);     // the target after `moves` random legal moves
+  /// Continues an episode saved after `steps` steps in configuration `cells` (checkpoints).
+  void resume(const std::vector<graph::Cell>& cells, int steps);
 
   /// Action a in [0, 2N). Legal (global check): the move is made. Illegal: nothing changes, but it still
   /// counts as a step and is rewarded with O(t) = O(t-1). Throws std::logic_error after the episode

@@ -1,6 +1,7 @@
 #include "env/vec_env.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -75,6 +76,44 @@ void VecEnv::step(const std::int64_t* actions) {
     }
     write_mask(e);
   }
+}
+
+std::string VecEnv::save_state() const {
+  std::ostringstream os;
+  os << "cubeswarm-vecenv-v1 " << num_envs() << ' ' << num_cubes() << ' ' << int(initial_.kind) << ' '
+     << initial_.moves << '\n';
+  for (int e = 0; e < num_envs(); ++e) {
+    os << envs_[e].steps() << ' ' << std::hexfloat << returns_[e] << std::defaultfloat;
+    for (graph::Cell c : envs_[e].ensemble().positions()) os << ' ' << c.x << ' ' << c.y;
+    os << '\n' << rngs_[e] << '\n';
+  }
+  return os.str();
+}
+
+void VecEnv::load_state(const std::string& text) {
+  std::istringstream is(text);
+  std::string tag;
+  int envs = 0, cubes = 0, kind = 0, moves = 0;
+  is >> tag >> envs >> cubes >> kind >> moves;
+  if (!is || tag != "cubeswarm-vecenv-v1" || envs != num_envs() || cubes != num_cubes())
+    throw std::invalid_argument("environment state does not match " + std::to_string(num_envs()) +
+                                " environments of " + std::to_string(num_cubes()) + " cubes");
+  initial_ = {InitialDistribution::Kind(kind), moves};
+  std::vector<graph::Cell> cells(cubes);
+  for (int e = 0; e < envs; ++e) {
+    int steps = 0;
+    std::string return_text;
+    is >> steps >> return_text;
+    for (graph::Cell& c : cells) is >> c.x >> c.y;
+    is >> rngs_[e];
+    if (!is) throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e));
+    returns_[e] = std::strtod(return_text.c_str(), nullptr);
+    envs_[e].resume(cells, steps);
+    rewards_[e] = 0;
+    terminated_[e] = truncated_[e] = 0;
+    write_mask(e);
+  }
+  finished_.clear();
 }
 
 void VecEnv::step(const std::vector<std::int64_t>& actions) {

@@ -5,6 +5,7 @@
 // environments are reset automatically; the ensemble they ended in stays readable (final_ensemble) so
 // PPO can bootstrap truncated episodes with V(final), and each finished episode leaves its statistics.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "env/environment.hpp"
@@ -64,6 +65,12 @@ class VecEnv {
   const float* rewards() const { return rewards_.data(); }
   const std::uint8_t* terminated() const { return terminated_.data(); }
   const std::uint8_t* truncated() const { return truncated_.data(); }
+  /// Everything the next step depends on (configurations mid-episode, step counters, returns, random
+  /// streams, initial distribution) as text, and its inverse for a VecEnv of the same target and
+  /// size; load_state throws std::invalid_argument on a mismatch or malformed text.
+  std::string save_state() const;
+  void load_state(const std::string& text);
+
   /// Episodes that ended during the last step() (in environment order).
   const std::vector<EpisodeStats>& finished_episodes() const { return finished_; }
 

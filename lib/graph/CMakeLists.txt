@@ -3,5 +3,6 @@ add_library(cubeswarm_graph
   connectivity.cpp
   stencil.cpp
   file_io.cpp
+  allocator.cpp
 )
 target_include_directories(cubeswarm_graph PUBLIC ${CMAKE_SOURCE_DIR}/lib)

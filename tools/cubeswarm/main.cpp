@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cubeswarm/cli.hpp"
+#include "graph/allocator.hpp"
 
 namespace {
 
@@ -16,6 +17,7 @@ void print_usage(std::ostream& os) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cubeswarm::keep_freed_memory_for_reuse();
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     print_usage(argc < 2 ? std::cerr : std::cout);
     return argc < 2 ? 2 : 0;
