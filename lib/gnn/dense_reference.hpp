@@ -1,0 +1,57 @@
+#pragma once
+// The dense-grid reference of SPEC §5: the same network on images with torch::conv2d.
+#include <string>
+#include <vector>
+
+#include <ATen/core/Tensor.h>
+
+#include "gnn/policy_net.hpp"
+#include "graph/ensemble.hpp"
+
+namespace cubeswarm::gnn {
+
+/// One extractor layer as full kernels (entry [o][i][r][c] weights the input at (dx, dy) =
+/// (c - k/2, k/2 - r), cross-correlation as conv2d), the form of the cubeswarm-dense-v1 export.
+struct DenseLayer {
+  std::string kind;      // "single" (cnn/rot), "split" (mr first layer), "pair" (mr later layers)
+  at::Tensor weight0;    // [C_out, C_in, k, k]: W (single, split) or W0 (pair)
+  at::Tensor weight1;    // [C_out, C_in, k, k]: W1 (pair only)
+  at::Tensor bias;       // [C_out]
+};
+
+struct DenseModel {
+  std::string family;            // cnn | rot | mr
+  std::string variant = "exact"; // mr pair formula: exact (SPEC §5) or paper
+  int kernel = 3;
+  std::vector<DenseLayer> layers;
+  at::Tensor policy_weight;  // [2, C]: rows (ccw, cw) for cnn/rot, rows (R0, R1) for mr
+  at::Tensor policy_bias;    // [2] for cnn/rot, [1] for mr
+  at::Tensor value_weight;   // [C]
+  at::Tensor value_bias;     // [1]
+};
+
+/// The network's dense form, each kernel derived from its tied coefficients by differentiable indexing
+/// (StencilConvImpl::kernels), so gradients reach the net's parameters.
+DenseModel dense_model(const PolicyNetImpl& net);
+
+/// Image size: 0 = per batch, the largest bounding box of its ensembles (each placed at the top left);
+/// S > 0 = a fixed S×S grid (the paper's fixed observation, e.g. S = 2N+1), ensembles centred.
+struct DenseGrid {
+  int fixed_size = 0;
+};
+
+/// Runs `model` on images of the ensembles: input = occupancy image m ([B, 1, H, W], row 0 = largest y),
+///   layer: h' = m ⊙ ReLU(conv2d(h, K, bias, padding k/2)) with, for the mr kinds, blocks stacked as
+///   channels [x; y]:  split K = [W; M(W)],  pair K = ½[[W0, W1]; [M(W1), M(W0)]] (paper: [[W0, W1]; [W1, W0]]),
+///   M = flip of the kernel columns (dx -> -dx), bias [b; b];
+/// heads as 1×1 convolutions read at the cube pixels (logits) and summed over the image / N (value).
+/// Returns logits [num_cubes, 2] in batch order and value [B]. Autograd-capable.
+/// Throws std::invalid_argument when an ensemble does not fit a fixed grid.
+PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::Ensemble*>& ensembles,
+                       DenseGrid grid = {});
+
+/// dense_run(dense_model(net), ...): the reference the graph path is tested against.
+PolicyOutput dense_forward(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles,
+                           DenseGrid grid = {});
+
+}  // namespace cubeswarm::gnn

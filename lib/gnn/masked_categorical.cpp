@@ -1,0 +1,61 @@
+#include "gnn/masked_categorical.hpp"
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <ATen/ATen.h>
+
+namespace cubeswarm::gnn {
+
+MaskedCategorical::MaskedCategorical(const at::Tensor& logits, const at::Tensor& mask, const GraphBatch& batch) {
+  const std::int64_t n = batch.num_nodes(), graphs = batch.num_graphs();
+  if (logits.numel() != 2 * n || mask.numel() != 2 * n)
+    throw std::invalid_argument("MaskedCategorical: logits and mask need 2 entries per node (" + std::to_string(2 * n) +
+                                "), got " + std::to_string(logits.numel()) + " and " + std::to_string(mask.numel()));
+  const at::Tensor flat_logits = logits.reshape({-1});
+  const at::Tensor flat_mask = mask.reshape({-1}).to(at::kBool);
+  at::Tensor padded_logits;
+  if (batch.uniform()) {
+    padded_logits = flat_logits.view({graphs, -1});
+    mask_ = flat_mask.view({graphs, -1});
+  } else {
+    std::int64_t largest = 0;
+    for (std::int64_t g = 0; g < graphs; ++g) largest = std::max(largest, batch.graph_size(g));
+    const std::int64_t width = 2 * largest;
+    at::Tensor slots = at::empty({2 * n}, at::kLong);  // padded position of each flat action
+    std::int64_t* s = slots.data_ptr<std::int64_t>();
+    for (std::int64_t g = 0; g < graphs; ++g)
+      for (std::int64_t a = 0; a < 2 * batch.graph_size(g); ++a) *s++ = g * width + a;
+    padded_logits = at::zeros({graphs * width}, logits.options()).index_copy(0, slots, flat_logits).view({graphs, width});
+    mask_ = at::zeros({graphs * width}, at::kBool).index_copy(0, slots, flat_mask).view({graphs, width});
+  }
+  const at::Tensor legal = mask_.any(1);
+  if (!legal.all().item<bool>()) {
+    const std::int64_t g = at::logical_not(legal).nonzero()[0][0].item<std::int64_t>();
+    throw std::invalid_argument("graph " + std::to_string(g) + " of the batch (" + std::to_string(batch.graph_size(g)) +
+                                " cubes) has no legal action");
+  }
+  const double minus_inf = -std::numeric_limits<double>::infinity();
+  log_probs_ = at::log_softmax(at::where(mask_, padded_logits, at::scalar_tensor(minus_inf, logits.options())), 1);
+}
+
+at::Tensor MaskedCategorical::log_prob(const at::Tensor& actions) const {
+  return log_probs_.gather(1, actions.view({-1, 1}).to(at::kLong)).squeeze(1);
+}
+
+at::Tensor MaskedCategorical::entropy() const {
+  // Masked entries get log p := 0, so p log p = exp(0) * 0 = 0 in value and gradient (never 0 * -inf).
+  const at::Tensor safe = at::where(mask_, log_probs_, at::zeros({}, log_probs_.options()));
+  return -(safe.exp() * safe).sum(1);
+}
+
+at::Tensor MaskedCategorical::sample(std::optional<at::Generator> generator) const {
+  const at::Tensor probs = log_probs_.detach().exp();
+  return at::multinomial(probs, 1, false, generator ? c10::optional<at::Generator>(*generator) : c10::nullopt)
+      .squeeze(1);
+}
+
+at::Tensor MaskedCategorical::mode() const { return log_probs_.detach().argmax(1); }
+
+}  // namespace cubeswarm::gnn

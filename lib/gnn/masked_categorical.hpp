@@ -1,0 +1,35 @@
+#pragma once
+// One categorical distribution per ensemble over its 2N actions, illegal actions masked out (SPEC §6).
+#include <optional>
+
+#include <ATen/core/Generator.h>
+#include <ATen/core/Tensor.h>
+
+#include "gnn/graph_batch.hpp"
+
+namespace cubeswarm::gnn {
+
+/// Graph g's actions are a = 2i + d for its local cube i and direction d (0 = ccw, 1 = cw), i.e. its rows
+/// of logits [num_nodes, 2] flattened. With all graphs of equal size this is a view [B, 2N]; otherwise the
+/// rows are padded to the largest graph, padding masked. Masked logits become -inf before log_softmax:
+///   log p_g(a) = l_a - log Σ_{legal b} exp(l_b)   (legal a),   -inf (masked a)
+///   H_g = -Σ_{legal a} p_g(a) log p_g(a)          (masked actions contribute exactly 0, no NaN, also in
+///                                                  the gradient)
+class MaskedCategorical {
+ public:
+  /// `mask`: bool or uint8 [num_nodes * 2] (or [num_nodes, 2]), true = legal. Throws std::invalid_argument
+  /// naming the first graph without a legal action, or on shape mismatch.
+  MaskedCategorical(const at::Tensor& logits, const at::Tensor& mask, const GraphBatch& batch);
+
+  at::Tensor log_prob(const at::Tensor& actions) const;  // actions [B] int64 local index -> [B]
+  at::Tensor entropy() const;                            // [B]
+  at::Tensor sample(std::optional<at::Generator> generator = std::nullopt) const;  // [B] int64
+  at::Tensor mode() const;                               // [B] int64, arg-max legal action
+  const at::Tensor& log_probs() const { return log_probs_; }  // [B, width]
+  const at::Tensor& mask() const { return mask_; }            // [B, width] bool
+
+ private:
+  at::Tensor log_probs_, mask_;
+};
+
+}  // namespace cubeswarm::gnn

@@ -1,0 +1,32 @@
+#pragma once
+// Architecture of a policy network (SPEC §5): family, kernel, channel layout, mr variant.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace cubeswarm::gnn {
+
+/// `channels = [1, c1, ..., cL, c_out]`: L k×k layers 1 -> c1 -> ... -> cL, then one 1×1 layer
+/// cL -> c_out (32 in the paper). For `mr` every ci counts the channels of each of the two blocks
+/// x and y (SPEC §5's parameter table). `variant` is "exact" (SPEC §5) or, for mr only, "paper"
+/// (the paper's literal y' = ½(W1 ⋆ x + W0 ⋆ y) + b, not mirror-equivariant for k×k pair layers).
+struct ModelConfig {
+  std::string family;  // "cnn" | "rot" | "mr"
+  int kernel = 3;
+  std::vector<std::int64_t> channels;
+  std::string variant = "exact";
+
+  int num_kxk_layers() const { return int(channels.size()) - 2; }
+  /// L * (k / 2) with integer division (the 1×1 layer adds nothing).
+  int receptive_radius() const { return num_kxk_layers() * (kernel / 2); }
+  /// Throws std::invalid_argument saying what is wrong (e.g. why mr refuses k = 3).
+  void validate() const;
+
+  nlohmann::json to_json() const;  // {"family", "kernel", "channels", "variant"}
+  /// Parses and validates; throws std::invalid_argument naming the bad field.
+  static ModelConfig from_json(const nlohmann::json& j);
+};
+
+}  // namespace cubeswarm::gnn

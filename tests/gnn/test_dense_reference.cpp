@@ -1,0 +1,114 @@
+// The graph path equals the dense conv2d reference: outputs and gradients, every family and tying.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "gnn/dense_reference.hpp"
+#include "gnn/orthogonal_init.hpp"
+#include "gnn/policy_net.hpp"
+#include "gnn/shapes.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+namespace cubeswarm::gnn {
+namespace {
+
+struct Arch {
+  std::string family;
+  int kernel;
+  std::string variant;
+};
+
+std::vector<std::int64_t> small_channels(int kxk_layers) {
+  std::vector<std::int64_t> channels{1};
+  for (int l = 0; l < kxk_layers; ++l) channels.push_back(3 + l % 2);
+  channels.push_back(4);
+  return channels;
+}
+
+double max_abs(const torch::Tensor& t) { return t.abs().max().item<double>(); }
+
+// Random biases too, so that the masking of empty cells is exercised (a zero bias would hide it).
+void randomise_biases(PolicyNetImpl& net, std::uint64_t seed) {
+  torch::NoGradGuard no_grad;
+  at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(seed);
+  for (auto& p : net.named_parameters())
+    if (p.key().find("bias") != std::string::npos) p.value().copy_(at::randn(p.value().sizes(), gen, p.value().options()));
+}
+
+// A scalar touching every output with random weights, so gradients see each logit and value.
+torch::Tensor probe_loss(const PolicyOutput& out, std::uint64_t seed) {
+  at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(seed);
+  const auto opts = out.logits.options().requires_grad(false);
+  return (out.logits * at::randn(out.logits.sizes(), gen, opts)).sum() +
+         (out.value * at::randn(out.value.sizes(), gen, opts)).sum();
+}
+
+struct Comparison {
+  double output = 0, gradient = 0;  // max error relative to the largest reference magnitude
+};
+
+Comparison compare_paths(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles) {
+  const GraphBatch batch = make_batch(ensembles, net.config().kernel);
+  const PolicyOutput graph_out = net.forward(batch);
+  net.zero_grad();
+  probe_loss(graph_out, 5).backward();
+  std::vector<torch::Tensor> graph_grads;
+  for (const auto& p : net.parameters()) graph_grads.push_back(p.grad().clone());
+
+  const PolicyOutput dense_out = dense_forward(net, ensembles);
+  net.zero_grad();
+  probe_loss(dense_out, 5).backward();
+  Comparison c;
+  c.output = std::max(max_abs(graph_out.logits - dense_out.logits) / max_abs(dense_out.logits),
+                      max_abs(graph_out.value - dense_out.value) / max_abs(dense_out.value));
+  const auto params = net.parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const torch::Tensor dense_grad = params[i].grad();
+    c.gradient = std::max(c.gradient, max_abs(graph_grads[i] - dense_grad) / std::max(max_abs(dense_grad), 1e-300));
+  }
+  return c;
+}
+
+class GraphEqualsDense : public ::testing::TestWithParam<Arch> {};
+
+TEST_P(GraphEqualsDense, OutputsAndGradientsOnRandomEnsembles) {
+  const Arch arch = GetParam();
+  const auto ensembles = testing::test_ensembles(210, 60, 17);
+  const auto views = testing::pointers(ensembles);
+  for (int layers = 1; layers <= 4; ++layers) {
+    SCOPED_TRACE("kxk layers " + std::to_string(layers));
+    PolicyNet net(ModelConfig{arch.family, arch.kernel, small_channels(layers), arch.variant});
+    orthogonal_init(*net, 100 + layers);
+    randomise_biases(*net, 200 + layers);
+    net->to(torch::kDouble);
+    const Comparison in_double = compare_paths(*net, views);
+    EXPECT_LT(in_double.output, 1e-10);
+    EXPECT_LT(in_double.gradient, 1e-10);
+    net->to(torch::kFloat);
+    const Comparison in_float = compare_paths(*net, views);
+    EXPECT_LT(in_float.output, 1e-5);
+    EXPECT_LT(in_float.gradient, 1e-4);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFamilies, GraphEqualsDense,
+                         ::testing::Values(Arch{"cnn", 3, "exact"}, Arch{"rot", 3, "exact"}, Arch{"cnn", 5, "exact"},
+                                           Arch{"rot", 5, "exact"}, Arch{"mr", 5, "exact"}, Arch{"mr", 5, "paper"}),
+                         [](const auto& info) { return info.param.family + std::to_string(info.param.kernel) + info.param.variant; });
+
+TEST(DenseReference, FixedGridEqualsBoundingBox) {
+  const auto ensembles = testing::test_ensembles(12, 9, 3);
+  const auto views = testing::pointers(ensembles);
+  PolicyNet net(ModelConfig{"mr", 5, {1, 3, 4, 2}});
+  orthogonal_init(*net, 1);
+  randomise_biases(*net, 2);
+  net->to(torch::kDouble);
+  const PolicyOutput box = dense_forward(*net, views);
+  const PolicyOutput fixed = dense_forward(*net, views, DenseGrid{19});
+  EXPECT_LT(max_abs(box.logits - fixed.logits), 1e-12);
+  EXPECT_LT(max_abs(box.value - fixed.value), 1e-12);
+  EXPECT_THROW(dense_forward(*net, views, DenseGrid{2}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cubeswarm::gnn
