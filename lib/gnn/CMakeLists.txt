@@ -9,6 +9,9 @@ add_library(cubeswarm_gnn
   orthogonal_init.cpp
   dense_reference.cpp
   masked_categorical.cpp
+  equivariance.cpp
+  model_io.cpp
+  model_files.cpp
 )
 target_include_directories(cubeswarm_gnn PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(cubeswarm_gnn PUBLIC cubeswarm_graph nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})

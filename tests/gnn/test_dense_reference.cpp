@@ -35,37 +35,52 @@ void randomise_biases(PolicyNetImpl& net, std::uint64_t seed) {
     if (p.key().find("bias") != std::string::npos) p.value().copy_(at::randn(p.value().sizes(), gen, p.value().options()));
 }
 
-// A scalar touching every output with random weights, so gradients see each logit and value.
-torch::Tensor probe_loss(const PolicyOutput& out, std::uint64_t seed) {
-  at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(seed);
-  const auto opts = out.logits.options().requires_grad(false);
-  return (out.logits * at::randn(out.logits.sizes(), gen, opts)).sum() +
-         (out.value * at::randn(out.value.sizes(), gen, opts)).sum();
-}
+// Random weights for a scalar touching every output, so gradients see each logit and value.
+struct Probe {
+  torch::Tensor logits, value;
+  Probe(const PolicyOutput& like, std::uint64_t seed) {
+    at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(seed);
+    const auto opts = like.logits.options().requires_grad(false);
+    logits = at::randn(like.logits.sizes(), gen, opts);
+    value = at::randn(like.value.sizes(), gen, opts);
+  }
+};
 
 struct Comparison {
   double output = 0, gradient = 0;  // max error relative to the largest reference magnitude
 };
 
+std::vector<torch::Tensor> gradients(PolicyNetImpl& net) {
+  std::vector<torch::Tensor> grads;
+  for (const auto& p : net.parameters()) grads.push_back(p.grad().clone());
+  return grads;
+}
+
 Comparison compare_paths(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles) {
   const GraphBatch batch = make_batch(ensembles, net.config().kernel);
   const PolicyOutput graph_out = net.forward(batch);
+  const Probe probe(graph_out, 5);
   net.zero_grad();
-  probe_loss(graph_out, 5).backward();
-  std::vector<torch::Tensor> graph_grads;
-  for (const auto& p : net.parameters()) graph_grads.push_back(p.grad().clone());
+  ((graph_out.logits * probe.logits).sum() + (graph_out.value * probe.value).sum()).backward();
+  const std::vector<torch::Tensor> graph_grads = gradients(net);
 
-  const PolicyOutput dense_out = dense_forward(net, ensembles);
+  // One ensemble per dense run: a batch would pad every image to the largest bounding box.
   net.zero_grad();
-  probe_loss(dense_out, 5).backward();
-  Comparison c;
-  c.output = std::max(max_abs(graph_out.logits - dense_out.logits) / max_abs(dense_out.logits),
-                      max_abs(graph_out.value - dense_out.value) / max_abs(dense_out.value));
-  const auto params = net.parameters();
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    const torch::Tensor dense_grad = params[i].grad();
-    c.gradient = std::max(c.gradient, max_abs(graph_grads[i] - dense_grad) / std::max(max_abs(dense_grad), 1e-300));
+  std::vector<torch::Tensor> dense_logits, dense_values;
+  for (std::size_t g = 0; g < ensembles.size(); ++g) {
+    const PolicyOutput out = dense_forward(net, {ensembles[g]});
+    const auto rows = probe.logits.slice(0, batch.graph_offsets[g], batch.graph_offsets[g + 1]);
+    ((out.logits * rows).sum() + (out.value * probe.value[g]).sum()).backward();
+    dense_logits.push_back(out.logits.detach());
+    dense_values.push_back(out.value.detach());
   }
+  const torch::Tensor logits = torch::cat(dense_logits), value = torch::cat(dense_values);
+  const std::vector<torch::Tensor> dense_grads = gradients(net);
+  Comparison c;
+  c.output = std::max(max_abs(graph_out.logits - logits) / max_abs(logits),
+                      max_abs(graph_out.value - value) / max_abs(value));
+  for (std::size_t i = 0; i < dense_grads.size(); ++i)
+    c.gradient = std::max(c.gradient, max_abs(graph_grads[i] - dense_grads[i]) / std::max(max_abs(dense_grads[i]), 1e-300));
   return c;
 }
 

@@ -1,0 +1,206 @@
+#include "gnn/model_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <unistd.h>
+
+#include <torch/torch.h>
+
+#include "graph/file_io.hpp"
+
+namespace cubeswarm::gnn {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr const char* kFormat = "cubeswarm-dense-v1";
+
+nlohmann::json tensor_to_json(const torch::Tensor& t) {
+  if (t.dim() == 0) return t.item<double>();
+  nlohmann::json array = nlohmann::json::array();
+  for (std::int64_t i = 0; i < t.size(0); ++i) array.push_back(tensor_to_json(t[i]));
+  return array;
+}
+
+void flatten_json(const nlohmann::json& j, const std::vector<std::int64_t>& shape, std::size_t dim,
+                  const std::string& where, std::vector<double>& out) {
+  if (dim == shape.size()) {
+    if (!j.is_number()) throw std::invalid_argument(where + ": expected a number");
+    out.push_back(j.get<double>());
+    return;
+  }
+  if (!j.is_array() || std::int64_t(j.size()) != shape[dim])
+    throw std::invalid_argument(where + ": expected an array of " + std::to_string(shape[dim]) + " entries at depth " +
+                                std::to_string(dim));
+  for (const auto& item : j) flatten_json(item, shape, dim + 1, where, out);
+}
+
+torch::Tensor tensor_from_json(const nlohmann::json& parent, const std::string& key, std::vector<std::int64_t> shape,
+                               c10::ScalarType dtype, const std::string& where) {
+  if (!parent.contains(key)) throw std::invalid_argument(where + ": missing \"" + key + "\"");
+  std::vector<double> values;
+  flatten_json(parent.at(key), shape, 0, where + "." + key, values);
+  return torch::tensor(values, torch::kDouble).reshape(shape).to(dtype);
+}
+
+// Shape of a nested array (first element at each depth), for reading kernels of unknown size.
+std::vector<std::int64_t> shape_of(const nlohmann::json& j) {
+  std::vector<std::int64_t> shape;
+  for (const nlohmann::json* p = &j; p->is_array() && !p->empty(); p = &(*p)[0]) shape.push_back(std::int64_t(p->size()));
+  return shape;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot read " + path.string());
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+nlohmann::json model_metadata(const PolicyNetImpl& net) {
+  nlohmann::json j = net.config().to_json();
+  j["parameters"] = net.parameter_count();
+  j["radius"] = net.receptive_radius();
+  return j;
+}
+
+void save_model(const PolicyNet& net, const std::string& dir) {
+  const fs::path target = fs::absolute(dir);
+  const fs::path staging = target.string() + ".tmp-" + std::to_string(::getpid());
+  const fs::path retired = target.string() + ".old-" + std::to_string(::getpid());
+  try {
+    fs::remove_all(staging);
+    fs::create_directories(staging);
+    torch::serialize::OutputArchive archive;
+    const PolicyNet as_float(net->config());
+    {
+      torch::NoGradGuard no_grad;
+      const auto src = net->parameters(), dst = as_float->parameters();
+      for (std::size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+    }
+    as_float->save(archive);
+    archive.save_to((staging / "model.pt").string());
+    write_file_atomically((staging / "model.json").string(), model_metadata(*net).dump(2) + "\n");
+    if (fs::exists(target)) {
+      if (!fs::is_directory(target) || !fs::exists(target / "model.json"))
+        throw std::runtime_error(target.string() + " exists and is not a model directory");
+      fs::rename(target, retired);
+    }
+    fs::rename(staging, target);
+    fs::remove_all(retired);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    throw std::runtime_error("cannot save model to " + target.string() + ": " + e.what());
+  }
+}
+
+PolicyNet load_model(const std::string& dir) {
+  const fs::path json_path = fs::path(dir) / "model.json", archive_path = fs::path(dir) / "model.pt";
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(read_text(json_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(json_path.string() + ": not valid JSON: " + e.what());
+  }
+  ModelConfig config;
+  try {
+    config = ModelConfig::from_json(meta);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(json_path.string() + ": " + e.what());
+  }
+  PolicyNet net(config);
+  if (meta.contains("parameters") && meta["parameters"] != net->parameter_count())
+    throw std::invalid_argument(json_path.string() + ": says " + meta["parameters"].dump() + " parameters, the config has " +
+                                std::to_string(net->parameter_count()));
+  if (!fs::exists(archive_path)) throw std::invalid_argument("cannot read " + archive_path.string());
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(archive_path.string());
+    net->load(archive);
+  } catch (const c10::Error& e) {
+    throw std::invalid_argument(archive_path.string() + ": does not hold this model's parameters: " + e.what_without_backtrace());
+  }
+  return net;
+}
+
+nlohmann::json export_dense(const PolicyNetImpl& net) {
+  torch::NoGradGuard no_grad;
+  const DenseModel model = dense_model(net);
+  nlohmann::json layers = nlohmann::json::array();
+  for (const DenseLayer& layer : model.layers) {
+    nlohmann::json j{{"kind", layer.kind}, {"bias", tensor_to_json(layer.bias)}};
+    if (layer.kind == "pair") {
+      j["weight0"] = tensor_to_json(layer.weight0);
+      j["weight1"] = tensor_to_json(layer.weight1);
+    } else {
+      j["weight"] = tensor_to_json(layer.weight0);
+    }
+    layers.push_back(j);
+  }
+  nlohmann::json policy_head;
+  if (model.family == "mr")
+    policy_head = {{"weight0", tensor_to_json(model.policy_weight[0])},
+                   {"weight1", tensor_to_json(model.policy_weight[1])},
+                   {"bias", model.policy_bias[0].item<double>()}};
+  else
+    policy_head = {{"weight", tensor_to_json(model.policy_weight)}, {"bias", tensor_to_json(model.policy_bias)}};
+  return {{"format", kFormat},
+          {"family", model.family},
+          {"kernel", model.kernel},
+          {"variant", model.variant},
+          {"layers", layers},
+          {"policy_head", policy_head},
+          {"value_head", {{"weight", tensor_to_json(model.value_weight)}, {"bias", model.value_bias[0].item<double>()}}}};
+}
+
+DenseModel dense_model_from_json(const nlohmann::json& j, c10::ScalarType dtype) {
+  if (!j.is_object() || j.value("format", "") != kFormat)
+    throw std::invalid_argument(std::string("not a ") + kFormat + " file (\"format\" missing or different)");
+  DenseModel model;
+  try {
+    model.family = j.at("family").get<std::string>();
+    model.kernel = j.at("kernel").get<int>();
+    model.variant = j.value("variant", "exact");
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("dense model header: ") + e.what());
+  }
+  if (model.family != "cnn" && model.family != "rot" && model.family != "mr")
+    throw std::invalid_argument("dense model: unknown family '" + model.family + "'");
+  if (!j.contains("layers") || !j["layers"].is_array() || j["layers"].empty())
+    throw std::invalid_argument("dense model: \"layers\" must be a non-empty array");
+  std::int64_t channels = 1;
+  for (std::size_t l = 0; l < j["layers"].size(); ++l) {
+    const nlohmann::json& src = j["layers"][l];
+    const std::string where = "layers[" + std::to_string(l) + "]";
+    DenseLayer layer;
+    layer.kind = src.value("kind", "");
+    const bool pair = layer.kind == "pair";
+    if (layer.kind != (model.family == "mr" ? (l == 0 ? "split" : "pair") : "single"))
+      throw std::invalid_argument(where + ": kind '" + layer.kind + "' does not fit family " + model.family);
+    const std::vector<std::int64_t> shape = shape_of(src.value(pair ? "weight0" : "weight", nlohmann::json()));
+    if (shape.size() != 4 || shape[1] != channels || shape[2] != shape[3] || shape[2] % 2 == 0)
+      throw std::invalid_argument(where + ": weight must be [out][" + std::to_string(channels) + "][k][k], k odd");
+    layer.weight0 = tensor_from_json(src, pair ? "weight0" : "weight", shape, dtype, where);
+    if (pair) layer.weight1 = tensor_from_json(src, "weight1", shape, dtype, where);
+    layer.bias = tensor_from_json(src, "bias", {shape[0]}, dtype, where);
+    channels = shape[0];
+    model.layers.push_back(layer);
+  }
+  const nlohmann::json head = j.value("policy_head", nlohmann::json::object());
+  if (model.family == "mr") {
+    model.policy_weight = torch::stack({tensor_from_json(head, "weight0", {channels}, dtype, "policy_head"),
+                                        tensor_from_json(head, "weight1", {channels}, dtype, "policy_head")});
+    model.policy_bias = tensor_from_json(head, "bias", {}, dtype, "policy_head").reshape({1});
+  } else {
+    model.policy_weight = tensor_from_json(head, "weight", {2, channels}, dtype, "policy_head");
+    model.policy_bias = tensor_from_json(head, "bias", {2}, dtype, "policy_head");
+  }
+  const nlohmann::json value = j.value("value_head", nlohmann::json::object());
+  model.value_weight = tensor_from_json(value, "weight", {channels}, dtype, "value_head");
+  model.value_bias = tensor_from_json(value, "bias", {}, dtype, "value_head").reshape({1});
+  return model;
+}
+
+}  // namespace cubeswarm::gnn
