@@ -9,6 +9,8 @@ add_library(cubeswarm_env
   environment.cpp
   vec_env.cpp
   solver.cpp
+  svg.cpp
+  render.cpp
 )
 target_include_directories(cubeswarm_env PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(cubeswarm_env PUBLIC cubeswarm_graph PRIVATE nlohmann_json::nlohmann_json)
