@@ -1,5 +1,6 @@
 #include "env/render.hpp"
 
+#include <algorithm>
 #include <set>
 #include <stdexcept>
 
@@ -17,10 +18,11 @@ constexpr const char* kOutlineStyle = R"(stroke="#d62728" stroke-width="3" strok
 // Pixel frame: grid cell (x, y) has its top-left corner at pixel (left(x), top(y)); y grows upwards.
 struct Frame {
   graph::Bounds bounds;
-  double cell, margin, title_height;
-  double left(int x) const { return margin + (x - bounds.min_x) * cell; }
+  double cell, margin, title_height, min_width;
+  double grid_width() const { return 2 * margin + bounds.width() * cell; }
+  double width() const { return std::max(grid_width(), min_width); }
+  double left(int x) const { return (width() - grid_width()) / 2 + margin + (x - bounds.min_x) * cell; }
   double top(int y) const { return title_height + margin + (bounds.max_y - y) * cell; }
-  double width() const { return 2 * margin + bounds.width() * cell; }
   double height() const { return title_height + 2 * margin + bounds.height() * cell; }
 };
 
@@ -78,12 +80,14 @@ std::string render_animation_svg(const std::vector<std::vector<graph::Cell>>& fr
     all.insert(all.end(), outline.begin(), outline.end());
   }
   const double cell = options.cell_pixels;
-  const Frame f{graph::bounds_of(all), cell, cell / 2, options.title.empty() ? 0 : cell};
+  const double title_font = cell * 0.45;
+  const Frame f{graph::bounds_of(all), cell, cell / 2, options.title.empty() ? 0 : cell,
+                0.6 * title_font * double(options.title.size()) + cell};  // ~0.6 em per character
   Svg svg(f.width(), f.height());
   svg.rect(0, 0, f.width(), f.height(), R"(fill="white")");
   if (!options.title.empty())
-    svg.text(f.width() / 2, cell * 0.7, options.title, R"(font-family="sans-serif" font-size=")" +
-                                                           svg_number(cell * 0.45) + "\"");
+    svg.text(f.width() / 2, cell * 0.7, options.title,
+             R"(font-family="sans-serif" font-size=")" + svg_number(title_font) + "\"");
   const double pad = cell * 0.06, font = cell * 0.42;
   const std::string index_style = std::string(kIndexStyle) + " font-size=\"" + svg_number(font) + "\"";
   const double total = options.seconds_per_frame * double(frames.size());

@@ -1,0 +1,6 @@
+# Command-line tests: the real binary run through popen.
+cubeswarm_test(test_cli_env
+  SOURCES test_cli_env.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_env PRIVATE CUBESWARM_BINARY="$<TARGET_FILE:cubeswarm>")
+add_dependencies(test_cli_env cubeswarm)

@@ -1,0 +1,199 @@
+// The environment subcommands run as a user runs them: build/bin/cubeswarm through popen.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout
+  std::vector<nlohmann::json> lines() const {
+    std::vector<nlohmann::json> parsed;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);) parsed.push_back(nlohmann::json::parse(line));
+    return parsed;
+  }
+};
+
+// Per-test file names: ctest runs the tests of this file as parallel processes.
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "cubeswarm_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+         name;
+}
+
+// Runs `cubeswarm ARGS < input` and returns its exit status and stdout (stderr goes to a file).
+Result run(const std::string& args, const std::string& input = "") {
+  const std::string in_path = temp_path("cli_input.txt");
+  std::ofstream(in_path, std::ios::binary) << input;
+  const std::string command =
+      std::string(CUBESWARM_BINARY) + " " + args + " < " + in_path + " 2> " + temp_path("cli_stderr.txt");
+  FILE* pipe = popen(command.c_str(), "r");
+  Result r;
+  if (!pipe) return r;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) r.out.append(buf, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+std::string stderr_text() {
+  std::ifstream f(temp_path("cli_stderr.txt"));
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string error_of(const nlohmann::json& reply) { return reply.value("error", std::string("(no error)")); }
+
+const std::string kLine = R"({"cells": [[0,0],[1,0],[2,0],[3,0],[4,0],[5,0],[6,0],[7,0],[8,0]]})";
+const std::string kBentLine = R"({"cells": [[0,0],[1,0],[2,0],[3,0],[4,0],[5,0],[6,0],[7,0],[7,1]]})";
+
+TEST(CliLegal, ListsMovesSortedWithDestinations) {
+  const Result r = run("legal", R"({"cells": [[0, 0], [1, 0], [2, 0]]})" "\n");
+  ASSERT_EQ(r.status, 0);
+  const auto lines = r.lines();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0]["moves"], nlohmann::json::parse("[[0,0,1,-1],[0,1,1,1],[2,0,1,1],[2,1,1,-1]]"));
+}
+
+TEST(CliLegal, LocalRadiusIsStricter) {
+  // The middle of the bottom side of a 5×5 ring can move under the global check but not within radius 1.
+  std::string ring = R"({"cells": [)";
+  bool first = true;
+  for (int x = 0; x < 5; ++x)
+    for (int y = 0; y < 5; ++y)
+      if (x == 0 || y == 0 || x == 4 || y == 4) {
+        ring += (first ? "" : ",") + std::string("[") + std::to_string(x) + "," + std::to_string(y) + "]";
+        first = false;
+      }
+  ring += "]}\n";
+  const auto global = run("legal", ring).lines()[0]["moves"];
+  const auto local = run("legal --radius 1", ring).lines()[0]["moves"];
+  EXPECT_LT(local.size(), global.size());
+  for (const auto& m : local) EXPECT_NE(std::find(global.begin(), global.end(), m), global.end());
+}
+
+// Every bad-input case of the contract, each answered in place, the good lines after it still answered.
+TEST(CliLegal, BadLinesAreAnsweredWithErrorsAndLaterLinesStillAnswered) {
+  const std::string input = std::string("not json\n") + R"({"cell": [[0,0]]})" "\n" +
+                            R"({"cells": [[0,0],[1,"a"]]})" "\n" + R"({"cells": [[0,0],[1,0.5]]})" "\n" +
+                            R"({"cells": [[0,0],[1,99999999999]]})" "\n" + R"({"cells": [[0,0],[0,0]]})" "\n" +
+                            R"({"cells": []})" "\n" + R"({"cells": [[0,0],[2,0]]})" "\n" + R"({"cells": [[0,0],[1,0]]})" "\n";
+  const Result r = run("legal", input);
+  EXPECT_EQ(r.status, 2);
+  const auto lines = r.lines();
+  ASSERT_EQ(lines.size(), 9u);
+  EXPECT_NE(error_of(lines[0]).find("line 1: not valid JSON"), std::string::npos) << lines[0];
+  EXPECT_NE(error_of(lines[1]).find("line 2: missing key \"cells\""), std::string::npos) << lines[1];
+  EXPECT_NE(error_of(lines[2]).find("line 3: cells[1][1] must be an integer"), std::string::npos) << lines[2];
+  EXPECT_NE(error_of(lines[3]).find("line 4: cells[1][1] must be an integer"), std::string::npos) << lines[3];
+  EXPECT_NE(error_of(lines[4]).find("line 5: cells[1][1] = 99999999999 is out of range"), std::string::npos) << lines[4];
+  EXPECT_NE(error_of(lines[5]).find("line 6: duplicate cell (0, 0) at indices 0 and 1"), std::string::npos) << lines[5];
+  EXPECT_NE(error_of(lines[6]).find("line 7: empty ensemble"), std::string::npos) << lines[6];
+  EXPECT_NE(error_of(lines[7]).find("line 8: disconnected ensemble"), std::string::npos) << lines[7];
+  EXPECT_TRUE(lines[8].contains("moves")) << lines[8];
+}
+
+TEST(CliLegal, UsageErrors) {
+  EXPECT_EQ(run("legal --radius x").status, 2);
+  EXPECT_EQ(run("legal --radius -1").status, 2);
+  EXPECT_EQ(run("legal --bogus").status, 2);
+  const Result help = run("legal --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--radius"), std::string::npos);
+}
+
+TEST(CliOverlap, AnswersAndRejectsWrongShapes) {
+  const Result r = run("overlap --target line", kLine + "\n" + kBentLine + "\n" + R"({"cells": [[0,0],[1,0]]})" "\n" +
+                                                    kLine + "\n");
+  EXPECT_EQ(r.status, 2);
+  const auto lines = r.lines();
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], nlohmann::json::parse(R"({"overlap": 9})"));
+  EXPECT_EQ(lines[1], nlohmann::json::parse(R"({"overlap": 8})"));
+  EXPECT_NE(error_of(lines[2]).find("line 3: wrong shape: 2 cubes, but target 'line' has 9"), std::string::npos);
+  EXPECT_EQ(lines[3], nlohmann::json::parse(R"({"overlap": 9})"));
+  EXPECT_EQ(run("overlap --target line", kLine + "\n").status, 0);
+}
+
+TEST(CliOverlap, TargetsFromFilesAndBadTargets) {
+  const std::string ascii = temp_path("elbow.txt");
+  std::ofstream(ascii) << "#.\n##\n";
+  const Result r = run("overlap --target " + ascii, R"({"cells": [[0,0],[1,0],[2,0]]})" "\n");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.lines()[0], nlohmann::json::parse(R"({"overlap": 2})"));
+  const std::string bad = temp_path("bad.txt");
+  std::ofstream(bad) << "#.\n.#\n";
+  EXPECT_EQ(run("overlap --target " + bad, "").status, 2);
+  EXPECT_NE(stderr_text().find("bad.txt:2:2: cube not face-connected"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("overlap --target nosuchthing", "").status, 2);
+  EXPECT_NE(stderr_text().find("unknown target 'nosuchthing'"), std::string::npos);
+  EXPECT_EQ(run("overlap", "").status, 2);  // --target is required
+}
+
+TEST(CliOptimal, DistancesAndUnreachable) {
+  const std::string moved_twice = R"({"cells": [[1,1],[1,0],[2,0],[3,0],[4,0],[5,0],[6,0],[7,0],[7,1]]})";
+  const Result r = run("optimal --target line", kLine + "\n" + kBentLine + "\n" + moved_twice + "\n" + "[1]\n");
+  EXPECT_EQ(r.status, 2);
+  const auto lines = r.lines();
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], nlohmann::json::parse(R"({"moves": 0})"));
+  EXPECT_EQ(lines[1], nlohmann::json::parse(R"({"moves": 1})"));
+  EXPECT_EQ(lines[2], nlohmann::json::parse(R"({"moves": 2})"));
+  EXPECT_NE(error_of(lines[3]).find("line 4:"), std::string::npos);
+  EXPECT_NE(stderr_text().find("9910 configurations"), std::string::npos);
+  const std::string big = temp_path("big.txt");
+  std::ofstream(big) << "############\n";
+  EXPECT_EQ(run("optimal --target " + big, "").status, 2);
+  EXPECT_NE(stderr_text().find("at most 11"), std::string::npos);
+}
+
+TEST(CliRender, PictureAnimationAndNoHalfWrittenFile) {
+  const std::string svg = temp_path("render.svg");
+  std::remove(svg.c_str());
+  EXPECT_EQ(run("render --out " + svg + " --target line", kBentLine + "\n").status, 0);
+  std::ifstream picture(svg);
+  std::stringstream text;
+  text << picture.rdbuf();
+  EXPECT_NE(text.str().find("</svg>"), std::string::npos);
+  EXPECT_EQ(text.str().find("<animate"), std::string::npos);
+
+  EXPECT_EQ(run("render --out " + svg, kBentLine + "\n" + kLine + "\n").status, 0);
+  std::ifstream animation(svg);
+  std::stringstream anim;
+  anim << animation.rdbuf();
+  EXPECT_NE(anim.str().find("<animate"), std::string::npos);
+
+  const std::string never = temp_path("never.svg");
+  std::remove(never.c_str());
+  EXPECT_EQ(run("render --out " + never, kLine + "\n" + R"({"cells": [[0,0],[0,0]]})" "\n").status, 2);
+  EXPECT_NE(stderr_text().find("line 2: duplicate cell"), std::string::npos);
+  EXPECT_FALSE(std::ifstream(never).good());
+  EXPECT_EQ(run("render --out " + never, kLine + "\n" + R"({"cells": [[0,0],[1,0]]})" "\n").status, 2);
+  EXPECT_FALSE(std::ifstream(never).good());
+  EXPECT_EQ(run("render --out " + never, "").status, 2);
+  EXPECT_FALSE(std::ifstream(never).good());
+}
+
+TEST(CliDemo, SolvesARandomEnsembleAndWritesTheAnimation) {
+  const std::string svg = temp_path("demo.svg");
+  std::remove(svg.c_str());
+  const Result a = run("demo --seed 3 --out " + svg);
+  ASSERT_EQ(a.status, 0) << stderr_text();
+  EXPECT_NE(a.out.find("optimal solution to 'chair': "), std::string::npos) << a.out;
+  EXPECT_TRUE(std::ifstream(svg).good());
+  EXPECT_EQ(run("demo --seed 3 --out " + svg).out, a.out);  // seeded: identical
+  EXPECT_EQ(run("demo --target sunshield --seed 1 --out " + svg).status, 0);
+  EXPECT_EQ(run("demo --seed nope").status, 2);
+}
+
+}  // namespace

@@ -1,0 +1,36 @@
+// cubeswarm legal: every legal move of each configuration read from stdin (SPEC §2).
+#include <iostream>
+
+#include "cubeswarm/cli.hpp"
+#include "env/moves.hpp"
+
+namespace cubeswarm {
+namespace {
+
+int run_legal(int argc, char** argv) {
+  cli::ArgParser args("legal",
+                      "Reads JSON lines {\"cells\": [[x, y], ...]} on stdin and writes one line per input line:\n"
+                      "{\"moves\": [[i, d, x, y], ...]}, every legal move sorted by cube index i then direction d\n"
+                      "(0 ccw, 1 cw) with its destination (x, y), or {\"error\": \"line L: ...\"}. Exit status 0\n"
+                      "when every line was answered, 2 when any was rejected.",
+                      {{"radius", "R", "local connectivity check within Chebyshev radius R (default: global check)"}});
+  if (!args.parse(argc, argv)) return 0;
+  env::Connectivity connectivity = env::Connectivity::global();
+  if (args.has("radius")) {
+    const long long r = args.get_int("radius");
+    if (r < 0 || r > 1000) throw cli::UsageError("--radius must be in [0, 1000], got " + std::to_string(r));
+    connectivity = env::Connectivity::local(int(r));
+  }
+  return cli::answer_json_lines(std::cin, std::cout, [&](const nlohmann::json& query) {
+    const graph::Ensemble ensemble = cli::ensemble_from_json(query);
+    nlohmann::json moves = nlohmann::json::array();
+    for (const env::Move& m : env::legal_moves(ensemble, connectivity))
+      moves.push_back({m.cube, m.direction, m.to.x, m.to.y});
+    return nlohmann::json{{"moves", moves}};
+  });
+}
+
+const bool registered = cli::register_command({"legal", "list the legal moves of configurations (JSON lines)", run_legal});
+
+}  // namespace
+}  // namespace cubeswarm
