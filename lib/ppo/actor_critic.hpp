@@ -1,0 +1,23 @@
+#pragma once
+// The policy as PPO sees it: per-cube logits and per-ensemble values for a batch of ensembles, on the
+// graph path (message passing) or the dense conv2d reference, both over the same parameters.
+#include <vector>
+
+#include "gnn/dense_reference.hpp"
+#include "gnn/graph_batch.hpp"
+#include "gnn/policy_net.hpp"
+
+namespace cubeswarm::ppo {
+
+struct ActorCritic {
+  gnn::PolicyNet net;
+  bool dense = false;
+
+  /// Fills `batch` (needed for the masked distribution) and returns logits [num_cubes, 2], value [B].
+  gnn::PolicyOutput evaluate(const std::vector<const graph::Ensemble*>& ensembles, gnn::GraphBatch& batch) {
+    batch = gnn::make_batch(ensembles, net->config().kernel);
+    return dense ? gnn::dense_forward(*net, ensembles) : net->forward(batch);
+  }
+};
+
+}  // namespace cubeswarm::ppo

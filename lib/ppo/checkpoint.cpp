@@ -1,0 +1,92 @@
+#include "ppo/checkpoint.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <torch/torch.h>
+
+#include "env/vec_env.hpp"
+#include "gnn/model_io.hpp"
+#include "gnn/policy_net.hpp"
+#include "graph/file_io.hpp"
+
+namespace cubeswarm::ppo {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("checkpoint file missing: '" + path.string() + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+void write_json_file(const std::string& path, const nlohmann::json& j) { write_file_atomically(path, j.dump(2) + "\n"); }
+
+void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn::PolicyNetImpl& net,
+                     torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator) {
+  char name[32];
+  std::snprintf(name, sizeof name, "update-%05d", state.update);
+  const fs::path dir = fs::path(out_dir) / "checkpoints" / name;
+  fs::create_directories(dir);
+  {
+    torch::serialize::OutputArchive archive;
+    net.save(archive);
+    archive.save_to((dir / "model.pt").string());
+  }
+  torch::save(optimizer, (dir / "optimizer.pt").string());
+  torch::save(generator.get_state(), (dir / "generator.pt").string());
+  write_file_atomically((dir / "environments.txt").string(), envs.save_state());
+  write_json_file((dir / "state.json").string(), {{"update", state.update}, {"episode_start", state.episode_start}});
+  // Written last: a checkpoint counts only once everything above is in place.
+  write_file_atomically((fs::path(out_dir) / "checkpoints" / "latest").string(), std::string(name) + "\n");
+}
+
+TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
+                                     torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator) {
+  const fs::path root = fs::path(out_dir) / "checkpoints";
+  std::string name = read_text(root / "latest");
+  while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
+  const fs::path dir = root / name;
+  const nlohmann::json j = nlohmann::json::parse(read_text(dir / "state.json"));
+  TrainingState state{j.at("update").get<int>(), j.at("episode_start").get<std::vector<std::uint8_t>>()};
+  if (int(state.episode_start.size()) != envs.num_envs())
+    throw std::runtime_error("checkpoint " + dir.string() + " holds " + std::to_string(state.episode_start.size()) +
+                             " environments, the config asks for " + std::to_string(envs.num_envs()));
+  {
+    torch::serialize::InputArchive archive;
+    archive.load_from((dir / "model.pt").string());
+    net.load(archive);
+  }
+  torch::load(optimizer, (dir / "optimizer.pt").string());
+  torch::Tensor generator_state;
+  torch::load(generator_state, (dir / "generator.pt").string());
+  generator.set_state(generator_state);
+  envs.load_state(read_text(dir / "environments.txt"));
+  return state;
+}
+
+std::string trained_model_dir(const std::string& out_dir) { return (fs::path(out_dir) / "model").string(); }
+
+void save_trained_model(const std::string& out_dir, const gnn::PolicyNet& net) {
+  gnn::save_model(net, trained_model_dir(out_dir));
+}
+
+TrainedModel load_trained_model(const std::string& dir) {
+  const fs::path config_path = fs::path(dir) / "config.json";
+  TrainConfig config;
+  try {
+    config = train_config_from_json(nlohmann::json::parse(read_text(config_path)));
+  } catch (const std::exception& e) {
+    throw std::runtime_error("'" + config_path.string() + "' is not a training config: " + e.what());
+  }
+  return {gnn::load_model(trained_model_dir(dir)), config};
+}
+
+}  // namespace cubeswarm::ppo

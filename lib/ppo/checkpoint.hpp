@@ -1,0 +1,52 @@
+#pragma once
+// Checkpoints of a training run at update boundaries, holding everything the next update depends on
+// (parameters, Adam's moments, the environments mid-episode with their random streams, the sampling
+// generator), so that a resumed run continues exactly as the uninterrupted one would.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <ATen/core/Generator.h>
+#include <nlohmann/json.hpp>
+
+#include "gnn/policy_net.hpp"
+#include "ppo/config.hpp"
+
+namespace torch::optim {
+class Optimizer;
+}
+namespace cubeswarm::env {
+class VecEnv;
+}
+
+namespace cubeswarm::ppo {
+
+struct TrainingState {
+  int update = 0;                          ///< updates completed
+  std::vector<std::uint8_t> episode_start; ///< per environment: its current observation starts an episode
+};
+
+/// Writes out_dir/checkpoints/update-NNNNN/ and then points out_dir/checkpoints/latest at it.
+void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn::PolicyNetImpl& net,
+                     torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator);
+/// Restores the latest checkpoint into the given objects (built from the same config); throws
+/// std::runtime_error naming what is missing or inconsistent.
+TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
+                                     torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator);
+
+/// The trained model, a gnn model directory (model.pt + model.json) at out_dir/model, which
+/// `cubeswarm info/policy/export-dense --model` read directly.
+std::string trained_model_dir(const std::string& out_dir);
+void save_trained_model(const std::string& out_dir, const gnn::PolicyNet& net);
+
+/// A model directory written by train(): the network and the training config (target, budgets).
+/// Throws std::runtime_error naming the missing or malformed file.
+struct TrainedModel {
+  gnn::PolicyNet net;
+  TrainConfig config;
+};
+TrainedModel load_trained_model(const std::string& dir);
+
+void write_json_file(const std::string& path, const nlohmann::json& j);  // atomically
+
+}  // namespace cubeswarm::ppo

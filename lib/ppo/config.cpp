@@ -1,0 +1,57 @@
+#include "ppo/config.hpp"
+
+#include <stdexcept>
+
+namespace cubeswarm::gnn {
+// ModelConfig has its own validated JSON form; adapt it for the TrainConfig macro below.
+inline void to_json(nlohmann::json& j, const ModelConfig& m) { j = m.to_json(); }
+inline void from_json(const nlohmann::json& j, ModelConfig& m) { m = ModelConfig::from_json(j); }
+}  // namespace cubeswarm::gnn
+
+namespace cubeswarm::ppo {
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, target, episode_steps, total_steps, num_envs, model, path, n_steps, batch_size, n_epochs,
+                                                learning_rate, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
+                                                vf_coef, max_grad_norm, curriculum, curriculum_start,
+                                                curriculum_max, curriculum_success, seed, threads, checkpoint_every)
+
+void validate(const TrainConfig& c) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("invalid training config: " + what);
+  };
+  require(c.episode_steps >= 0, "episode_steps must be non-negative (0 = the target's)");
+  require(c.total_steps >= 0, "total_steps must be non-negative (0 = the target's)");
+  c.model.validate();
+  require(c.num_envs > 0, "num_envs must be positive");
+  require(c.path == "graph" || c.path == "dense", "path must be graph or dense, got '" + c.path + "'");
+  require(c.n_steps > 0 && c.batch_size > 0 && c.n_epochs > 0, "n_steps, batch_size and n_epochs must be positive");
+  require(c.batch_size <= c.n_steps * c.num_envs, "batch_size must not exceed n_steps * num_envs");
+  require(c.learning_rate > 0 && c.adam_eps > 0, "learning_rate and adam_eps must be positive");
+  require(c.gamma > 0 && c.gamma <= 1 && c.gae_lambda >= 0 && c.gae_lambda <= 1, "gamma in (0, 1], gae_lambda in [0, 1]");
+  require(c.clip_range > 0, "clip_range must be positive");
+  require(c.max_grad_norm > 0, "max_grad_norm must be positive");
+  require(c.curriculum_start > 0 && c.curriculum_max >= c.curriculum_start, "curriculum_start in [1, curriculum_max]");
+  require(c.curriculum_success > 0 && c.curriculum_success <= 1, "curriculum_success in (0, 1]");
+  require(c.threads > 0, "threads must be positive");
+  require(c.checkpoint_every >= 0, "checkpoint_every must be non-negative");
+}
+
+nlohmann::json to_json(const TrainConfig& config) {
+  nlohmann::json j;
+  to_json(j, config);
+  return j;
+}
+
+TrainConfig train_config_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw std::invalid_argument("training config must be a JSON object");
+  const nlohmann::json known = to_json(TrainConfig{});
+  for (const auto& [key, value] : j.items())
+    if (!known.contains(key)) throw std::invalid_argument("unknown training config key \"" + key + "\"");
+  try {
+    return j.get<TrainConfig>();
+  } catch (const nlohmann::json::exception& e) {  // ModelConfig::from_json throws invalid_argument itself
+    throw std::invalid_argument(std::string("training config has a value of the wrong type: ") + e.what());
+  }
+}
+
+}  // namespace cubeswarm::ppo

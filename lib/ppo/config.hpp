@@ -1,0 +1,57 @@
+#pragma once
+// One configuration struct for a training run, with documented defaults: the environment budget
+// (SPEC §3), the policy architecture (SPEC §5) and sb3-contrib MaskablePPO's defaults (SPEC §6).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gnn/model_config.hpp"
+
+namespace cubeswarm::ppo {
+
+struct TrainConfig {
+  // --- environment (SPEC §3) ---
+  std::string target = "line";  ///< built-in target name or a shape file (ASCII art or JSON)
+  int episode_steps = 0;        ///< S_max; 0 = the target's (line 300, table/chair 800, sunshield 2000)
+  long long total_steps = 0;    ///< environment steps; 0 = the target's (40 000 / 100 000 / 120 000)
+  int num_envs = 1;             ///< environments stepped together (the paper's stack used one)
+
+  // --- policy (SPEC §5) ---
+  gnn::ModelConfig model{"cnn", 3, {1, 64, 512, 32}, "exact"};  ///< family, kernel, channels, variant
+  std::string path = "graph";  ///< graph (message passing) | dense (bounding-box conv2d reference)
+
+  // --- masked PPO (MaskablePPO defaults) ---
+  int n_steps = 2048;           ///< rollout length per environment
+  int batch_size = 64;          ///< minibatch size
+  int n_epochs = 10;            ///< passes over each rollout
+  double learning_rate = 3e-4;  ///< Adam, constant
+  double adam_eps = 1e-5;
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  double clip_range = 0.2;      ///< ratio clipping; no value clipping
+  double ent_coef = 0.0;
+  double vf_coef = 0.5;
+  double max_grad_norm = 0.5;
+
+  // --- curriculum (off by default): perturbed targets first, then random starts ---
+  bool curriculum = false;
+  int curriculum_start = 1;          ///< initial number of random moves away from the target
+  int curriculum_max = 32;           ///< past this perturbation, switch to random-growth starts
+  double curriculum_success = 0.8;   ///< success rate of recent episodes that doubles the perturbation
+
+  // --- run ---
+  std::uint64_t seed = 0;
+  int threads = 2;                   ///< intra-op threads (results are reproducible per thread count)
+  int checkpoint_every = 5;          ///< updates between checkpoints (0 = only at the end)
+};
+
+/// Checks ranges and names (and the model config); throws std::invalid_argument naming the field.
+void validate(const TrainConfig& config);
+
+/// JSON with every field ("model" nested); from_json accepts a subset and rejects unknown keys.
+nlohmann::json to_json(const TrainConfig& config);
+TrainConfig train_config_from_json(const nlohmann::json& j);
+
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,170 @@
+#include "ppo/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <unordered_set>
+
+#include <torch/torch.h>
+
+#include "env/environment.hpp"
+#include "env/random.hpp"
+#include "env/solver.hpp"
+#include "gnn/masked_categorical.hpp"
+#include "gnn/policy_net.hpp"
+
+namespace cubeswarm::ppo {
+namespace {
+
+std::string configuration_key(const graph::Ensemble& ensemble) {
+  const auto& cells = ensemble.positions();
+  std::string key(cells.size() * sizeof(graph::Cell), '\0');
+  std::memcpy(key.data(), cells.data(), key.size());
+  return key;
+}
+
+void start_episode(env::Environment& episode, const env::InitialDistribution& start, env::Rng& rng) {
+  // A perturbation can lead back onto the target; such a start has nothing to repair, so redraw.
+  do {
+    if (start.kind == env::InitialDistribution::kPerturbed) episode.reset_perturbed(start.moves, rng);
+    else episode.reset_random_growth(rng);
+  } while (episode.terminated());
+}
+
+}  // namespace
+
+ActionMode parse_action_mode(const std::string& text) {
+  if (text == "greedy") return ActionMode::kGreedy;
+  if (text == "sample") return ActionMode::kSample;
+  if (text == "unstuck") return ActionMode::kUnstuck;
+  throw std::invalid_argument("unknown action mode '" + text + "' (expected greedy, sample or unstuck)");
+}
+
+std::string to_string(ActionMode mode) {
+  switch (mode) {
+    case ActionMode::kGreedy: return "greedy";
+    case ActionMode::kSample: return "sample";
+    case ActionMode::kUnstuck: return "unstuck";
+  }
+  return "?";
+}
+
+EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const EvalConfig& config) {
+  if (config.episodes <= 0) throw std::invalid_argument("evaluation needs at least one episode");
+  EvalSummary summary;
+  summary.config = config;
+  summary.num_cubes = target.size();
+  summary.episodes = config.episodes;
+  summary.results.resize(config.episodes);
+  const env::Connectivity connectivity =
+      config.radius < 0 ? env::Connectivity::global() : env::Connectivity::local(config.radius);
+  const std::shared_ptr<const env::OptimalSolver> solver =
+      config.optimal && target.size() <= env::kMaxSolverCubes ? env::cached_solver(target) : nullptr;
+
+  std::vector<env::Environment> episodes;
+  std::vector<env::Rng> rngs;
+  std::vector<std::unordered_set<std::string>> visited(config.episodes);
+  std::vector<std::uint8_t> revisiting(config.episodes, 0);  // the current configuration came before
+  std::vector<int> running;
+  episodes.reserve(config.episodes);
+  for (int i = 0; i < config.episodes; ++i) {
+    episodes.emplace_back(target, config.max_steps);
+    rngs.emplace_back(env::derive_seed(config.seed, std::uint64_t(i)));
+    start_episode(episodes[i], config.start, rngs[i]);
+    if (solver) summary.results[i].optimal = solver->distance(episodes[i].ensemble().positions()).value_or(-1);
+    if (config.record_paths) summary.results[i].path.push_back(episodes[i].ensemble().positions());
+    visited[i].insert(configuration_key(episodes[i].ensemble()));
+    running.push_back(i);
+  }
+  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
+  torch::NoGradGuard no_grad;
+  net.eval();
+  const int N = target.size();
+
+  while (!running.empty()) {
+    // Test-time masks; an episode without a locally legal action is stuck and ends unsuccessfully.
+    std::vector<int> acting;
+    std::vector<const graph::Ensemble*> ensembles;
+    std::vector<std::uint8_t> masks;
+    for (int i : running) {
+      const std::vector<std::uint8_t>& mask = episodes[i].legal_mask(connectivity);
+      if (std::find(mask.begin(), mask.end(), 1) == mask.end()) {
+        summary.results[i].stuck = true;
+        continue;
+      }
+      acting.push_back(i);
+      ensembles.push_back(&episodes[i].ensemble());
+      masks.insert(masks.end(), mask.begin(), mask.end());
+    }
+    running.clear();
+    if (acting.empty()) break;
+
+    const gnn::GraphBatch batch = gnn::make_batch(ensembles, net.config().kernel);
+    const gnn::PolicyOutput out = net.forward(batch);
+    const torch::Tensor mask_tensor =
+        torch::from_blob(masks.data(), {std::int64_t(acting.size()), 2 * N}, torch::kUInt8).to(torch::kBool);
+    const gnn::MaskedCategorical dist(out.logits, mask_tensor, batch);
+    const torch::Tensor greedy = dist.mode().contiguous();
+    const torch::Tensor sampled = config.mode == ActionMode::kGreedy ? greedy : dist.sample(generator).contiguous();
+
+    for (std::size_t k = 0; k < acting.size(); ++k) {
+      const int i = acting[k];
+      env::Environment& episode = episodes[i];
+      EpisodeResult& result = summary.results[i];
+      const bool sample = config.mode == ActionMode::kSample || (config.mode == ActionMode::kUnstuck && revisiting[i]);
+      const int action = int((sample ? sampled : greedy).data_ptr<std::int64_t>()[k]);
+      if (!connectivity.is_global() && !episode.legal_mask(env::Connectivity::global())[action])
+        ++result.globally_illegal;
+      const env::StepResult step = episode.step(action);
+      ++result.moves;
+      if (config.record_paths) result.path.push_back(episode.ensemble().positions());
+      if (step.terminated) result.success = true;
+      if (step.terminated || step.truncated) continue;
+      if (config.mode == ActionMode::kUnstuck) revisiting[i] = !visited[i].insert(configuration_key(episode.ensemble())).second;
+      running.push_back(i);
+    }
+  }
+
+  int successes = 0, with_optimum = 0;
+  double moves = 0, optimal_moves = 0, ratio = 0;
+  for (const EpisodeResult& r : summary.results) {
+    summary.globally_illegal_moves += r.globally_illegal;
+    summary.stuck_episodes += r.stuck;
+    if (!r.success) continue;
+    ++successes;
+    moves += double(r.moves) / N;
+    if (r.optimal > 0) {
+      ++with_optimum;
+      ratio += double(r.moves) / r.optimal;
+      optimal_moves += double(r.optimal) / N;
+    }
+  }
+  const double nan = std::nan("");
+  summary.success_rate = double(successes) / config.episodes;
+  summary.moves_per_cube = successes ? moves / successes : nan;
+  summary.optimal_ratio = with_optimum ? ratio / with_optimum : nan;
+  summary.optimal_moves_per_cube = with_optimum ? optimal_moves / with_optimum : nan;
+  return summary;
+}
+
+nlohmann::json to_json(const EvalSummary& s) {
+  auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j = {
+      {"success_rate", s.success_rate},
+      {"moves_per_cube", number_or_null(s.moves_per_cube)},
+      {"optimal_ratio", number_or_null(s.optimal_ratio)},
+      {"optimal_moves_per_cube", number_or_null(s.optimal_moves_per_cube)},
+      {"globally_illegal_moves", s.globally_illegal_moves},
+      {"stuck_episodes", s.stuck_episodes},
+      {"episodes", s.episodes},
+      {"cubes", s.num_cubes},
+      {"mode", to_string(s.config.mode)},
+      {"radius", s.config.radius < 0 ? nlohmann::json("global") : nlohmann::json(s.config.radius)},
+      {"seed", s.config.seed},
+  };
+  if (s.config.start.kind == env::InitialDistribution::kPerturbed) j["perturbation"] = s.config.start.moves;
+  return j;
+}
+
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,67 @@
+#pragma once
+// The evaluation protocol of SPEC §7: episodes from seeded initial configurations, test-time masks
+// from the local connectivity check at the model's receptive-field radius, every executed move also
+// checked globally, success rate, moves per cube and the ratio to the exact optimum.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "env/target.hpp"
+#include "env/vec_env.hpp"
+#include "graph/cell.hpp"
+
+namespace cubeswarm::gnn {
+class PolicyNetImpl;
+}
+
+namespace cubeswarm::ppo {
+
+/// greedy: arg-max (the paper's default); sample: draw from the masked distribution; unstuck: arg-max,
+/// except sampling whenever the ensemble is in a configuration it already had in this episode.
+enum class ActionMode { kGreedy, kSample, kUnstuck };
+ActionMode parse_action_mode(const std::string& text);  // throws std::invalid_argument
+std::string to_string(ActionMode mode);
+
+struct EvalConfig {
+  int episodes = 500;
+  std::uint64_t seed = 1'000'000;  ///< episode i starts from stream derive_seed(seed, i); distinct from training seeds
+  ActionMode mode = ActionMode::kGreedy;
+  int radius = -1;       ///< local connectivity radius of the masks; -1 = global check
+  int max_steps = 0;     ///< 0 = the target's S_max
+  env::InitialDistribution start = env::InitialDistribution::random_growth();
+  bool optimal = true;   ///< compute the exact optimum of each start (N <= 11 only)
+  bool record_paths = false;
+};
+
+struct EpisodeResult {
+  bool success = false;
+  int moves = 0;                 ///< moves executed until success (or until the episode ended)
+  int optimal = -1;              ///< exact minimum from the start; -1 when not computed
+  int globally_illegal = 0;      ///< executed moves the global check would have refused
+  bool stuck = false;            ///< ended early: no locally legal action
+  std::vector<std::vector<graph::Cell>> path;  ///< configurations visited (record_paths)
+};
+
+struct EvalSummary {
+  EvalConfig config;
+  int num_cubes = 0;
+  int episodes = 0;
+  double success_rate = 0;
+  double moves_per_cube = 0;           ///< mean of moves / N over successes
+  double optimal_moves_per_cube = 0;   ///< the optimum of the same (successful) starts, per cube
+  double optimal_ratio = 0;            ///< mean of moves / optimal over successes (NaN without optimum)
+  long long globally_illegal_moves = 0;
+  int stuck_episodes = 0;
+  std::vector<EpisodeResult> results;
+};
+
+/// Runs all episodes as one batch (one forward per step for every episode still running).
+EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const EvalConfig& config);
+
+/// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
+/// optimal_moves_per_cube, globally_illegal_moves, stuck_episodes, episodes, mode, radius, seed.
+nlohmann::json to_json(const EvalSummary& summary);
+
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,19 @@
+#pragma once
+// metrics.csv (one row per PPO update) and the training-curve plot drawn from it.
+#include <string>
+#include <vector>
+
+#include "ppo/trainer.hpp"
+
+namespace cubeswarm::ppo {
+
+/// Header line plus one row per entry, written atomically.
+void write_metrics_csv(const std::string& path, const std::vector<UpdateLog>& log);
+/// Rows with update <= up_to_update (a resumed run drops rows logged after its checkpoint). Throws
+/// std::runtime_error naming the file and line of a malformed row.
+std::vector<UpdateLog> read_metrics_csv(const std::string& path, int up_to_update);
+
+/// SVG with success rate and mean episode return against environment steps.
+void write_training_curve_svg(const std::string& path, const std::vector<UpdateLog>& log, const std::string& title);
+
+}  // namespace cubeswarm::ppo

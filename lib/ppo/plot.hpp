@@ -1,0 +1,24 @@
+#pragma once
+// Line charts as standalone SVG: training curves now, the study's figures later.
+#include <string>
+#include <vector>
+
+namespace cubeswarm::ppo {
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;
+  std::vector<double> low, high;  ///< optional band (e.g. quartiles), same length as x
+  std::string colour;             ///< empty = from the palette
+};
+
+struct Panel {
+  std::string title, x_label, y_label;
+  std::vector<Series> series;
+  bool y_from_zero = false;
+};
+
+/// Panels side by side in one SVG document; NaN points are skipped (gaps).
+std::string line_charts_svg(const std::vector<Panel>& panels, const std::string& title);
+
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,96 @@
+#include "ppo/rollout.hpp"
+
+#include <chrono>
+
+#include <torch/torch.h>
+
+#include "gnn/masked_categorical.hpp"
+
+namespace cubeswarm::ppo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuffer& buffer,
+                              std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma) {
+  torch::NoGradGuard no_grad;
+  policy.net->eval();
+  const int num_envs = envs.num_envs(), width = envs.num_actions();
+  RolloutResult result;
+  std::vector<const graph::Ensemble*> current(num_envs), finals;
+  std::vector<int> truncated_envs;
+  gnn::GraphBatch batch;
+  auto values_of = [&](const std::vector<const graph::Ensemble*>& ensembles) {
+    const auto t = Clock::now();
+    const torch::Tensor v = policy.evaluate(ensembles, batch).value.to(torch::kFloat).contiguous();
+    result.forward_seconds += seconds_since(t);
+    result.forward_nodes += std::int64_t(ensembles.size()) * envs.num_cubes();
+    return v;
+  };
+
+  for (int step = 0; step < buffer.n_steps(); ++step) {
+    auto t = Clock::now();
+    for (int e = 0; e < num_envs; ++e) {
+      current[e] = &envs.ensemble(e);
+      buffer.store_observation(buffer.index(step, e), envs.ensemble(e), envs.mask(e), episode_start[e]);
+    }
+    result.env_seconds += seconds_since(t);
+
+    t = Clock::now();
+    const gnn::PolicyOutput out = policy.evaluate(current, batch);
+    const torch::Tensor mask =
+        torch::from_blob(const_cast<std::uint8_t*>(envs.masks()), {num_envs, width}, torch::kUInt8).to(torch::kBool);
+    const gnn::MaskedCategorical dist(out.logits, mask, batch);
+    const torch::Tensor actions = dist.sample(generator).contiguous();
+    const torch::Tensor log_prob = dist.log_prob(actions).to(torch::kFloat).contiguous();
+    const torch::Tensor value = out.value.to(torch::kFloat).contiguous();
+    for (int e = 0; e < num_envs; ++e) {
+      const int i = buffer.index(step, e);
+      buffer.actions[i] = actions.data_ptr<std::int64_t>()[e];
+      buffer.log_probs[i] = log_prob.data_ptr<float>()[e];
+      buffer.values[i] = value.data_ptr<float>()[e];
+    }
+    result.forward_seconds += seconds_since(t);
+    result.forward_nodes += std::int64_t(num_envs) * envs.num_cubes();
+
+    t = Clock::now();
+    envs.step(&buffer.actions[buffer.index(step, 0)]);
+    finals.clear();
+    truncated_envs.clear();
+    for (int e = 0; e < num_envs; ++e) {
+      buffer.rewards[buffer.index(step, e)] = envs.rewards()[e];
+      episode_start[e] = envs.terminated()[e] || envs.truncated()[e];
+      if (envs.truncated()[e]) {
+        truncated_envs.push_back(e);
+        finals.push_back(&envs.final_ensemble(e));
+      }
+    }
+    for (const env::EpisodeStats& episode : envs.finished_episodes()) {
+      ++result.episodes;
+      result.return_sum += episode.return_;
+      result.length_sum += episode.length;
+      result.successes += episode.success;
+    }
+    result.env_seconds += seconds_since(t);
+
+    // Truncation is not termination: the episode would have gone on, so bootstrap with γ · V(final).
+    if (!finals.empty()) {
+      const torch::Tensor v = values_of(finals);
+      for (std::size_t k = 0; k < finals.size(); ++k)
+        buffer.rewards[buffer.index(step, truncated_envs[k])] += gamma * v.data_ptr<float>()[k];
+    }
+  }
+
+  for (int e = 0; e < num_envs; ++e) current[e] = &envs.ensemble(e);
+  const torch::Tensor v = values_of(current);
+  result.last_values.assign(v.data_ptr<float>(), v.data_ptr<float>() + num_envs);
+  result.last_dones.assign(episode_start.begin(), episode_start.end());
+  return result;
+}
+
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,229 @@
+#include "ppo/trainer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <torch/torch.h>
+
+#include "env/target.hpp"
+#include "env/vec_env.hpp"
+#include "gnn/masked_categorical.hpp"
+#include "gnn/orthogonal_init.hpp"
+#include "gnn/policy_net.hpp"
+#include "ppo/checkpoint.hpp"
+#include "ppo/flops.hpp"
+#include "ppo/gae.hpp"
+#include "ppo/metrics.hpp"
+#include "ppo/actor_critic.hpp"
+#include "ppo/rollout.hpp"
+#include "ppo/rollout_buffer.hpp"
+
+namespace cubeswarm::ppo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+torch::Tensor mask_tensor(const std::uint8_t* masks, std::int64_t rows, std::int64_t width) {
+  return torch::from_blob(const_cast<std::uint8_t*>(masks), {rows, width}, torch::kUInt8).to(torch::kBool);
+}
+
+double explained_variance(const std::vector<float>& values, const std::vector<float>& returns) {
+  double mean_r = 0, mean_d = 0;
+  const double n = double(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) mean_r += returns[i], mean_d += returns[i] - values[i];
+  mean_r /= n, mean_d /= n;
+  double var_r = 0, var_d = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    var_r += (returns[i] - mean_r) * (returns[i] - mean_r);
+    const double d = returns[i] - values[i] - mean_d;
+    var_d += d * d;
+  }
+  return var_r == 0 ? std::nan("") : 1.0 - var_d / var_r;
+}
+
+std::string format_duration(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+}  // namespace
+
+TrainSummary train(TrainConfig config, const TrainOptions& options) {
+  // ---- set-up: target, budget, environments, network, optimiser, storage ----
+  validate(config);
+  const env::Target target = env::resolve_target(config.target);
+  if (config.episode_steps == 0) config.episode_steps = target.max_steps;
+  if (config.total_steps == 0) config.total_steps = target.train_steps;
+  const int num_envs = config.num_envs, n_steps = config.n_steps, N = target.size();
+  const long long steps_per_update = 1LL * n_steps * num_envs;
+  const int num_updates = int((config.total_steps + steps_per_update - 1) / steps_per_update);
+
+  torch::set_num_threads(config.threads);
+  torch::manual_seed(config.seed);
+  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
+
+  env::VecEnv envs(target, num_envs, config.seed, config.episode_steps,
+                   config.curriculum ? env::InitialDistribution::perturbed(config.curriculum_start)
+                                     : env::InitialDistribution::random_growth());
+  ActorCritic policy{gnn::PolicyNet(config.model), config.path == "dense"};
+  gnn::orthogonal_init(*policy.net, config.seed);
+  torch::optim::Adam optimizer(policy.net->parameters(),
+                               torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps));
+  RolloutBuffer buffer(n_steps, num_envs, N);
+  std::vector<std::uint8_t> episode_start(num_envs, 1);
+
+  std::filesystem::create_directories(options.out_dir);
+  write_json_file(options.out_dir + "/config.json", to_json(config));
+  TrainSummary summary;
+  int first_update = 1;
+  if (options.resume) {
+    const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator);
+    first_update = state.update + 1;
+    episode_start = state.episode_start;
+    summary.log = read_metrics_csv(options.out_dir + "/metrics.csv", state.update);
+    if (!summary.log.empty()) summary.steps = summary.log.back().steps, summary.seconds = summary.log.back().seconds;
+  } else {
+    envs.reset();
+  }
+  const double forward_flops_per_node = forward_flops(*policy.net, 1);
+  const auto run_start = Clock::now();
+  const double seconds_before = summary.seconds;
+
+  for (int update = first_update; update <= num_updates; ++update) {
+    UpdateLog log;
+    log.update = update;
+    log.curriculum_moves = envs.initial_distribution().kind == env::InitialDistribution::kPerturbed
+                               ? envs.initial_distribution().moves : 0;
+    const auto update_start = Clock::now();
+
+    // ---- rollout: n_steps steps of every environment, then advantages by GAE ----
+    const RolloutResult rollout =
+        collect_rollout(policy, envs, buffer, episode_start, generator, float(config.gamma));
+    log.env_seconds = rollout.env_seconds;
+    log.rollout_forward_seconds = rollout.forward_seconds;
+    log.flops = forward_flops_per_node * double(rollout.forward_nodes);
+    log.episodes = rollout.episodes;
+    compute_gae(n_steps, num_envs, buffer.rewards.data(), buffer.values.data(), buffer.episode_starts.data(),
+                rollout.last_values.data(), rollout.last_dones.data(), float(config.gamma),
+                float(config.gae_lambda), buffer.advantages.data(), buffer.returns.data());
+    log.explained_variance = explained_variance(buffer.values, buffer.returns);
+
+    // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
+    policy.net->train();
+    int minibatches = 0;
+    gnn::GraphBatch batch;
+    std::vector<graph::Ensemble> observations;
+    std::vector<const graph::Ensemble*> observation_ptrs;
+    std::vector<std::uint8_t> masks;
+    for (int epoch = 0; epoch < config.n_epochs; ++epoch) {
+      const torch::Tensor order = torch::randperm(buffer.size(), generator, torch::kInt64);
+      const std::int64_t* perm = order.data_ptr<std::int64_t>();
+      for (int start = 0; start < buffer.size(); start += config.batch_size) {
+        const int B = std::min(config.batch_size, buffer.size() - start);
+        auto t = Clock::now();
+        observations.clear();
+        observation_ptrs.clear();
+        masks.resize(std::size_t(B) * 2 * N);
+        torch::Tensor actions = torch::empty({B}, torch::kInt64), old_log_prob = torch::empty({B}),
+                      advantages = torch::empty({B}), returns = torch::empty({B});
+        for (int b = 0; b < B; ++b) {
+          const int i = int(perm[start + b]);
+          observations.emplace_back(std::vector<graph::Cell>(buffer.positions(i), buffer.positions(i) + N));
+          std::copy(buffer.mask(i), buffer.mask(i) + 2 * N, masks.begin() + std::size_t(b) * 2 * N);
+          actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
+          old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
+          advantages.data_ptr<float>()[b] = buffer.advantages[i];
+          returns.data_ptr<float>()[b] = buffer.returns[i];
+        }
+        for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
+        if (B > 1) advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
+
+        const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch);
+        const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), B, 2 * N), batch);
+        const torch::Tensor log_prob = dist.log_prob(actions);
+        const torch::Tensor ratio = torch::exp(log_prob - old_log_prob);
+        const torch::Tensor policy_loss =
+            -torch::min(advantages * ratio, advantages * torch::clamp(ratio, 1 - config.clip_range, 1 + config.clip_range))
+                 .mean();
+        const torch::Tensor value_loss = torch::mse_loss(out.value, returns);
+        const torch::Tensor entropy_loss = -dist.entropy().mean();
+        const torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
+        log.update_forward_seconds += seconds_since(t);
+
+        t = Clock::now();
+        optimizer.zero_grad();
+        loss.backward();
+        log.backward_seconds += seconds_since(t);
+
+        t = Clock::now();
+        torch::nn::utils::clip_grad_norm_(policy.net->parameters(), config.max_grad_norm);
+        optimizer.step();
+        log.optimizer_seconds += seconds_since(t);
+
+        {
+          torch::NoGradGuard no_grad;
+          const torch::Tensor log_ratio = log_prob - old_log_prob;
+          log.approx_kl += ((torch::exp(log_ratio) - 1) - log_ratio).mean().item<double>();
+          log.clip_fraction += ((ratio - 1).abs() > config.clip_range).to(torch::kFloat).mean().item<double>();
+          if (minibatches == 0) log.first_ratio_error = (ratio - 1).abs().max().item<double>();
+          log.policy_loss += policy_loss.item<double>();
+          log.value_loss += value_loss.item<double>();
+          log.entropy_loss += entropy_loss.item<double>();
+        }
+        log.flops += 3 * forward_flops_per_node * double(B) * N;
+        ++minibatches;
+      }
+    }
+    for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss})
+      *x /= minibatches;
+
+    // ---- bookkeeping: statistics, curriculum, log, checkpoint ----
+    const double nan = std::nan("");
+    log.episode_return = log.episodes ? rollout.return_sum / log.episodes : nan;
+    log.episode_length = log.episodes ? rollout.length_sum / log.episodes : nan;
+    log.success_rate = log.episodes ? rollout.successes / log.episodes : nan;
+    summary.steps += steps_per_update;
+    log.steps = summary.steps;
+    log.seconds = seconds_before + seconds_since(run_start);
+    log.steps_per_second = double(steps_per_update) / seconds_since(update_start);
+    summary.flops += log.flops;
+    summary.log.push_back(log);
+
+    if (config.curriculum && log.curriculum_moves > 0 && log.episodes > 0 &&
+        log.success_rate >= config.curriculum_success) {
+      const int next = log.curriculum_moves * 2;
+      envs.set_initial_distribution(next > config.curriculum_max ? env::InitialDistribution::random_growth()
+                                                                 : env::InitialDistribution::perturbed(next));
+    }
+
+    write_metrics_csv(options.out_dir + "/metrics.csv", summary.log);
+    if (options.progress) {
+      const double rate = double(summary.steps - (first_update - 1) * steps_per_update) / seconds_since(run_start);
+      std::fprintf(stderr,
+                   "[train] update %d/%d | %lld/%lld steps | %.0f steps/s | ETA %s | success %.0f%% of %d | "
+                   "return %.3f | kl %.4f | clip %.3f | ev %.2f\n",
+                   update, num_updates, summary.steps, num_updates * steps_per_update, rate,
+                   format_duration(double(num_updates - update) * steps_per_update / rate).c_str(),
+                   100 * log.success_rate, log.episodes, log.episode_return, log.approx_kl, log.clip_fraction,
+                   log.explained_variance);
+    }
+    if ((config.checkpoint_every > 0 && update % config.checkpoint_every == 0) || update == num_updates)
+      save_checkpoint(options.out_dir, TrainingState{update, episode_start}, *policy.net, optimizer, envs, generator);
+    if (options.on_update) options.on_update(log);
+  }
+
+  summary.seconds = summary.log.empty() ? 0 : summary.log.back().seconds;
+  save_trained_model(options.out_dir, policy.net);
+  write_training_curve_svg(options.out_dir + "/curve.svg", summary.log, config.target);
+  return summary;
+}
+
+}  // namespace cubeswarm::ppo

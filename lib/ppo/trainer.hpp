@@ -1,0 +1,52 @@
+#pragma once
+// Masked PPO (SPEC §6, the semantics of sb3-contrib's MaskablePPO) training a graph-native policy on a
+// batch of pivoting-cube environments. The whole loop is train() in trainer.cpp, top to bottom.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ppo/config.hpp"
+
+namespace cubeswarm::ppo {
+
+/// One row of metrics.csv, logged after every update.
+struct UpdateLog {
+  int update = 0;
+  long long steps = 0;     ///< environment steps so far
+  double seconds = 0;      ///< wall time so far
+  double policy_loss = 0, value_loss = 0, entropy_loss = 0;
+  double approx_kl = 0;    ///< mean of (r − 1) − log r over minibatches (sb3's estimator)
+  double clip_fraction = 0;
+  double first_ratio_error = 0;   ///< max |ratio − 1| in the first minibatch (parameters unchanged: 0)
+  double explained_variance = 0;  ///< 1 − Var(returns − values) / Var(returns) over the rollout
+  int episodes = 0;        ///< episodes finished during this update's rollout
+  double episode_return = 0, episode_length = 0, success_rate = 0;  ///< means over those episodes (NaN if none)
+  double steps_per_second = 0;
+  int curriculum_moves = 0;  ///< perturbation of the starts (0 = random growth)
+  // Where the time went (seconds, this update).
+  double env_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0, backward_seconds = 0,
+         optimizer_seconds = 0;
+  double flops = 0;          ///< matrix-product floating-point operations of this update (forward + backward)
+};
+
+struct TrainOptions {
+  std::string out_dir;   ///< model/, config.json, metrics.csv, curve.svg, checkpoints/
+  bool resume = false;   ///< continue from the latest checkpoint in out_dir
+  bool progress = true;  ///< progress line on stderr
+  std::function<void(const UpdateLog&)> on_update;  ///< called after every update (tests, tools)
+};
+
+struct TrainSummary {
+  std::vector<UpdateLog> log;
+  long long steps = 0;
+  double seconds = 0;
+  double flops = 0;
+};
+
+/// Trains as configured; writes out_dir/{model/, config.json, metrics.csv, curve.svg}
+/// and checkpoints. The same config (seed, threads) gives the same result, also across a resume.
+/// Throws std::invalid_argument for a bad config and std::runtime_error on I/O failure.
+TrainSummary train(TrainConfig config, const TrainOptions& options);
+
+}  // namespace cubeswarm::ppo

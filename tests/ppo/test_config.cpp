@@ -1,0 +1,58 @@
+#include "ppo/config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cubeswarm::ppo {
+namespace {
+
+TEST(TrainConfig, DefaultsAreMaskablePpos) {
+  const TrainConfig c;
+  EXPECT_EQ(c.n_steps, 2048);
+  EXPECT_EQ(c.batch_size, 64);
+  EXPECT_EQ(c.n_epochs, 10);
+  EXPECT_DOUBLE_EQ(c.learning_rate, 3e-4);
+  EXPECT_DOUBLE_EQ(c.gamma, 0.99);
+  EXPECT_DOUBLE_EQ(c.gae_lambda, 0.95);
+  EXPECT_DOUBLE_EQ(c.clip_range, 0.2);
+  EXPECT_DOUBLE_EQ(c.ent_coef, 0.0);
+  EXPECT_DOUBLE_EQ(c.vf_coef, 0.5);
+  EXPECT_DOUBLE_EQ(c.max_grad_norm, 0.5);
+  EXPECT_DOUBLE_EQ(c.adam_eps, 1e-5);
+  EXPECT_NO_THROW(validate(c));
+}
+
+TEST(TrainConfig, JsonRoundTripAndPartialInput) {
+  TrainConfig c;
+  c.target = "chair";
+  c.model.family = "rot";
+  c.seed = 7;
+  const TrainConfig back = train_config_from_json(to_json(c));
+  EXPECT_EQ(to_json(back), to_json(c));
+  const TrainConfig partial = train_config_from_json({{"n_steps", 512}, {"target", "table"}});
+  EXPECT_EQ(partial.n_steps, 512);
+  EXPECT_EQ(partial.target, "table");
+  EXPECT_EQ(partial.batch_size, 64);
+}
+
+TEST(TrainConfig, RejectsUnknownKeysAndBadValues) {
+  try {
+    train_config_from_json({{"n_step", 512}});
+    FAIL() << "unknown key accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("n_step"), std::string::npos);
+  }
+  EXPECT_THROW(train_config_from_json({{"n_steps", "many"}}), std::invalid_argument);
+  TrainConfig c;
+  c.path = "sparse";
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = TrainConfig{};
+  c.batch_size = 10000;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = TrainConfig{};
+  c.model.family = "mr";
+  c.model.kernel = 3;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,96 @@
+#include "ppo/evaluate.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "env/environment.hpp"
+#include "env/moves.hpp"
+#include "env/overlap.hpp"
+#include "gnn/orthogonal_init.hpp"
+#include "gnn/policy_net.hpp"
+
+namespace cubeswarm::ppo {
+namespace {
+
+gnn::PolicyNet untrained(std::uint64_t seed) {
+  gnn::PolicyNet net(gnn::ModelConfig{"rot", 3, {1, 8, 8, 4}, "exact"});
+  gnn::orthogonal_init(*net, seed);
+  return net;
+}
+
+// Every recorded path is a chain of single legal moves (local check at the radius), ends on the
+// target exactly for the successes, and is never shorter than the exact optimum.
+TEST(Evaluate, PathsAreLegalMoveChainsAndMetricsFollowFromThem) {
+  const env::Target target = env::builtin_target("line");
+  gnn::PolicyNet net = untrained(1);
+  for (ActionMode mode : {ActionMode::kGreedy, ActionMode::kSample, ActionMode::kUnstuck}) {
+    EvalConfig config;
+    config.episodes = 12;
+    config.mode = mode;
+    config.radius = 2;
+    config.max_steps = 40;
+    config.start = env::InitialDistribution::perturbed(2);
+    config.record_paths = true;
+    const EvalSummary s = evaluate(*net, target, config);
+    ASSERT_EQ(int(s.results.size()), 12);
+    EXPECT_EQ(s.globally_illegal_moves, 0);  // the local check is never looser than the global one
+    int successes = 0;
+    double moves_per_cube = 0;
+    for (const EpisodeResult& r : s.results) {
+      ASSERT_EQ(int(r.path.size()), r.moves + 1);
+      for (int k = 0; k < r.moves; ++k) {
+        env::Environment replay(target, config.max_steps);
+        replay.reset(r.path[k]);
+        const auto& mask = replay.legal_mask(env::Connectivity::local(2));
+        bool reached = false;
+        for (int a = 0; a < int(mask.size()) && !reached; ++a) {
+          if (!mask[a]) continue;
+          env::Environment probe(target, config.max_steps);
+          probe.reset(r.path[k]);
+          probe.step(a);
+          reached = probe.ensemble().positions() == r.path[k + 1];
+        }
+        ASSERT_TRUE(reached) << "step " << k << " is not one locally legal move";
+      }
+      env::OverlapTracker overlap(target.cells);
+      overlap.reset(r.path.back());
+      EXPECT_EQ(r.success, overlap.value() == target.size());
+      EXPECT_GT(r.optimal, 0);  // perturbed starts that land on the target are redrawn
+      if (r.success) {
+        ++successes;
+        moves_per_cube += double(r.moves) / target.size();
+        EXPECT_GE(r.moves, r.optimal);
+      } else if (!r.stuck) {
+        EXPECT_EQ(r.moves, config.max_steps);
+      }
+    }
+    EXPECT_DOUBLE_EQ(s.success_rate, successes / 12.0);
+    if (successes) EXPECT_NEAR(s.moves_per_cube, moves_per_cube / successes, 1e-12);
+    else EXPECT_TRUE(std::isnan(s.moves_per_cube));
+  }
+}
+
+TEST(Evaluate, SeededAndModeMatters) {
+  const env::Target target = env::builtin_target("line");
+  gnn::PolicyNet net = untrained(2);
+  EvalConfig config;
+  config.episodes = 20;
+  config.max_steps = 60;
+  config.mode = ActionMode::kSample;
+  const EvalSummary a = evaluate(*net, target, config), b = evaluate(*net, target, config);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(a.results[i].moves, b.results[i].moves);
+  config.mode = ActionMode::kGreedy;
+  const EvalSummary greedy = evaluate(*net, target, config);
+  int differ = 0;
+  for (int i = 0; i < 20; ++i) differ += greedy.results[i].moves != a.results[i].moves;
+  EXPECT_GT(differ, 0);
+  const nlohmann::json j = to_json(greedy);
+  EXPECT_EQ(j["episodes"], 20);
+  EXPECT_EQ(j["mode"], "greedy");
+  EXPECT_EQ(j["radius"], "global");
+  EXPECT_THROW(parse_action_mode("best"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cubeswarm::ppo

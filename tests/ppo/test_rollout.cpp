@@ -1,0 +1,65 @@
+#include "ppo/rollout.hpp"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "env/environment.hpp"
+#include "gnn/orthogonal_init.hpp"
+
+namespace cubeswarm::ppo {
+namespace {
+
+ActorCritic small_policy() {
+  ActorCritic policy{gnn::PolicyNet(gnn::ModelConfig{"cnn", 3, {1, 8, 8, 4}, "exact"}), false};
+  gnn::orthogonal_init(*policy.net, 3);
+  return policy;
+}
+
+// Replays every stored step on a fresh Environment: the stored reward must be the environment's reward,
+// plus γ · V(final state) exactly when the step truncated the episode, and episode starts must follow.
+TEST(CollectRollout, BootstrapsTruncatedStepsOnly) {
+  const env::Target target = env::builtin_target("line");
+  const int max_steps = 3, n_steps = 40, n_envs = 2;
+  const float gamma = 0.9f;
+  env::VecEnv envs(target, n_envs, 11, max_steps);
+  envs.reset();
+  ActorCritic policy = small_policy();
+  RolloutBuffer buffer(n_steps, n_envs, target.size());
+  std::vector<std::uint8_t> episode_start(n_envs, 1);
+  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(5);
+  const RolloutResult result = collect_rollout(policy, envs, buffer, episode_start, generator, gamma);
+
+  int truncations = 0;
+  for (int e = 0; e < n_envs; ++e) {
+    int steps_in_episode = 0;
+    for (int t = 0; t < n_steps; ++t) {
+      const int i = buffer.index(t, e);
+      if (buffer.episode_starts[i]) steps_in_episode = 0;
+      const std::vector<graph::Cell> cells(buffer.positions(i), buffer.positions(i) + target.size());
+      env::Environment replay(target, max_steps);
+      replay.resume(cells, steps_in_episode);
+      // The stored mask is the global mask of the stored observation.
+      const auto& mask = replay.legal_mask();
+      ASSERT_TRUE(std::equal(mask.begin(), mask.end(), buffer.mask(i)));
+      ASSERT_TRUE(buffer.mask(i)[buffer.actions[i]]) << "sampled a masked action";
+      const env::StepResult step = replay.step(int(buffer.actions[i]));
+      double expected = step.reward;
+      if (step.truncated) {
+        ++truncations;
+        gnn::GraphBatch batch;
+        torch::NoGradGuard no_grad;
+        expected += gamma * policy.evaluate({&replay.ensemble()}, batch).value.item<double>();
+      }
+      ASSERT_NEAR(buffer.rewards[i], expected, 1e-5) << "step " << t << " env " << e;
+      const bool ended = step.terminated || step.truncated;
+      const bool next_start = t + 1 < n_steps ? buffer.episode_starts[buffer.index(t + 1, e)] : result.last_dones[e];
+      ASSERT_EQ(ended, next_start);
+      ++steps_in_episode;
+    }
+  }
+  EXPECT_GT(truncations, 10);
+  EXPECT_GE(result.episodes, truncations);  // finished episodes include the truncated ones
+}
+
+}  // namespace
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,62 @@
+// cubeswarm eval: the evaluation protocol of SPEC §7 for a trained model.
+#include <iostream>
+
+#include "cubeswarm/cli.hpp"
+#include "env/target.hpp"
+#include "ppo/checkpoint.hpp"
+#include "ppo/evaluate.hpp"
+
+namespace cubeswarm {
+namespace {
+
+int run_eval(int argc, char** argv) {
+  cli::ArgParser args(
+      "eval",
+      "Runs a trained model (a directory written by `cubeswarm train`) on seeded random initial\n"
+      "configurations of its target and prints one JSON object: success_rate, moves_per_cube (successes),\n"
+      "optimal_ratio (mean moves / exact optimum over successes, N <= 11), globally_illegal_moves, ...\n"
+      "Masks come from the local connectivity check at the model's receptive-field radius unless --radius.",
+      {{"model", "DIR", "trained model directory"},
+       {"episodes", "N", "episodes", "500"},
+       {"seed", "S", "seed of the initial configurations", "1000000"},
+       {"mode", "greedy|sample|unstuck", "action choice", "greedy"},
+       {"radius", "global|R", "connectivity check of the test-time masks (default: receptive-field radius)"},
+       {"perturb", "M", "start from the target perturbed by M random moves instead of random growth"},
+       {"out", "FILE.json", "also write the result (with per-episode results) to this file"}});
+  if (!args.parse(argc, argv)) return 0;
+  ppo::TrainedModel model = ppo::load_trained_model(args.get("model"));
+  const env::Target target = env::resolve_target(model.config.target);
+
+  ppo::EvalConfig config;
+  config.episodes = int(args.get_int("episodes"));
+  config.seed = std::uint64_t(args.get_int("seed"));
+  try {
+    config.mode = ppo::parse_action_mode(args.get("mode"));
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(std::string("--mode: ") + e.what());
+  }
+  config.radius = model.net->receptive_radius();
+  if (auto radius = args.get_optional("radius")) config.radius = *radius == "global" ? -1 : int(args.get_int("radius"));
+  if (args.has("perturb")) config.start = env::InitialDistribution::perturbed(int(args.get_int("perturb")));
+  config.max_steps = model.config.episode_steps;
+  if (config.episodes <= 0) throw cli::UsageError("--episodes must be positive");
+
+  const ppo::EvalSummary summary = ppo::evaluate(*model.net, target, config);
+  nlohmann::json result = ppo::to_json(summary);
+  result["model"] = args.get("model");
+  result["target"] = target.name;
+  if (auto out = args.get_optional("out")) {
+    nlohmann::json full = result;
+    for (const ppo::EpisodeResult& r : summary.results)
+      full["results"].push_back({{"success", r.success}, {"moves", r.moves}, {"optimal", r.optimal},
+                                 {"stuck", r.stuck}, {"globally_illegal", r.globally_illegal}});
+    write_file_atomically(*out, full.dump(1) + "\n");
+  }
+  std::cout << result.dump() << "\n";
+  return 0;
+}
+
+const bool registered = cli::register_command({"eval", "evaluate a trained model (SPEC §7)", run_eval});
+
+}  // namespace
+}  // namespace cubeswarm

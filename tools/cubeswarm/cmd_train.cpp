@@ -1,0 +1,85 @@
+// cubeswarm train: masked PPO for one target (SPEC §6), writing the model and its training record.
+#include <iostream>
+
+#include "cubeswarm/cli.hpp"
+#include "ppo/config.hpp"
+#include "ppo/trainer.hpp"
+
+namespace cubeswarm {
+namespace {
+
+int run_train(int argc, char** argv) {
+  cli::ArgParser args(
+      "train",
+      "Trains a policy with masked PPO (defaults: sb3-contrib MaskablePPO's, SPEC §6) and writes into --out:\n"
+      "model/ (model.pt + model.json), the resolved config.json, metrics.csv (one row per update), curve.svg and\n"
+      "checkpoints/. Options override --config, which overrides the defaults. Progress goes to stderr.",
+      {{"config", "FILE.json", "training config (keys as in DIR/config.json of a previous run)"},
+       {"target", "NAME|FILE", "built-in target (line, table, chair, sunshield) or a shape file", "line"},
+       {"family", "cnn|rot|mr", "network family"},
+       {"kernel", "K", "kernel size of the k×k layers"},
+       {"channels", "LIST", "channel layout, e.g. 1,64,512,32"},
+       {"variant", "exact|paper", "mr pair-layer formula"},
+       {"path", "graph|dense", "forward on the graph (message passing) or the dense conv2d reference"},
+       {"steps", "N", "environment steps (0 = the target's budget)"},
+       {"episode", "N", "episode step limit S_max (0 = the target's)"},
+       {"envs", "N", "environments stepped together"},
+       {"seed", "S", "random seed"},
+       {"threads", "N", "intra-op threads"},
+       {"curriculum", "", "start from perturbed targets, then random starts"},
+       {"resume", "", "continue from the latest checkpoint in --out"},
+       {"quiet", "", "no progress lines"},
+       {"out", "DIR", "output directory"}});
+  if (!args.parse(argc, argv)) return 0;
+
+  ppo::TrainConfig config;
+  if (auto file = args.get_optional("config")) {
+    try {
+      config = ppo::train_config_from_json(nlohmann::json::parse(cli::read_file(*file)));
+    } catch (const std::exception& e) {
+      throw cli::UsageError("--config " + *file + ": " + e.what());
+    }
+  }
+  if (args.has("target") || !args.has("config")) config.target = args.get("target");
+  if (args.has("family")) config.model.family = args.get("family");
+  if (args.has("kernel")) config.model.kernel = int(args.get_int("kernel"));
+  if (args.has("channels")) {
+    const auto list = args.get_int_list("channels");
+    config.model.channels.assign(list.begin(), list.end());
+  }
+  if (args.has("variant")) config.model.variant = args.get("variant");
+  if (args.has("path")) config.path = args.get("path");
+  if (args.has("steps")) config.total_steps = args.get_int("steps");
+  if (args.has("episode")) config.episode_steps = int(args.get_int("episode"));
+  if (args.has("envs")) config.num_envs = int(args.get_int("envs"));
+  if (args.has("seed")) config.seed = std::uint64_t(args.get_int("seed"));
+  if (args.has("threads")) config.threads = int(args.get_int("threads"));
+  if (args.has("curriculum")) config.curriculum = true;
+  try {
+    ppo::validate(config);
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(e.what());
+  }
+
+  ppo::TrainOptions options;
+  options.out_dir = args.get("out");
+  options.resume = args.has("resume");
+  options.progress = !args.has("quiet");
+  const ppo::TrainSummary summary = ppo::train(config, options);
+  const ppo::UpdateLog& last = summary.log.back();
+  std::cout << nlohmann::json{{"out", options.out_dir},
+                              {"steps", summary.steps},
+                              {"seconds", summary.seconds},
+                              {"updates", last.update},
+                              {"gflop", summary.flops / 1e9},
+                              {"final_success_rate", std::isfinite(last.success_rate) ? nlohmann::json(last.success_rate)
+                                                                                      : nlohmann::json(nullptr)}}
+                   .dump()
+            << "\n";
+  return 0;
+}
+
+const bool registered = cli::register_command({"train", "train a policy with masked PPO", run_train});
+
+}  // namespace
+}  // namespace cubeswarm
