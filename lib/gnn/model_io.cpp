@@ -118,7 +118,16 @@ PolicyNet load_model(const std::string& dir) {
   try {
     torch::serialize::InputArchive archive;
     archive.load_from(archive_path.string());
+    // InputArchive replaces tensors whatever their shape, so compare with the config's shapes.
+    const auto params = net->named_parameters();
+    std::vector<std::vector<std::int64_t>> shapes;
+    for (const auto& p : params) shapes.push_back(p.value().sizes().vec());
     net->load(archive);
+    for (std::size_t i = 0; i < params.size(); ++i)
+      if (params[i].value().sizes().vec() != shapes[i])
+        throw std::invalid_argument(archive_path.string() + ": parameter " + params[i].key() + " has shape " +
+                                    c10::str(params[i].value().sizes()) + ", the config in model.json needs " +
+                                    c10::str(torch::IntArrayRef(shapes[i])));
   } catch (const c10::Error& e) {
     throw std::invalid_argument(archive_path.string() + ": does not hold this model's parameters: " + e.what_without_backtrace());
   }
