@@ -24,7 +24,9 @@ std::string configuration_key(const graph::Ensemble& ensemble) {
   return key;
 }
 
-void start_episode(env::Environment& episode, const env::InitialDistribution& start, env::Rng& rng) {
+void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng& rng) {
+  if (!config.start_cells.empty()) return episode.reset(config.start_cells);
+  const env::InitialDistribution& start = config.start;
   // A perturbation can lead back onto the target; such a start has nothing to repair, so redraw.
   do {
     if (start.kind == env::InitialDistribution::kPerturbed) episode.reset_perturbed(start.moves, rng);
@@ -71,11 +73,12 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   for (int i = 0; i < config.episodes; ++i) {
     episodes.emplace_back(target, config.max_steps);
     rngs.emplace_back(env::derive_seed(config.seed, std::uint64_t(i)));
-    start_episode(episodes[i], config.start, rngs[i]);
+    start_episode(episodes[i], config, rngs[i]);
     if (solver) summary.results[i].optimal = solver->distance(episodes[i].ensemble().positions()).value_or(-1);
     if (config.record_paths) summary.results[i].path.push_back(episodes[i].ensemble().positions());
     visited[i].insert(configuration_key(episodes[i].ensemble()));
-    running.push_back(i);
+    if (episodes[i].terminated()) summary.results[i].success = true;  // a fixed start already on the target
+    else running.push_back(i);
   }
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
   torch::NoGradGuard no_grad;
@@ -134,7 +137,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (!r.success) continue;
     ++successes;
     moves += double(r.moves) / N;
-    if (r.optimal > 0) {
+    if (r.optimal > 0) {  // (a start on the target has optimum 0 and no ratio)
       ++with_optimum;
       ratio += double(r.moves) / r.optimal;
       optimal_moves += double(r.optimal) / N;

@@ -31,6 +31,7 @@ struct EvalConfig {
   int radius = -1;       ///< local connectivity radius of the masks; -1 = global check
   int max_steps = 0;     ///< 0 = the target's S_max
   env::InitialDistribution start = env::InitialDistribution::random_growth();
+  std::vector<graph::Cell> start_cells;  ///< when not empty: every episode starts here (morphing)
   bool optimal = true;   ///< compute the exact optimum of each start (N <= 11 only)
   bool record_paths = false;
 };

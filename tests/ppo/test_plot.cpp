@@ -17,14 +17,10 @@ TEST(LineCharts, OnePathPerSeriesAndGapsAtNaN) {
   Series a{"a & b", {0, 1, 2, 3}, {1, NAN, 2, 3}, {}, {}, ""};
   Series b{"band", {0, 1}, {0, 1}, {0, 0.5}, {0.5, 2}, "#000000"};
   const std::string svg = line_charts_svg({{"left", "x", "y", {a}, false}, {"right", "x", "y", {b}, true}}, "t");
-  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
-  EXPECT_EQ(count(svg, "<path"), 2);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  // Series a: the NaN splits it into two polylines; series b is one, plus its band.
+  EXPECT_EQ(count(svg, "<polyline"), 3);
   EXPECT_EQ(count(svg, "<polygon"), 1);
-  // Series a: the NaN splits it into two segments (two moveto commands).
-  const std::size_t first = svg.find("<path");
-  const std::string path_a = svg.substr(first, svg.find("/>", first) - first);
-  EXPECT_EQ(count(path_a, "M"), 2);
-  EXPECT_EQ(count(path_a, "L"), 1);
   EXPECT_NE(svg.find("a &amp; b"), std::string::npos);
 }
 

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cubeswarm/cli.hpp"
+#include "cubeswarm/eval_options.hpp"
 #include "env/target.hpp"
 #include "ppo/checkpoint.hpp"
 #include "ppo/evaluate.hpp"
@@ -16,27 +17,21 @@ int run_eval(int argc, char** argv) {
       "configurations of its target and prints one JSON object: success_rate, moves_per_cube (successes),\n"
       "optimal_ratio (mean moves / exact optimum over successes, N <= 11), globally_illegal_moves, ...\n"
       "Masks come from the local connectivity check at the model's receptive-field radius unless --radius.",
-      {{"model", "DIR", "trained model directory"},
-       {"episodes", "N", "episodes", "500"},
-       {"seed", "S", "seed of the initial configurations", "1000000"},
-       {"mode", "greedy|sample|unstuck", "action choice", "greedy"},
-       {"radius", "global|R", "connectivity check of the test-time masks (default: receptive-field radius)"},
-       {"perturb", "M", "start from the target perturbed by M random moves instead of random growth"},
-       {"out", "FILE.json", "also write the result (with per-episode results) to this file"}});
+      [] {
+        std::vector<cli::Option> options = {
+            {"model", "DIR", "trained model directory"},
+            {"episodes", "N", "episodes", "500"},
+            {"perturb", "M", "start from the target perturbed by M random moves instead of random growth"},
+            {"out", "FILE.json", "also write the result (with per-episode results) to this file"}};
+        for (cli::Option& o : cli::policy_run_options()) options.push_back(o);
+        return options;
+      }());
   if (!args.parse(argc, argv)) return 0;
   ppo::TrainedModel model = ppo::load_trained_model(args.get("model"));
   const env::Target target = env::resolve_target(model.config.target);
 
-  ppo::EvalConfig config;
+  ppo::EvalConfig config = cli::eval_config_from_args(args, model.net->receptive_radius());
   config.episodes = int(args.get_int("episodes"));
-  config.seed = std::uint64_t(args.get_int("seed"));
-  try {
-    config.mode = ppo::parse_action_mode(args.get("mode"));
-  } catch (const std::invalid_argument& e) {
-    throw cli::UsageError(std::string("--mode: ") + e.what());
-  }
-  config.radius = model.net->receptive_radius();
-  if (auto radius = args.get_optional("radius")) config.radius = *radius == "global" ? -1 : int(args.get_int("radius"));
   if (args.has("perturb")) config.start = env::InitialDistribution::perturbed(int(args.get_int("perturb")));
   config.max_steps = model.config.episode_steps;
   if (config.episodes <= 0) throw cli::UsageError("--episodes must be positive");

@@ -1,0 +1,74 @@
+// cubeswarm morph: start in one target shape and run the models of other targets one after the other
+// (SPEC §7), writing the whole reconfiguration as one animation.
+#include <iostream>
+#include <sstream>
+
+#include "cubeswarm/cli.hpp"
+#include "cubeswarm/eval_options.hpp"
+#include "cubeswarm/target_option.hpp"
+#include "env/render.hpp"
+#include "ppo/checkpoint.hpp"
+
+namespace cubeswarm {
+namespace {
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+int run_morph(int argc, char** argv) {
+  std::vector<cli::Option> options = {{"from", "NAME|FILE", "the shape the ensemble starts in"},
+                                      {"models", "A,B,...", "trained model directories, run in this order"},
+                                      {"out", "FILE.svg", "animation of the whole chain"}};
+  for (cli::Option& o : cli::policy_run_options()) options.push_back(o);
+  cli::ArgParser args("morph",
+                      "Starts in the --from shape and runs each model (one episode, up to its target's S_max) from\n"
+                      "where the previous one left the ensemble. Prints one JSON object with a row per stage\n"
+                      "(target, success, moves) and writes the animation. A stage that fails ends the chain.",
+                      options);
+  if (!args.parse(argc, argv)) return 0;
+  const env::Target from = cli::target_from_option(args.get("from"));
+  const std::vector<std::string> dirs = split_list(args.get("models"));
+  if (dirs.empty()) throw cli::UsageError("--models needs at least one model directory");
+  const std::string out = args.get("out");
+
+  std::vector<std::vector<graph::Cell>> frames{from.cells};
+  nlohmann::json stages = nlohmann::json::array();
+  std::string title = from.name;
+  for (const std::string& dir : dirs) {
+    ppo::TrainedModel model = ppo::load_trained_model(dir);
+    const env::Target target = env::resolve_target(model.config.target);
+    if (target.size() != from.size())
+      throw cli::UsageError("model " + dir + " is for '" + target.name + "' with " + std::to_string(target.size()) +
+                            " cubes, the ensemble has " + std::to_string(from.size()));
+    ppo::EvalConfig config = cli::eval_config_from_args(args, model.net->receptive_radius());
+    config.episodes = 1;
+    config.max_steps = model.config.episode_steps;
+    config.start_cells = frames.back();
+    config.record_paths = true;
+    config.optimal = false;
+    const ppo::EvalSummary run = ppo::evaluate(*model.net, target, config);
+    const ppo::EpisodeResult& result = run.results.front();
+    frames.insert(frames.end(), result.path.begin() + 1, result.path.end());
+    stages.push_back({{"model", dir}, {"target", target.name}, {"success", result.success}, {"moves", result.moves}});
+    title += " → " + target.name + " (" + std::to_string(result.moves) + (result.success ? "" : ", failed") + ")";
+    if (!result.success) break;
+  }
+  env::RenderOptions render;
+  render.title = title;
+  render.seconds_per_frame = 0.25;
+  cli::write_file_atomically(out, env::render_animation_svg(frames, render));
+  std::cout << nlohmann::json{{"from", from.name}, {"stages", stages}, {"frames", frames.size()}, {"out", out}}.dump()
+            << "\n";
+  return 0;
+}
+
+const bool registered =
+    cli::register_command({"morph", "chain models of different targets and animate the morph (SPEC §7)", run_morph});
+
+}  // namespace
+}  // namespace cubeswarm

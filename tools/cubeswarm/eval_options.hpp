@@ -1,0 +1,32 @@
+#pragma once
+// Options shared by the subcommands that run trained models (eval, repair, morph).
+#include <string>
+#include <vector>
+
+#include "cubeswarm/cli.hpp"
+#include "ppo/evaluate.hpp"
+
+namespace cubeswarm::cli {
+
+inline std::vector<Option> policy_run_options() {
+  return {{"mode", "greedy|sample|unstuck", "action choice", "greedy"},
+          {"radius", "global|R", "connectivity check of the test-time masks (default: the model's receptive-field radius)"},
+          {"seed", "S", "seed of the initial configurations and of sampling", "1000000"}};
+}
+
+/// Mode, radius (default `model_radius`) and seed from the options of policy_run_options().
+inline ppo::EvalConfig eval_config_from_args(const ArgParser& args, int model_radius) {
+  ppo::EvalConfig config;
+  try {
+    config.mode = ppo::parse_action_mode(args.get("mode"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--mode: ") + e.what());
+  }
+  config.radius = model_radius;
+  if (auto radius = args.get_optional("radius")) config.radius = *radius == "global" ? -1 : int(args.get_int("radius"));
+  if (config.radius < -1) throw UsageError("--radius must be 'global' or a non-negative integer");
+  config.seed = std::uint64_t(args.get_int("seed"));
+  return config;
+}
+
+}  // namespace cubeswarm::cli
