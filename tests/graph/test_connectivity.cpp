@@ -53,6 +53,15 @@ TEST(CutVertices, MatchesBoostAndBruteForceOnRandomEnsembles) {
   }
 }
 
+TEST(Removable, SingleCubeCheckEqualsNotCutVertex) {
+  std::mt19937_64 rng(13);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Ensemble e(testing::random_connected_cells(1 + int(rng() % 80), rng));
+    const auto cut = cut_vertices(e);
+    for (int i = 0; i < e.size(); ++i) ASSERT_EQ(removable(e, i), !cut[i]) << "trial " << trial << " cube " << i;
+  }
+}
+
 TEST(CutVertices, DeepLineDoesNotOverflow) {
   const auto cut = cut_vertices(Ensemble(testing::line_cells(200000)));
   EXPECT_EQ(cut.front(), 0);
