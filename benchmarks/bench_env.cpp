@@ -30,9 +30,8 @@ std::vector<graph::Cell> ensemble_cells(int n) {
 env::Target target_of_size(int n) {
   if (n == 9) return env::builtin_target("chair");
   env::Rng rng(kTargetSeed);
-  env::Target t = env::parse_json_target("{\"cells\": [[0, 0]]}", "random", "benchmark");
-  t.cells = env::normalised(env::random_growth_cells(n, rng));
-  return t;
+  return {"random", env::normalised(env::random_growth_cells(n, rng)), env::default_max_steps(n),
+          env::kDefaultTrainSteps};
 }
 
 void report_per_cube(benchmark::State& state, int n) {

@@ -23,7 +23,8 @@ struct StepResult {
 
 class Environment {
  public:
-  /// `max_steps` <= 0 takes the target's S_max.
+  /// `max_steps` <= 0 takes the target's S_max. Until the first reset the ensemble is the target itself
+  /// (an episode that is already over).
   explicit Environment(Target target, int max_steps = 0);
 
   /// Starts an episode from `cells` (as many cubes as the target, distinct, face-connected); throws

@@ -41,7 +41,8 @@ constexpr bool fits(const Manoeuvre& m, std::uint32_t word) {
   return (word & m.occupied) == m.occupied && (word & m.empty) == 0;
 }
 
-// True iff some manoeuvre of `direction` fits; the same test as first_fitting_manoeuvre, unrolled.
+// True iff some manoeuvre of `direction` fits: the test of first_fitting_manoeuvre without early exit,
+// which the compiler turns into straight-line bit operations.
 inline bool any_fits(std::uint32_t word, int direction) {
   bool any = false;
   for (const Manoeuvre& m : kManoeuvres[direction]) any |= fits(m, word);
