@@ -86,9 +86,9 @@ TEST(Solver, NineCubeStateSpaces) {
   for (const char* name : {"line", "table", "chair"}) check_state_space(builtin_target(name), 9910);
 }
 
-// Walks every state reachable from the target by an independent search and checks that every legal move
-// has a legal inverse (so BFS by forward moves is BFS over reversed moves) and changes the solver's
-// distance by at most one.
+// Walks every state reachable from the target by an independent search and checks that every state has
+// a legal move, that every legal move has a legal inverse (so BFS by forward moves is BFS over reversed
+// moves) and that a move changes the solver's distance by at most one.
 void check_reversible_state_space(const Target& target, std::size_t expected_states) {
   const std::shared_ptr<const OptimalSolver> solver = cached_solver(target);
   std::vector<std::uint64_t> todo{canonical_key(target.cells)};
@@ -100,7 +100,9 @@ void check_reversible_state_space(const Target& target, std::size_t expected_sta
     const graph::Ensemble ens(state);
     const std::optional<int> here = solver->distance(state);
     ASSERT_TRUE(here);
-    for (const Move& m : legal_moves(ens, Connectivity::global())) {
+    const std::vector<Move> moves_here = legal_moves(ens, Connectivity::global());
+    ASSERT_FALSE(moves_here.empty()) << "a state without a legal move";  // VecEnv treats that as an error
+    for (const Move& m : moves_here) {
       graph::Ensemble after = ens;
       apply(after, m);
       bool back = false;
