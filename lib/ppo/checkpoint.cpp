@@ -78,15 +78,13 @@ void save_trained_model(const std::string& out_dir, const gnn::PolicyNet& net) {
   gnn::save_model(net, trained_model_dir(out_dir));
 }
 
-TrainedModel load_trained_model(const std::string& dir) {
-  const fs::path config_path = fs::path(dir) / "config.json";
-  TrainConfig config;
+TrainConfig load_train_config(const std::string& out_dir) {
+  const fs::path path = fs::path(out_dir) / "config.json";
   try {
-    config = train_config_from_json(nlohmann::json::parse(read_text(config_path)));
+    return train_config_from_json(nlohmann::json::parse(read_text(path)));
   } catch (const std::exception& e) {
-    throw std::runtime_error("'" + config_path.string() + "' is not a training config: " + e.what());
+    throw std::runtime_error("'" + path.string() + "' is not a training config: " + e.what());
   }
-  return {gnn::load_model(trained_model_dir(dir)), config};
 }
 
 }  // namespace cubeswarm::ppo

@@ -9,7 +9,6 @@
 #include <ATen/core/Generator.h>
 #include <nlohmann/json.hpp>
 
-#include "gnn/policy_net.hpp"
 #include "ppo/config.hpp"
 
 namespace torch::optim {
@@ -17,6 +16,10 @@ class Optimizer;
 }
 namespace cubeswarm::env {
 class VecEnv;
+}
+namespace cubeswarm::gnn {
+class PolicyNetImpl;
+class PolicyNet;
 }
 
 namespace cubeswarm::ppo {
@@ -38,14 +41,9 @@ TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetI
 /// `cubeswarm info/policy/export-dense --model` read directly.
 std::string trained_model_dir(const std::string& out_dir);
 void save_trained_model(const std::string& out_dir, const gnn::PolicyNet& net);
-
-/// A model directory written by train(): the network and the training config (target, budgets).
-/// Throws std::runtime_error naming the missing or malformed file.
-struct TrainedModel {
-  gnn::PolicyNet net;
-  TrainConfig config;
-};
-TrainedModel load_trained_model(const std::string& dir);
+/// The training config saved beside the model (out_dir/config.json); throws std::runtime_error naming
+/// the file when it is missing or malformed.
+TrainConfig load_train_config(const std::string& out_dir);
 
 void write_json_file(const std::string& path, const nlohmann::json& j);  // atomically
 

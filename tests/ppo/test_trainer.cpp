@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "gnn/model_io.hpp"
 #include "ppo/checkpoint.hpp"
 #include "ppo/metrics.hpp"
 
@@ -36,7 +37,7 @@ std::string fresh_dir(const std::string& name) {
 
 std::vector<torch::Tensor> parameters_of(const std::string& dir) {
   std::vector<torch::Tensor> out;
-  for (const auto& p : load_trained_model(dir).net->parameters()) out.push_back(p.detach().clone());
+  for (const auto& p : gnn::load_model(trained_model_dir(dir))->parameters()) out.push_back(p.detach().clone());
   return out;
 }
 

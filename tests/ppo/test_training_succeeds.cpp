@@ -1,12 +1,13 @@
 // A tiny end-to-end run: PPO must learn to fold four cubes into a 2×2 square from every tetromino,
-// clearly better than the same network untrained.
+// greedily and near the optimum, and far more directly than the same network untrained.
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "env/target.hpp"
 #include "gnn/orthogonal_init.hpp"
-#include "ppo/checkpoint.hpp"
+#include "gnn/policy_net.hpp"
+#include "ppo/trained_policy.hpp"
 #include "ppo/evaluate.hpp"
 #include "ppo/trainer.hpp"
 #include "graph/file_io.hpp"
@@ -24,10 +25,9 @@ TEST(TinyTraining, LearnsTheSquareReliably) {
 
   TrainConfig config;
   config.target = target_file;
-  config.model = {"cnn", 3, {1, 16, 32, 16}, "exact"};
+  config.model = {"cnn", 3, {1, 32, 64, 16}, "exact"};
   config.episode_steps = 40;
-  config.total_steps = 12288;
-  config.n_steps = 512;
+  config.total_steps = 12288;  // two updates of 4 environments × 2048 steps
   config.num_envs = 4;
   config.threads = 2;
   config.seed = 1;
@@ -39,16 +39,19 @@ TEST(TinyTraining, LearnsTheSquareReliably) {
   eval.episodes = 200;
   eval.max_steps = config.episode_steps;
   eval.radius = -1;
-  TrainedModel trained = load_trained_model((dir / "run").string());
-  const EvalSummary after = evaluate(*trained.net, target, eval);
+  const TrainedPolicy trained((dir / "run").string());
+  const EvalSummary greedy = trained.evaluate(eval);
+  eval.mode = ActionMode::kSample;
+  const EvalSummary sampled = trained.evaluate(eval);
   gnn::PolicyNet fresh(config.model);
   gnn::orthogonal_init(*fresh, config.seed);
-  const EvalSummary before = evaluate(*fresh, target, eval);
-  std::printf("square: untrained %.2f success, trained %.2f success at %.2f x optimum\n", before.success_rate,
-              after.success_rate, after.optimal_ratio);
-  EXPECT_GE(after.success_rate, 0.95);
-  EXPECT_GT(after.success_rate, before.success_rate + 0.2);
-  EXPECT_LT(after.optimal_ratio, 2.0);
+  const EvalSummary untrained = evaluate(*fresh, target, eval);
+  std::printf("square: trained greedy %.2f success at %.2f x optimum; sampling %.2f x optimum, untrained %.2f x\n",
+              greedy.success_rate, greedy.optimal_ratio, sampled.optimal_ratio, untrained.optimal_ratio);
+  EXPECT_GE(greedy.success_rate, 0.95);
+  EXPECT_LT(greedy.optimal_ratio, 1.2);
+  // Random tetrominoes fold into the square by chance too; training must make it much more direct.
+  EXPECT_LT(sampled.optimal_ratio * 1.5, untrained.optimal_ratio);
   fs::remove_all(dir);
 }
 

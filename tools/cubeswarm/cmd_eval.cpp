@@ -4,7 +4,7 @@
 #include "cubeswarm/cli.hpp"
 #include "cubeswarm/eval_options.hpp"
 #include "env/target.hpp"
-#include "ppo/checkpoint.hpp"
+#include "ppo/trained_policy.hpp"
 #include "ppo/evaluate.hpp"
 
 namespace cubeswarm {
@@ -27,16 +27,15 @@ int run_eval(int argc, char** argv) {
         return options;
       }());
   if (!args.parse(argc, argv)) return 0;
-  ppo::TrainedModel model = ppo::load_trained_model(args.get("model"));
-  const env::Target target = env::resolve_target(model.config.target);
+  const ppo::TrainedPolicy model(args.get("model"));
+  const env::Target& target = model.target();
 
-  ppo::EvalConfig config = cli::eval_config_from_args(args, model.net->receptive_radius());
+  ppo::EvalConfig config = cli::eval_config_from_args(args, model.receptive_radius());
   config.episodes = int(args.get_int("episodes"));
   if (args.has("perturb")) config.start = env::InitialDistribution::perturbed(int(args.get_int("perturb")));
-  config.max_steps = model.config.episode_steps;
   if (config.episodes <= 0) throw cli::UsageError("--episodes must be positive");
 
-  const ppo::EvalSummary summary = ppo::evaluate(*model.net, target, config);
+  const ppo::EvalSummary summary = model.evaluate(config);
   nlohmann::json result = ppo::to_json(summary);
   result["model"] = args.get("model");
   result["target"] = target.name;

@@ -7,7 +7,7 @@
 #include "cubeswarm/eval_options.hpp"
 #include "cubeswarm/target_option.hpp"
 #include "env/render.hpp"
-#include "ppo/checkpoint.hpp"
+#include "ppo/trained_policy.hpp"
 
 namespace cubeswarm {
 namespace {
@@ -40,18 +40,17 @@ int run_morph(int argc, char** argv) {
   nlohmann::json stages = nlohmann::json::array();
   std::string title = from.name;
   for (const std::string& dir : dirs) {
-    ppo::TrainedModel model = ppo::load_trained_model(dir);
-    const env::Target target = env::resolve_target(model.config.target);
+    const ppo::TrainedPolicy model(dir);
+    const env::Target& target = model.target();
     if (target.size() != from.size())
       throw cli::UsageError("model " + dir + " is for '" + target.name + "' with " + std::to_string(target.size()) +
                             " cubes, the ensemble has " + std::to_string(from.size()));
-    ppo::EvalConfig config = cli::eval_config_from_args(args, model.net->receptive_radius());
+    ppo::EvalConfig config = cli::eval_config_from_args(args, model.receptive_radius());
     config.episodes = 1;
-    config.max_steps = model.config.episode_steps;
     config.start_cells = frames.back();
     config.record_paths = true;
     config.optimal = false;
-    const ppo::EvalSummary run = ppo::evaluate(*model.net, target, config);
+    const ppo::EvalSummary run = model.evaluate(config);
     const ppo::EpisodeResult& result = run.results.front();
     frames.insert(frames.end(), result.path.begin() + 1, result.path.end());
     stages.push_back({{"model", dir}, {"target", target.name}, {"success", result.success}, {"moves", result.moves}});

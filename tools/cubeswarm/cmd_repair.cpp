@@ -5,7 +5,7 @@
 #include "cubeswarm/cli.hpp"
 #include "cubeswarm/eval_options.hpp"
 #include "env/target.hpp"
-#include "ppo/checkpoint.hpp"
+#include "ppo/trained_policy.hpp"
 
 namespace cubeswarm {
 namespace {
@@ -22,18 +22,17 @@ int run_repair(int argc, char** argv) {
                       "optimal_ratio (moves / exact optimum).",
                       options);
   if (!args.parse(argc, argv)) return 0;
-  ppo::TrainedModel model = ppo::load_trained_model(args.get("model"));
-  const env::Target target = env::resolve_target(model.config.target);
-  ppo::EvalConfig config = cli::eval_config_from_args(args, model.net->receptive_radius());
+  const ppo::TrainedPolicy model(args.get("model"));
+  const env::Target& target = model.target();
+  ppo::EvalConfig config = cli::eval_config_from_args(args, model.receptive_radius());
   config.episodes = int(args.get_int("episodes"));
-  config.max_steps = model.config.episode_steps;
   if (config.episodes <= 0) throw cli::UsageError("--episodes must be positive");
 
   nlohmann::json rows = nlohmann::json::array();
   for (long long m : args.get_int_list("perturb")) {
     if (m <= 0) throw cli::UsageError("--perturb values must be positive, got " + std::to_string(m));
     config.start = env::InitialDistribution::perturbed(int(m));
-    nlohmann::json row = ppo::to_json(ppo::evaluate(*model.net, target, config));
+    nlohmann::json row = ppo::to_json(model.evaluate(config));
     const double per_cube = row["moves_per_cube"].is_number() ? row["moves_per_cube"].get<double>() : 0;
     row["moves"] = row["moves_per_cube"].is_number() ? nlohmann::json(per_cube * target.size()) : nlohmann::json(nullptr);
     rows.push_back(row);

@@ -1,0 +1,32 @@
+#include "ppo/trained_policy.hpp"
+
+#include "gnn/model_io.hpp"
+#include "gnn/policy_net.hpp"
+#include "ppo/checkpoint.hpp"
+
+namespace cubeswarm::ppo {
+
+struct TrainedPolicy::Impl {
+  TrainConfig config;
+  env::Target target;
+  gnn::PolicyNet net;
+};
+
+TrainedPolicy::TrainedPolicy(const std::string& dir) {
+  TrainConfig config = load_train_config(dir);
+  env::Target target = env::resolve_target(config.target);
+  impl_ = std::make_unique<Impl>(Impl{std::move(config), std::move(target), gnn::load_model(trained_model_dir(dir))});
+}
+
+TrainedPolicy::~TrainedPolicy() = default;
+
+const TrainConfig& TrainedPolicy::config() const { return impl_->config; }
+const env::Target& TrainedPolicy::target() const { return impl_->target; }
+int TrainedPolicy::receptive_radius() const { return impl_->net->receptive_radius(); }
+
+EvalSummary TrainedPolicy::evaluate(EvalConfig config) const {
+  if (config.max_steps == 0) config.max_steps = impl_->config.episode_steps;
+  return ppo::evaluate(*impl_->net, impl_->target, config);
+}
+
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,31 @@
+#pragma once
+// A trained model directory (written by train()) opened for evaluation, behind an interface free of
+// LibTorch so that the command-line tools compile without its headers.
+#include <memory>
+#include <string>
+
+#include "env/target.hpp"
+#include "ppo/config.hpp"
+#include "ppo/evaluate.hpp"
+
+namespace cubeswarm::ppo {
+
+class TrainedPolicy {
+ public:
+  /// Reads dir/config.json and the model in dir/model; throws std::runtime_error or
+  /// std::invalid_argument naming the missing or malformed file.
+  explicit TrainedPolicy(const std::string& dir);
+  ~TrainedPolicy();
+
+  const TrainConfig& config() const;
+  const env::Target& target() const;
+  int receptive_radius() const;
+  /// evaluate() on the model's own target; config.max_steps = 0 takes the training episode length.
+  EvalSummary evaluate(EvalConfig config) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cubeswarm::ppo
