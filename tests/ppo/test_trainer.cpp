@@ -53,8 +53,9 @@ TEST(Train, FirstMinibatchRatioIsOneAndStatisticsAreLogged) {
   const TrainSummary summary = train(tiny_config(), options);
   ASSERT_EQ(summary.log.size(), 4u);
   for (const UpdateLog& row : summary.log) {
-    // Parameters are unchanged since the rollout: the ratio of the first minibatch is 1 to rounding.
-    EXPECT_LT(row.first_ratio_error, 1e-5);
+    // Parameters are unchanged since the rollout: the ratio of the first minibatch is 1 up to float
+    // rounding (the rollout evaluated one ensemble at a time, the minibatch sixteen at once).
+    EXPECT_LT(row.first_ratio_error, 1e-6);
     EXPECT_GE(row.clip_fraction, 0);
     EXPECT_GE(row.approx_kl, -1e-7);
     EXPECT_TRUE(std::isfinite(row.value_loss));
@@ -102,6 +103,33 @@ TEST(Train, ResumeFromCheckpointContinuesExactly) {
   }
   expect_same_parameters(straight, interrupted);
   for (const auto& d : {straight, interrupted}) fs::remove_all(d);
+}
+
+TEST(Train, CurriculumRaisesThePerturbationWithSuccessThenSwitchesToRandomStarts) {
+  TrainConfig c = tiny_config();
+  c.curriculum = true;
+  c.curriculum_start = 1;
+  c.curriculum_max = 2;
+  c.curriculum_success = 0.3;
+  c.total_steps = 6 * 64 * 2;
+  std::vector<int> moves;
+  std::vector<double> success;
+  const std::string dir = fresh_dir("curriculum");
+  train(c, {dir, false, false, [&](const UpdateLog& row) {
+              moves.push_back(row.curriculum_moves);
+              success.push_back(row.success_rate);
+            }});
+  ASSERT_EQ(moves.size(), 6u);
+  EXPECT_EQ(moves[0], 1);
+  for (std::size_t i = 1; i < moves.size(); ++i) {
+    // Doubles after an update at or above the threshold, past curriculum_max random growth (0).
+    const int expected = success[i - 1] >= c.curriculum_success && moves[i - 1] > 0
+                             ? (moves[i - 1] * 2 > c.curriculum_max ? 0 : moves[i - 1] * 2)
+                             : moves[i - 1];
+    EXPECT_EQ(moves[i], expected) << "update " << i + 1;
+  }
+  EXPECT_EQ(moves.back(), 0) << "the curriculum never reached random starts";
+  fs::remove_all(dir);
 }
 
 TEST(Train, ResumeWithoutCheckpointSaysSo) {
