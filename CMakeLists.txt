@@ -21,11 +21,10 @@ find_package(benchmark REQUIRED)
 # Data shipped with the project (built-in target shapes, configs) is located relative to the source tree.
 add_compile_definitions(CUBESWARM_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 
-foreach(dir lib/graph lib/env lib/gnn lib/ppo)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(lib/graph)
+add_subdirectory(lib/env)
+add_subdirectory(lib/gnn)
+add_subdirectory(lib/ppo)
 add_subdirectory(tools)
 
 enable_testing()

@@ -14,7 +14,5 @@ function(cubeswarm_test name)
 endfunction()
 
 foreach(dir graph env gnn ppo tools)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

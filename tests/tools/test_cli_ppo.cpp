@@ -1,0 +1,112 @@
+// train / eval / repair / morph run as a user runs them, on a 4-cube target small enough for seconds.
+#include <filesystem>
+#include <fstream>
+
+#include "support/cli_runner.hpp"
+
+namespace {
+using namespace cubeswarm::testing;
+namespace fs = std::filesystem;
+
+// One tiny trained model shared by the tests of this file (trained on first use).
+const std::string& trained_dir() {
+  static const std::string dir = [] {
+    const std::string root = ::testing::TempDir() + "cubeswarm_cli_ppo_" + std::to_string(::getpid());
+    fs::remove_all(root);
+    fs::create_directories(root);
+    std::ofstream(root + "/square.txt") << "##\n##\n";
+    std::ofstream(root + "/config.json") << R"({"target": ")" << root << R"(/square.txt", "model": {"family": "rot",
+      "kernel": 3, "channels": [1, 8, 16, 8]}, "n_steps": 128, "batch_size": 32, "n_epochs": 2,
+      "episode_steps": 30, "total_steps": 256, "threads": 1})";
+    const Result r = run("train --config " + root + "/config.json --out " + root + "/run --quiet");
+    EXPECT_EQ(r.status, 0) << stderr_text();
+    return root + "/run";
+  }();
+  return dir;
+}
+
+TEST(CliTrain, WritesModelConfigMetricsAndCurve) {
+  const std::string& dir = trained_dir();
+  for (const char* file : {"model/model.pt", "model/model.json", "config.json", "metrics.csv", "curve.svg"})
+    EXPECT_TRUE(fs::exists(dir + "/" + file)) << file;
+  std::ifstream config(dir + "/config.json");
+  const nlohmann::json resolved = nlohmann::json::parse(config);
+  EXPECT_EQ(resolved["total_steps"], 256);
+  EXPECT_EQ(resolved["model"]["family"], "rot");
+  // The trained model is an ordinary model directory for the gnn subcommands.
+  const Result info = run("info --model " + dir + "/model");
+  ASSERT_EQ(info.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(info.out)["family"], "rot");
+}
+
+TEST(CliTrain, BadConfigFileIsAUsageErrorAndWritesNothing) {
+  const std::string out = ::testing::TempDir() + "cubeswarm_cli_progress_" + std::to_string(::getpid());
+  const Result r = run("train --target line --channels 1,4,4,4 --steps 64 --threads 1 --out " + out +
+                       " --config /dev/null");
+  EXPECT_NE(r.status, 0);  // /dev/null is not a config: a usage error, nothing trained
+  EXPECT_NE(stderr_text().find("--config /dev/null"), std::string::npos) << stderr_text();
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliTrain, BadOptionsAreUsageErrors) {
+  EXPECT_EQ(run("train --family cnn --kernel 4 --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("kernel"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --family mr --kernel 3 --out /tmp/never").status, 2);
+  EXPECT_EQ(run("train --steps many --out /tmp/never").status, 2);
+  EXPECT_EQ(run("train --target nowhere.txt --out /tmp/never").status, 1);
+  EXPECT_NE(stderr_text().find("nowhere.txt"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --bogus 1").status, 2);
+  EXPECT_EQ(run("train --help").status, 0);
+}
+
+TEST(CliEval, ReportsTheProtocolsFields) {
+  const Result r = run("eval --model " + trained_dir() + " --episodes 20 --mode unstuck");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"success_rate", "moves_per_cube", "optimal_ratio", "globally_illegal_moves", "episodes",
+                          "mode", "radius"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["episodes"], 20);
+  EXPECT_EQ(j["mode"], "unstuck");
+  EXPECT_EQ(j["radius"], 2);  // two 3×3 layers: receptive-field radius 2
+  EXPECT_EQ(j["globally_illegal_moves"], 0);
+  const Result global = run("eval --model " + trained_dir() + " --episodes 5 --radius global");
+  EXPECT_EQ(nlohmann::json::parse(global.out)["radius"], "global");
+}
+
+TEST(CliEval, BadInputSaysWhat) {
+  EXPECT_NE(run("eval --model /nonexistent/run").status, 0);
+  EXPECT_NE(stderr_text().find("/nonexistent/run"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --mode best").status, 2);
+  EXPECT_NE(stderr_text().find("best"), std::string::npos);
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --radius wide").status, 2);
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --episodes 0").status, 2);
+}
+
+TEST(CliRepair, OneRowPerPerturbation) {
+  const Result r = run("repair --model " + trained_dir() + " --perturb 1,3 --episodes 10");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["repairs"].size(), 2u);
+  EXPECT_EQ(j["repairs"][0]["perturbation"], 1);
+  EXPECT_EQ(j["repairs"][1]["perturbation"], 3);
+  EXPECT_EQ(run("repair --model " + trained_dir() + " --perturb 0").status, 2);
+}
+
+TEST(CliMorph, WritesTheAnimationOrNothing) {
+  const std::string svg = ::testing::TempDir() + "cubeswarm_morph_" + std::to_string(::getpid()) + ".svg";
+  std::ofstream(::testing::TempDir() + "tee4.txt") << "###\n.#.\n";
+  const Result r = run("morph --from " + ::testing::TempDir() + "tee4.txt --models " + trained_dir() + " --out " + svg);
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["stages"].size(), 1u);
+  EXPECT_EQ(j["frames"], j["stages"][0]["moves"].get<int>() + 1);
+  EXPECT_TRUE(fs::exists(svg));
+  fs::remove(svg);
+  // A model for another number of cubes: an error, and no file.
+  EXPECT_NE(run("morph --from line --models " + trained_dir() + " --out " + svg).status, 0);
+  EXPECT_NE(stderr_text().find("cubes"), std::string::npos) << stderr_text();
+  EXPECT_FALSE(fs::exists(svg));
+}
+
+}  // namespace
