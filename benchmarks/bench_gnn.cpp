@@ -100,18 +100,23 @@ double seconds_of(const std::function<void()>& run) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// One warm-up, then the fastest of up to 20 runs (fewer once 1.5 s have been spent): the minimum is the
-// figure least disturbed by other processes.
-double best_seconds(const std::function<void()>& run) {
-  const double first = seconds_of(run);
-  double best = first, spent = 0;
-  for (int rep = 0; rep < 20 && spent < 1.5 && first < 5.0; ++rep) {
-    const double t = seconds_of(run);
-    best = std::min(best, t);
-    spent += t;
+// One warm-up round, then rounds running every candidate once, up to 20 rounds or 3 s; the fastest run
+// of each. Interleaving exposes all candidates to the same disturbance by other processes.
+std::vector<double> best_seconds(const std::vector<std::function<void()>>& runs) {
+  std::vector<double> best(runs.size(), 1e300), warm_up(runs.size());
+  double spent = 0;
+  for (int round = 0; round <= 20 && (round < 2 || spent < 3.0); ++round) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (round > 0 && warm_up[i] > 1.0) continue;  // a slow warm-up is its own measurement
+      const double t = seconds_of(runs[i]);
+      if (round == 0) warm_up[i] = t;
+      if (round > 0 || t > 1.0) best[i] = std::min(best[i], t);
+      spent += t;
+    }
   }
   return best;
 }
+double best_seconds(const std::function<void()>& run) { return best_seconds(std::vector<std::function<void()>>{run})[0]; }
 
 double matmul_gflops(std::int64_t m, std::int64_t k, std::int64_t n) {
   const torch::Tensor a = torch::randn({m, k}), b = torch::randn({k, n});
@@ -138,23 +143,29 @@ double dense_flops(const gnn::PolicyNetImpl& net, double pixels) {
   return flops;
 }
 
-struct Timing {
-  double forward = 0, backward = 0;  // seconds per ensemble (backward = forward + backward)
+struct Path {
+  std::function<gnn::PolicyOutput()> forward;
   int batch = 0;
+  double forward_seconds = 0, backward_seconds = 0;  // per ensemble (backward = forward + backward)
 };
 
-Timing time_path(const std::function<gnn::PolicyOutput()>& forward, int batch) {
-  Timing t;
-  t.batch = batch;
-  t.forward = best_seconds([&] {
-                torch::NoGradGuard no_grad;
-                forward();
-              }) / batch;
-  t.backward = best_seconds([&] {
-                 const gnn::PolicyOutput out = forward();
-                 (out.logits.sum() + out.value.sum()).backward();
-               }) / batch;
-  return t;
+void time_paths(std::vector<Path>& paths) {
+  std::vector<std::function<void()>> forward_runs, backward_runs;
+  for (const Path& p : paths) {
+    forward_runs.push_back([&p] {
+      torch::NoGradGuard no_grad;
+      p.forward();
+    });
+    backward_runs.push_back([&p] {
+      const gnn::PolicyOutput out = p.forward();
+      (out.logits.sum() + out.value.sum()).backward();
+    });
+  }
+  const std::vector<double> forward = best_seconds(forward_runs), backward = best_seconds(backward_runs);
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    paths[i].forward_seconds = forward[i] / paths[i].batch;
+    paths[i].backward_seconds = backward[i] / paths[i].batch;
+  }
 }
 
 double pixels_of(const std::vector<const graph::Ensemble*>& ensembles, int fixed) {
@@ -180,12 +191,12 @@ void print_cell(const char* fmt, double v, bool valid) {
 void compare_paths(gnn::PolicyNetImpl& net, const std::string& label, const Workload& w, double mm_rate, bool quick) {
   const auto views = w.views(kBatch);
   const gnn::GraphBatch batch = gnn::make_batch(views, net.config().kernel);
-  const Timing graph = time_path([&] { return net.forward(batch); }, kBatch);
+  std::vector<Path> paths{{[&] { return net.forward(batch); }, kBatch}};
   const double gflop = graph_flops(net, batch.num_nodes()) / kBatch / 1e9;
 
   // Dense: bounding boxes, and the fixed (2N+1)² grid for N <= 100; batches cut to the memory budget.
-  Timing dense[2];
-  bool ran[2] = {false, false};
+  int dense_index[2] = {-1, -1};
+  std::vector<std::vector<const graph::Ensemble*>> parts(2);
   std::string skipped;
   for (int mode = 0; mode < 2; ++mode) {
     const int fixed = mode == 1 ? 2 * w.n + 1 : 0;
@@ -198,17 +209,22 @@ void compare_paths(gnn::PolicyNetImpl& net, const std::string& label, const Work
     }
     // Also keep one timed dense call near 2 s: results are per ensemble either way.
     const double fit = std::min(kDenseFloatBudget / (per_image * widest_rows(net)), 2.0 / est_seconds);
-    const int b = int(std::clamp(fit, 1.0, double(kBatch)));
-    const auto part = w.views(std::size_t(b));
-    dense[mode] = time_path([&] { return gnn::dense_forward(net, part, gnn::DenseGrid{fixed}); }, b);
-    ran[mode] = true;
+    parts[mode] = w.views(std::size_t(std::clamp(fit, 1.0, double(kBatch))));
+    dense_index[mode] = int(paths.size());
+    paths.push_back({[&net, &parts, mode, fixed] { return gnn::dense_forward(net, parts[mode], gnn::DenseGrid{fixed}); },
+                     int(parts[mode].size())});
   }
-  std::printf("| %s | %s | %d | %.3f |", label.c_str(), w.shape.c_str(), w.n, graph.forward * 1e3);
-  std::printf(" %.3f | %.1f | %.2f |", graph.backward * 1e3, gflop / graph.forward, graph.forward * mm_rate / gflop);
+  time_paths(paths);
+  const Path& graph = paths[0];
+  std::printf("| %s | %s | %d | %.3f |", label.c_str(), w.shape.c_str(), w.n, graph.forward_seconds * 1e3);
+  std::printf(" %.3f | %.1f | %.2f |", graph.backward_seconds * 1e3, gflop / graph.forward_seconds,
+              graph.forward_seconds * mm_rate / gflop);
   for (int mode = 0; mode < 2; ++mode) {
-    print_cell(" %.3f |", dense[mode].forward * 1e3, ran[mode]);
-    print_cell(" %.1f |", dense[mode].forward / graph.forward, ran[mode]);
-    print_cell(" %.1f |", dense[mode].backward / graph.backward, ran[mode]);
+    const bool ran = dense_index[mode] >= 0;
+    const Path& dense = paths[ran ? dense_index[mode] : 0];
+    print_cell(" %.3f |", dense.forward_seconds * 1e3, ran);
+    print_cell(" %.1f |", dense.forward_seconds / graph.forward_seconds, ran);
+    print_cell(" %.1f |", dense.backward_seconds / graph.backward_seconds, ran);
   }
   std::printf(" %s |\n", skipped.c_str());
   std::fflush(stdout);
@@ -226,13 +242,12 @@ void compare_gather(const Workload& w) {
     const torch::Tensor padded = torch::cat({h, torch::zeros({1, 64})});
     return padded.index_select(0, padded_index).view({batch.num_nodes(), -1});
   };
-  const auto fb = [](const std::function<torch::Tensor()>& f) {
-    return best_seconds([&] { f().sum().backward(); });
-  };
-  const double custom_f = best_seconds([&] { torch::NoGradGuard g; gnn::gather_sum(h, table); });
-  const double select_f = best_seconds([&] { torch::NoGradGuard g; via_index_select(); });
-  const double custom_fb = fb([&] { return gnn::gather_sum(h, table); });
-  const double select_fb = fb(via_index_select);
+  const std::vector<double> t = best_seconds(std::vector<std::function<void()>>{
+      [&] { torch::NoGradGuard g; gnn::gather_sum(h, table); },
+      [&] { torch::NoGradGuard g; via_index_select(); },
+      [&] { gnn::gather_sum(h, table).sum().backward(); },
+      [&] { via_index_select().sum().backward(); }});
+  const double custom_f = t[0], select_f = t[1], custom_fb = t[2], select_fb = t[3];
   std::printf("| %s | %d | %lld | %.2f | %.2f | %.2f | %.2f |\n", w.shape.c_str(), w.n, (long long)batch.num_nodes(),
               custom_f * 1e3, select_f * 1e3, custom_fb * 1e3, select_fb * 1e3);
 }
