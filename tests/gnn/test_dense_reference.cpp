@@ -17,6 +17,7 @@ struct Arch {
   int kernel;
   std::string variant;
 };
+void PrintTo(const Arch& a, std::ostream* os) { *os << a.family << " " << a.kernel << "x" << a.kernel << " " << a.variant; }
 
 std::vector<std::int64_t> small_channels(int kxk_layers) {
   std::vector<std::int64_t> channels{1};
@@ -102,7 +103,7 @@ TEST_P(GraphEqualsDense, OutputsAndGradientsOnRandomEnsembles) {
     net->to(torch::kFloat);
     const Comparison in_float = compare_paths(*net, views);
     EXPECT_LT(in_float.output, 1e-5);
-    EXPECT_LT(in_float.gradient, 1e-4);
+    EXPECT_LT(in_float.gradient, 1e-5);
   }
 }
 
