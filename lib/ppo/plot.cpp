@@ -14,7 +14,9 @@ const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#94
 
 std::string tick_label(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, std::fabs(v) >= 10000 || (std::fabs(v) < 0.01 && v != 0) ? "%.3g" : "%.4g", v);
+  // Whole numbers as written (40000, not 4e+04); small fractions in exponent form.
+  if (std::fabs(v) >= 1 && std::fabs(v) < 1e9 && v == std::round(v)) std::snprintf(buf, sizeof buf, "%.0f", v);
+  else std::snprintf(buf, sizeof buf, std::fabs(v) < 0.01 && v != 0 ? "%.3g" : "%.4g", v);
   return buf;
 }
 
