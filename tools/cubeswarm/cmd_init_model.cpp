@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "cubeswarm/cli.hpp"
+#include "cubeswarm/model_options.hpp"
 #include "gnn/model_files.hpp"
 
 namespace cubeswarm {
@@ -13,25 +14,16 @@ int run_init_model(int argc, char** argv) {
                       "Creates a policy network (SPEC §5) with orthogonal initialisation (SPEC §6) from a seed and\n"
                       "writes it as a model directory PATH holding model.pt (LibTorch archive) and model.json\n"
                       "(metadata). Prints the metadata as one JSON object.",
-                      {{"family", "cnn|rot|mr", "weight tying: none, 90° rotation orbits, mirror-alternating (k >= 5)"},
-                       {"kernel", "K", "odd stencil width of the k×k layers", "3"},
-                       {"channels", "1,C1,...,CL,COUT", "channel layout: L k×k layers then one 1×1 layer"},
-                       {"variant", "exact|paper", "mr pair-layer formula (paper: the paper's literal form)", "exact"},
-                       {"seed", "S", "initialisation seed", "0"},
-                       {"out", "PATH", "model directory to write (replaced if it holds a model)"}});
+                      [] {
+                        std::vector<cli::Option> options = cli::model_options({"", 3, {}, "exact"});
+                        options.push_back({"seed", "S", "initialisation seed", "0"});
+                        options.push_back({"out", "PATH", "model directory to write (replaced if it holds a model)"});
+                        return options;
+                      }());
   if (!args.parse(argc, argv)) return 0;
-  gnn::ModelConfig config;
-  config.family = args.get("family");
-  config.kernel = int(args.get_int("kernel"));
-  for (const long long c : args.get_int_list("channels")) config.channels.push_back(c);
-  config.variant = args.get("variant");
+  const gnn::ModelConfig config = cli::model_config_from_args(args, {});
   const long long seed = args.get_int("seed");
   const std::string out = args.get("out");
-  try {
-    config.validate();
-  } catch (const std::invalid_argument& e) {
-    throw cli::UsageError(e.what());
-  }
   std::cout << gnn::create_model(config, std::uint64_t(seed), out).dump() << "\n";
   return 0;
 }

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cubeswarm/cli.hpp"
+#include "cubeswarm/model_options.hpp"
 #include "ppo/config.hpp"
 #include "ppo/trainer.hpp"
 
@@ -14,12 +15,12 @@ int run_train(int argc, char** argv) {
       "Trains a policy with masked PPO (defaults: sb3-contrib MaskablePPO's, SPEC §6) and writes into --out:\n"
       "model/ (model.pt + model.json), the resolved config.json, metrics.csv (one row per update), curve.svg and\n"
       "checkpoints/. Options override --config, which overrides the defaults. Progress goes to stderr.",
-      {{"config", "FILE.json", "training config (keys as in DIR/config.json of a previous run)"},
-       {"target", "NAME|FILE", "built-in target (line, table, chair, sunshield) or a shape file", "line"},
-       {"family", "cnn|rot|mr", "network family"},
-       {"kernel", "K", "kernel size of the k×k layers"},
-       {"channels", "LIST", "channel layout, e.g. 1,64,512,32"},
-       {"variant", "exact|paper", "mr pair-layer formula"},
+      [] {
+        std::vector<cli::Option> options = {
+            {"config", "FILE.json", "training config (keys as in DIR/config.json of a previous run)"},
+            {"target", "NAME|FILE", "built-in target (line, table, chair, sunshield) or a shape file", "line"}};
+        for (cli::Option& o : cli::model_options(ppo::TrainConfig{}.model)) options.push_back(o);
+        for (cli::Option& o : std::vector<cli::Option>{
        {"path", "graph|dense", "forward on the graph (message passing) or the dense conv2d reference"},
        {"steps", "N", "environment steps (0 = the target's budget)"},
        {"episode", "N", "episode step limit S_max (0 = the target's)"},
@@ -29,7 +30,10 @@ int run_train(int argc, char** argv) {
        {"curriculum", "", "start from perturbed targets, then random starts"},
        {"resume", "", "continue from the latest checkpoint in --out"},
        {"quiet", "", "no progress lines"},
-       {"out", "DIR", "output directory"}});
+       {"out", "DIR", "output directory"}})
+          options.push_back(o);
+        return options;
+      }());
   if (!args.parse(argc, argv)) return 0;
 
   ppo::TrainConfig config;
@@ -41,13 +45,7 @@ int run_train(int argc, char** argv) {
     }
   }
   if (args.has("target") || !args.has("config")) config.target = args.get("target");
-  if (args.has("family")) config.model.family = args.get("family");
-  if (args.has("kernel")) config.model.kernel = int(args.get_int("kernel"));
-  if (args.has("channels")) {
-    const auto list = args.get_int_list("channels");
-    config.model.channels.assign(list.begin(), list.end());
-  }
-  if (args.has("variant")) config.model.variant = args.get("variant");
+  config.model = cli::model_config_from_args(args, config.model);
   if (args.has("path")) config.path = args.get("path");
   if (args.has("steps")) config.total_steps = args.get_int("steps");
   if (args.has("episode")) config.episode_steps = int(args.get_int("episode"));
