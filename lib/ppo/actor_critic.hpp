@@ -1,7 +1,10 @@
 #pragma once
 // The policy as PPO sees it: per-cube logits and per-ensemble values for a batch of ensembles, on the
 // graph path (message passing) or the dense conv2d reference, both over the same parameters.
+#include <cstdint>
 #include <vector>
+
+#include <torch/types.h>
 
 #include "gnn/dense_reference.hpp"
 #include "gnn/graph_batch.hpp"
@@ -19,5 +22,10 @@ struct ActorCritic {
     return dense ? gnn::dense_forward(*net, ensembles) : net->forward(batch);
   }
 };
+
+/// Legal masks stored as uint8 [rows][width] as the bool tensor MaskedCategorical takes (a copy).
+inline torch::Tensor mask_tensor(const std::uint8_t* masks, std::int64_t rows, std::int64_t width) {
+  return torch::from_blob(const_cast<std::uint8_t*>(masks), {rows, width}, torch::kUInt8).to(torch::kBool);
+}
 
 }  // namespace cubeswarm::ppo

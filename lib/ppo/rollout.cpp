@@ -1,21 +1,12 @@
 #include "ppo/rollout.hpp"
+#include "ppo/timing.hpp"
 
-#include <chrono>
 
 #include <torch/torch.h>
 
 #include "gnn/masked_categorical.hpp"
 
 namespace cubeswarm::ppo {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-}  // namespace
-
 RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuffer& buffer,
                               std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma) {
   torch::NoGradGuard no_grad;
@@ -43,9 +34,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
 
     t = Clock::now();
     const gnn::PolicyOutput out = policy.evaluate(current, batch);
-    const torch::Tensor mask =
-        torch::from_blob(const_cast<std::uint8_t*>(envs.masks()), {num_envs, width}, torch::kUInt8).to(torch::kBool);
-    const gnn::MaskedCategorical dist(out.logits, mask, batch);
+    const gnn::MaskedCategorical dist(out.logits, mask_tensor(envs.masks(), num_envs, width), batch);
     const torch::Tensor actions = dist.sample(generator).contiguous();
     const torch::Tensor log_prob = dist.log_prob(actions).to(torch::kFloat).contiguous();
     const torch::Tensor value = out.value.to(torch::kFloat).contiguous();

@@ -1,6 +1,5 @@
 #include "ppo/trainer.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,18 +19,10 @@
 #include "ppo/actor_critic.hpp"
 #include "ppo/rollout.hpp"
 #include "ppo/rollout_buffer.hpp"
+#include "ppo/timing.hpp"
 
 namespace cubeswarm::ppo {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-torch::Tensor mask_tensor(const std::uint8_t* masks, std::int64_t rows, std::int64_t width) {
-  return torch::from_blob(const_cast<std::uint8_t*>(masks), {rows, width}, torch::kUInt8).to(torch::kBool);
-}
 
 double explained_variance(const std::vector<float>& values, const std::vector<float>& returns) {
   double mean_r = 0, mean_d = 0;
