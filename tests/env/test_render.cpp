@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/text.hpp"
+
 #include "env/target.hpp"
 
 namespace cubeswarm::env {
@@ -9,11 +11,7 @@ namespace {
 
 using graph::Cell;
 
-int occurrences(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
+using cubeswarm::testing::occurrences;
 
 TEST(Render, StaticPictureShowsEveryCubeWithItsIndex) {
   const std::vector<Cell> cells = builtin_target("chair").cells;

@@ -2,14 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "support/text.hpp"
+
 namespace cubeswarm::env {
 namespace {
 
-int occurrences(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
+using cubeswarm::testing::occurrences;
 
 TEST(Svg, EscapesAndWritesElementsInOrder) {
   EXPECT_EQ(escape_xml("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");

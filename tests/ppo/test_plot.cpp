@@ -4,14 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "support/text.hpp"
+
 namespace cubeswarm::ppo {
 namespace {
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
+using cubeswarm::testing::occurrences;
 
 TEST(LineCharts, OnePathPerSeriesAndGapsAtNaN) {
   Series a{"a & b", {0, 1, 2, 3}, {1, NAN, 2, 3}, {}, {}, ""};
@@ -19,8 +17,8 @@ TEST(LineCharts, OnePathPerSeriesAndGapsAtNaN) {
   const std::string svg = line_charts_svg({{"left", "x", "y", {a}, false}, {"right", "x", "y", {b}, true}}, "t");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   // Series a: the NaN splits it into two polylines; series b is one, plus its band.
-  EXPECT_EQ(count(svg, "<polyline"), 3);
-  EXPECT_EQ(count(svg, "<polygon"), 1);
+  EXPECT_EQ(occurrences(svg, "<polyline"), 3);
+  EXPECT_EQ(occurrences(svg, "<polygon"), 1);
   EXPECT_NE(svg.find("a &amp; b"), std::string::npos);
 }
 
