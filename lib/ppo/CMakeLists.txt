@@ -12,6 +12,9 @@ add_library(cubeswarm_ppo
   trainer.cpp
   evaluate.cpp
   trained_policy.cpp
+  sweep.cpp
+  morph.cpp
+  study_figures.cpp
 )
 target_include_directories(cubeswarm_ppo PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(cubeswarm_ppo PUBLIC cubeswarm_env cubeswarm_gnn nlohmann_json::nlohmann_json)

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "env/target.hpp"
+
 namespace cubeswarm::gnn {
 // ModelConfig has its own validated JSON form; adapt it for the TrainConfig macro below.
 inline void to_json(nlohmann::json& j, const ModelConfig& m) { j = m.to_json(); }
@@ -34,6 +36,12 @@ void validate(const TrainConfig& c) {
   require(c.curriculum_success > 0 && c.curriculum_success <= 1, "curriculum_success in (0, 1]");
   require(c.threads > 0, "threads must be positive");
   require(c.checkpoint_every >= 0, "checkpoint_every must be non-negative");
+}
+
+TrainConfig with_target_budget(TrainConfig config, const env::Target& target) {
+  if (config.episode_steps == 0) config.episode_steps = target.max_steps;
+  if (config.total_steps == 0) config.total_steps = target.train_steps;
+  return config;
 }
 
 nlohmann::json to_json(const TrainConfig& config) {

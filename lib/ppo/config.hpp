@@ -9,6 +9,10 @@
 
 #include "gnn/model_config.hpp"
 
+namespace cubeswarm::env {
+struct Target;
+}
+
 namespace cubeswarm::ppo {
 
 struct TrainConfig {
@@ -49,6 +53,10 @@ struct TrainConfig {
 
 /// Checks ranges and names (and the model config); throws std::invalid_argument naming the field.
 void validate(const TrainConfig& config);
+
+/// `config` with the budgets left at 0 (episode_steps, total_steps) taken from `target`, as train()
+/// runs it and writes it to config.json.
+TrainConfig with_target_budget(TrainConfig config, const env::Target& target);
 
 /// JSON with every field ("model" nested); from_json accepts a subset and rejects unknown keys.
 nlohmann::json to_json(const TrainConfig& config);

@@ -79,7 +79,8 @@ void draw_panel(env::Svg& svg, const Panel& panel, double ox) {
     // One polyline per run of finite points: NaN leaves a gap.
     std::vector<std::pair<double, double>> run;
     auto flush = [&] {
-      if (!run.empty()) svg.polyline(run, "stroke=\"" + colour + "\" stroke-width=\"1.8\"");
+      if (!run.empty())
+        svg.polyline(run, "stroke=\"" + colour + "\" stroke-width=\"1.8\"" + (s.dashed ? " stroke-dasharray=\"5 4\"" : ""));
       run.clear();
     };
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -87,6 +88,14 @@ void draw_panel(env::Svg& svg, const Panel& panel, double ox) {
       else flush();
     }
     flush();
+    if (s.markers)
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (!std::isfinite(s.y[i])) continue;
+        svg.circle(px(s.x[i]), py(s.y[i]), 3.2, "fill=\"" + colour + "\"");
+        // A band is a whisker here: at isolated points a polygon would not show.
+        if (s.low.size() == s.x.size() && s.high.size() == s.x.size() && std::isfinite(s.low[i]))
+          svg.line(px(s.x[i]), py(s.low[i]), px(s.x[i]), py(s.high[i]), "stroke=\"" + colour + "\" stroke-width=\"1.2\"");
+      }
     if (!s.label.empty())
       svg.text(ox + kLeft + 8, kTop + 16 + 15 * double(k), s.label,
                "font-size=\"11\" text-anchor=\"start\" fill=\"" + colour + "\"");

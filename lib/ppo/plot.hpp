@@ -1,5 +1,5 @@
 #pragma once
-// Line charts as standalone SVG: training curves now, the study's figures later.
+// Line charts as standalone SVG: training curves and the study's figures.
 #include <string>
 #include <vector>
 
@@ -10,6 +10,8 @@ struct Series {
   std::vector<double> x, y;
   std::vector<double> low, high;  ///< optional band (e.g. quartiles), same length as x
   std::string colour;             ///< empty = from the palette
+  bool markers = false;           ///< a dot at every point (series with few points)
+  bool dashed = false;            ///< reference lines (e.g. a paper's reported value)
 };
 
 struct Panel {

@@ -29,4 +29,18 @@ EvalSummary TrainedPolicy::evaluate(EvalConfig config) const {
   return ppo::evaluate(*impl_->net, impl_->target, config);
 }
 
+nlohmann::json TrainedPolicy::repair(EvalConfig config, const std::vector<int>& perturbations) const {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int m : perturbations) {
+    if (m <= 0) throw std::invalid_argument("repair perturbations must be positive, got " + std::to_string(m));
+    config.start = env::InitialDistribution::perturbed(m);
+    nlohmann::json row = to_json(evaluate(config));
+    row["moves"] = row["moves_per_cube"].is_number()
+                       ? nlohmann::json(row["moves_per_cube"].get<double>() * impl_->target.size())
+                       : nlohmann::json(nullptr);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 }  // namespace cubeswarm::ppo

@@ -51,8 +51,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   // ---- set-up: target, budget, environments, network, optimiser, storage ----
   validate(config);
   const env::Target target = env::resolve_target(config.target);
-  if (config.episode_steps == 0) config.episode_steps = target.max_steps;
-  if (config.total_steps == 0) config.total_steps = target.train_steps;
+  config = with_target_budget(std::move(config), target);
   const int num_envs = config.num_envs, n_steps = config.n_steps, N = target.size();
   const long long steps_per_update = 1LL * n_steps * num_envs;
   const int num_updates = int((config.total_steps + steps_per_update - 1) / steps_per_update);

@@ -22,5 +22,14 @@ TEST(LineCharts, OnePathPerSeriesAndGapsAtNaN) {
   EXPECT_NE(svg.find("a &amp; b"), std::string::npos);
 }
 
+TEST(LineCharts, MarkersWithWhiskersAndDashedReferences) {
+  Series points{"points", {1, 2}, {0.5, 0.8}, {0.4, 0.7}, {0.6, 0.9}, "", true};
+  Series reference{"m", {1, 2}, {1, 2}, {}, {}, "#aaa", false, true};
+  const std::string svg = line_charts_svg({{"p", "x", "y", {points, reference}, true}}, "t");
+  EXPECT_EQ(occurrences(svg, "<circle"), 2);             // one dot per point
+  EXPECT_EQ(occurrences(svg, "stroke-dasharray"), 1);    // only the reference is dashed
+  EXPECT_EQ(occurrences(svg, "stroke-width=\"1.2\""), 2); // a whisker per point for the band
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo

@@ -1,5 +1,5 @@
 # Command-line tests: the real binary run through popen (tests/support/cli_runner.hpp).
-foreach(name test_cli_env test_cli_gnn test_cli_ppo)
+foreach(name test_cli_env test_cli_gnn test_cli_ppo test_cli_sweep)
   cubeswarm_test(${name}
     SOURCES ${name}.cpp
     LIBS nlohmann_json::nlohmann_json)

@@ -7,7 +7,7 @@
 #include "cubeswarm/eval_options.hpp"
 #include "cubeswarm/target_option.hpp"
 #include "env/render.hpp"
-#include "ppo/trained_policy.hpp"
+#include "ppo/morph.hpp"
 
 namespace cubeswarm {
 namespace {
@@ -36,32 +36,23 @@ int run_morph(int argc, char** argv) {
   if (dirs.empty()) throw cli::UsageError("--models needs at least one model directory");
   const std::string out = args.get("out");
 
-  std::vector<std::vector<graph::Cell>> frames{from.cells};
-  nlohmann::json stages = nlohmann::json::array();
-  std::string title = from.name;
-  for (const std::string& dir : dirs) {
-    const ppo::TrainedPolicy model(dir);
-    const env::Target& target = model.target();
-    if (target.size() != from.size())
-      throw cli::UsageError("model " + dir + " is for '" + target.name + "' with " + std::to_string(target.size()) +
-                            " cubes, the ensemble has " + std::to_string(from.size()));
-    ppo::EvalConfig config = cli::eval_config_from_args(args, model.receptive_radius());
-    config.episodes = 1;
-    config.start_cells = frames.back();
-    config.record_paths = true;
-    config.optimal = false;
-    const ppo::EvalSummary run = model.evaluate(config);
-    const ppo::EpisodeResult& result = run.results.front();
-    frames.insert(frames.end(), result.path.begin() + 1, result.path.end());
-    stages.push_back({{"model", dir}, {"target", target.name}, {"success", result.success}, {"moves", result.moves}});
-    title += " → " + target.name + " (" + std::to_string(result.moves) + (result.success ? "" : ", failed") + ")";
-    if (!result.success) break;
+  const ppo::EvalConfig config = cli::eval_config_from_args(args, -1);
+  std::optional<int> radius;
+  if (args.has("radius")) radius = config.radius;
+  ppo::MorphResult morph;
+  try {
+    morph = ppo::morph_chain(from, dirs, config, radius);
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(e.what());
   }
   env::RenderOptions render;
-  render.title = title;
+  render.title = morph.title;
   render.seconds_per_frame = 0.25;
-  cli::write_file_atomically(out, env::render_animation_svg(frames, render));
-  std::cout << nlohmann::json{{"from", from.name}, {"stages", stages}, {"frames", frames.size()}, {"out", out}}.dump()
+  cli::write_file_atomically(out, env::render_animation_svg(morph.frames, render));
+  nlohmann::json stages = nlohmann::json::array();
+  for (const ppo::MorphStage& s : morph.stages)
+    stages.push_back({{"model", s.model_dir}, {"target", s.target}, {"success", s.success}, {"moves", s.moves}});
+  std::cout << nlohmann::json{{"from", from.name}, {"stages", stages}, {"frames", morph.frames.size()}, {"out", out}}.dump()
             << "\n";
   return 0;
 }

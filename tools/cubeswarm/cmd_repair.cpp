@@ -28,16 +28,15 @@ int run_repair(int argc, char** argv) {
   config.episodes = int(args.get_int("episodes"));
   if (config.episodes <= 0) throw cli::UsageError("--episodes must be positive");
 
-  nlohmann::json rows = nlohmann::json::array();
+  std::vector<int> perturbations;
   for (long long m : args.get_int_list("perturb")) {
     if (m <= 0) throw cli::UsageError("--perturb values must be positive, got " + std::to_string(m));
-    config.start = env::InitialDistribution::perturbed(int(m));
-    nlohmann::json row = ppo::to_json(model.evaluate(config));
-    const double per_cube = row["moves_per_cube"].is_number() ? row["moves_per_cube"].get<double>() : 0;
-    row["moves"] = row["moves_per_cube"].is_number() ? nlohmann::json(per_cube * target.size()) : nlohmann::json(nullptr);
-    rows.push_back(row);
-    std::cerr << "[repair] m = " << m << ": success " << row["success_rate"] << ", moves " << row["moves"] << "\n";
+    perturbations.push_back(int(m));
   }
+  const nlohmann::json rows = model.repair(config, perturbations);
+  for (const nlohmann::json& row : rows)
+    std::cerr << "[repair] m = " << row["perturbation"] << ": success " << row["success_rate"] << ", moves "
+              << row["moves"] << "\n";
   std::cout << nlohmann::json{{"model", args.get("model")}, {"target", target.name}, {"repairs", rows}}.dump() << "\n";
   return 0;
 }

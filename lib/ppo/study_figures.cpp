@@ -1,0 +1,351 @@
+#include "ppo/study_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include "env/render.hpp"
+#include "gnn/model_files.hpp"
+#include "graph/file_io.hpp"
+#include "ppo/metrics.hpp"
+#include "ppo/morph.hpp"
+#include "ppo/plot.hpp"
+#include "ppo/sweep.hpp"
+
+namespace cubeswarm::ppo {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+const double kNaN = std::nan("");
+
+double number(const json& row, const std::string& key) {
+  if (!row.contains(key)) throw std::invalid_argument("results row lacks the column \"" + key + "\"");
+  return row.at(key).is_number() ? row.at(key).get<double>() : kNaN;
+}
+
+std::string text(const json& row, const std::string& key) {
+  if (!row.contains(key) || !row.at(key).is_string())
+    throw std::invalid_argument("results row lacks the text column \"" + key + "\"");
+  return row.at(key).get<std::string>();
+}
+
+gnn::ModelConfig model_of(const json& row) {
+  gnn::ModelConfig m;
+  m.family = text(row, "family");
+  m.kernel = int(number(row, "kernel"));
+  m.variant = text(row, "variant");
+  std::stringstream channels(text(row, "channels"));
+  for (std::string c; std::getline(channels, c, '-');) m.channels.push_back(std::stoll(c));
+  return m;
+}
+
+// "cnn 3×3" (the paper's series: one per tying and kernel, sorted by radius).
+std::string family_label(const json& row) {
+  const int k = int(number(row, "kernel"));
+  std::string label = text(row, "family") + " " + std::to_string(k) + "×" + std::to_string(k);
+  if (text(row, "variant") != "exact") label += " (" + text(row, "variant") + ")";
+  return label;
+}
+
+std::string run_dir(const StudyFigureOptions& options, const json& row) {
+  return options.runs_dir + "/" + run_subdir(text(row, "target"), model_of(row), std::uint64_t(number(row, "seed")));
+}
+
+// Linear interpolation between order statistics (NumPy's default); NaN for no values.
+double quantile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const std::size_t i = std::size_t(pos);
+  return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
+template <class Key>
+std::vector<Key> in_order_of_appearance(const std::vector<json>& rows, Key (*key)(const json&)) {
+  std::vector<Key> keys;
+  for (const json& row : rows)
+    if (std::find(keys.begin(), keys.end(), key(row)) == keys.end()) keys.push_back(key(row));
+  return keys;
+}
+std::string target_of(const json& row) { return text(row, "target"); }
+std::string model_label_of(const json& row) { return model_label(model_of(row)); }
+std::string family_of(const json& row) { return family_label(row); }
+
+// Median and quartiles of y over groups of rows, against x: one point per distinct x.
+Series quartile_series(const std::string& label, const std::map<double, std::vector<double>>& values_at_x) {
+  Series s;
+  s.label = label;
+  s.markers = true;
+  for (const auto& [x, values] : values_at_x) {
+    s.x.push_back(x);
+    s.y.push_back(quantile(values, 0.5));
+    s.low.push_back(quantile(values, 0.25));
+    s.high.push_back(quantile(values, 0.75));
+  }
+  return s;
+}
+
+std::string write_svg(const StudyFigureOptions& options, const std::string& name, const std::string& svg) {
+  const std::string path = options.out_dir + "/" + name;
+  write_file_atomically(path, svg);
+  return path;
+}
+
+// Fig. 4: one metric against the local radius, a panel per target and a series per family.
+std::string locality_figure(const std::vector<json>& rows, const StudyFigureOptions& options, const std::string& name,
+                            const std::string& column, const std::string& y_label, double min_success) {
+  std::vector<Panel> panels;
+  for (const std::string& target : in_order_of_appearance(rows, target_of)) {
+    Panel panel{target, "local radius", y_label, {}, column == "success_rate"};
+    for (const std::string& family : in_order_of_appearance(rows, family_of)) {
+      std::map<double, std::vector<double>> by_radius;
+      for (const json& row : rows)
+        if (target_of(row) == target && family_label(row) == family && number(row, "success_rate") >= min_success)
+          by_radius[number(row, "radius")].push_back(number(row, column));
+      if (!by_radius.empty()) panel.series.push_back(quartile_series(family, by_radius));
+    }
+    if (column == "moves_per_cube" && std::isfinite(paper_moves_per_cube(target))) {
+      Series paper{"paper, best model (mr 5×5, r = 4)", {4}, {paper_moves_per_cube(target)}, {}, {}, "#888", true};
+      panel.series.push_back(paper);
+    }
+    panels.push_back(panel);
+  }
+  std::string title = "median and quartiles over seeds";
+  if (min_success > 0) title += "; runs with success rate >= " + std::to_string(int(std::lround(100 * min_success))) + "%";
+  return write_svg(options, name, line_charts_svg(panels, title));
+}
+
+// Fig. 5: a training metric against environment steps, median and quartiles over seeds.
+std::string training_figure(const std::vector<json>& rows, const StudyFigureOptions& options, const std::string& name,
+                            double UpdateLog::*metric, const std::string& y_label) {
+  std::vector<Panel> panels;
+  for (const std::string& target : in_order_of_appearance(rows, target_of)) {
+    Panel panel{target, "environment steps", y_label, {}, false};
+    for (const std::string& label : in_order_of_appearance(rows, model_label_of)) {
+      std::map<double, std::vector<double>> by_steps;
+      for (const json& row : rows) {
+        if (target_of(row) != target || model_label_of(row) != label) continue;
+        for (const UpdateLog& log : read_metrics_csv(run_dir(options, row) + "/metrics.csv", 1 << 30))
+          by_steps[double(log.steps)].push_back(log.*metric);
+      }
+      if (by_steps.empty()) continue;
+      Series s = quartile_series(label, by_steps);
+      s.markers = false;
+      panel.series.push_back(s);
+    }
+    panels.push_back(panel);
+  }
+  return write_svg(options, name, line_charts_svg(panels, "training episodes; median (line) and quartiles (band) over seeds"));
+}
+
+std::vector<int> repair_perturbations(const std::vector<json>& rows) {
+  std::set<int> ms;
+  const std::string prefix = "repair_moves_m";
+  for (const json& row : rows)
+    for (const auto& [key, value] : row.items())
+      if (key.rfind(prefix, 0) == 0) ms.insert(std::stoi(key.substr(prefix.size())));
+  return {ms.begin(), ms.end()};
+}
+
+// Fig. 6: moves to repair m random moves, for runs that repair at least min_success of the starts.
+std::string repair_figure(const std::vector<json>& rows, const StudyFigureOptions& options) {
+  const std::vector<int> ms = repair_perturbations(rows);
+  std::vector<Panel> panels;
+  for (const std::string& target : in_order_of_appearance(rows, target_of)) {
+    Panel panel{target, "perturbation m (random moves)", "moves to repair", {}, true};
+    std::map<double, std::vector<double>> optimum;
+    for (const std::string& label : in_order_of_appearance(rows, model_label_of)) {
+      std::map<double, std::vector<double>> by_m;
+      for (const json& row : rows) {
+        if (target_of(row) != target || model_label_of(row) != label) continue;
+        for (int m : ms) {
+          const std::string suffix = "_m" + std::to_string(m);
+          if (number(row, "repair_success" + suffix) < options.repair_min_success) continue;
+          by_m[m].push_back(number(row, "repair_moves" + suffix));
+          optimum[m].push_back(number(row, "repair_optimal_moves" + suffix));
+        }
+      }
+      if (!by_m.empty()) panel.series.push_back(quartile_series(label, by_m));
+    }
+    if (!optimum.empty()) {
+      Series exact = quartile_series("exact optimum (same starts)", optimum);
+      exact.low.clear(), exact.high.clear();
+      exact.colour = "#444", exact.dashed = true;
+      panel.series.push_back(exact);
+    }
+    Series m_line{"m (the moves that perturbed it)", {}, {}, {}, {}, "#aaa", false, true};
+    for (int m : ms) m_line.x.push_back(m), m_line.y.push_back(m);
+    panel.series.push_back(m_line);
+    panels.push_back(panel);
+  }
+  char title[160];
+  std::snprintf(title, sizeof title, "median and quartiles over seeds of runs repairing >= %.0f%% of the starts",
+                100 * options.repair_min_success);
+  return write_svg(options, "fig6-repair.svg", line_charts_svg(panels, title));
+}
+
+// The best run (success, then fewest moves) of `label` on `target`, or null.
+const json* best_run(const std::vector<json>& rows, const std::string& target, const std::string& label) {
+  const json* best = nullptr;
+  for (const json& row : rows) {
+    if (target_of(row) != target || model_label_of(row) != label) continue;
+    auto key = [](const json& r) {
+      const double moves = number(r, "moves_per_cube");
+      return std::make_pair(number(r, "success_rate"), std::isfinite(moves) ? -moves : -1e300);
+    };
+    if (!best || key(row) > key(*best)) best = &row;
+  }
+  return best;
+}
+
+std::string morph_figure(const std::vector<json>& rows, const StudyFigureOptions& options) {
+  if (options.morph_targets.size() < 2) return "";
+  std::string label = options.morph_model;
+  if (label.empty()) {  // the label with the best mean success over the chain's model targets
+    double best = -1;
+    for (const std::string& candidate : in_order_of_appearance(rows, model_label_of)) {
+      double sum = 0;
+      int n = 0;
+      for (const json& row : rows)
+        if (model_label_of(row) == candidate &&
+            std::find(options.morph_targets.begin() + 1, options.morph_targets.end(), target_of(row)) !=
+                options.morph_targets.end())
+          sum += number(row, "success_rate"), ++n;
+      if (n > 0 && sum / n > best) best = sum / n, label = candidate;
+    }
+  }
+  std::vector<std::string> dirs;
+  for (std::size_t i = 1; i < options.morph_targets.size(); ++i) {
+    const json* run = best_run(rows, options.morph_targets[i], label);
+    if (!run || !fs::exists(run_dir(options, *run) + "/model/model.json")) return "";
+    dirs.push_back(run_dir(options, *run));
+  }
+  EvalConfig config;
+  config.mode = options.morph_mode;
+  const MorphResult morph = morph_chain(env::resolve_target(options.morph_targets.front()), dirs, config, std::nullopt);
+  env::RenderOptions render;
+  render.title = morph.title + " — " + label + ", " + to_string(options.morph_mode);
+  render.seconds_per_frame = 0.25;
+  return write_svg(options, "morph.svg", env::render_animation_svg(morph.frames, render));
+}
+
+// Table 1: SPEC §5's layouts, counted by creating each model and reading it back as `cubeswarm info` does.
+std::string model_size_table(const StudyFigureOptions& options) {
+  struct Layout {
+    const char* family;
+    int kernel;
+    std::vector<std::int64_t> channels;
+    long paper;
+  };
+  const std::vector<Layout> layouts = {
+      {"cnn", 3, {1, 8192, 32}, 344195},          {"cnn", 3, {1, 64, 512, 32}, 312579},
+      {"cnn", 3, {1, 64, 256, 128, 32}, 447619},  {"cnn", 3, {1, 64, 128, 128, 64, 32}, 298051},
+      {"cnn", 3, {1, 64, 256, 128, 64, 32}, 519363}, {"rot", 3, {1, 8192, 32}, 295043},
+      {"rot", 3, {1, 64, 512, 32}, 115587},       {"rot", 3, {1, 64, 256, 128, 32}, 152323},
+      {"rot", 3, {1, 64, 256, 128, 64, 32}, 174915}, {"mr", 5, {1, 8192, 32}, 589987},
+      {"mr", 5, {1, 64, 512, 32}, 492707}};
+  std::ostringstream md;
+  md << "| family | k | layout | radius | parameters (cubeswarm info) | paper's Table 1 | float32 size |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  const fs::path scratch = fs::temp_directory_path() / ("cubeswarm-table1-" + std::to_string(::getpid()));
+  for (const Layout& layout : layouts) {
+    const gnn::ModelConfig config{layout.family, layout.kernel, layout.channels, "exact"};
+    gnn::create_model(config, 0, scratch.string());
+    const json info = gnn::model_info(scratch.string());
+    std::string channels;
+    for (std::int64_t c : layout.channels) channels += (channels.empty() ? "" : ", ") + std::to_string(c);
+    char size[32];
+    std::snprintf(size, sizeof size, "%.2f MB", 4.0 * info.at("parameters").get<double>() / 1e6);
+    md << "| " << layout.family << " | " << layout.kernel << "×" << layout.kernel << " | [" << channels << "] | "
+       << info.at("radius") << " | " << info.at("parameters") << " | " << layout.paper << " | " << size << " |\n";
+  }
+  fs::remove_all(scratch);
+  md << "\nThe paper's two mr rows hold 33 parameters more than its text describes (one extra 32→1 linear map; SPEC §5).\n";
+  const std::string path = options.out_dir + "/table1-model-sizes.md";
+  write_file_atomically(path, md.str());
+  return path;
+}
+
+std::string cell(double v, const char* format) {
+  if (!std::isfinite(v)) return "–";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// One row per target and model: medians over seeds, with the range of the success rate.
+std::string summary_table(const std::vector<json>& rows, const StudyFigureOptions& options) {
+  const std::vector<int> ms = repair_perturbations(rows);
+  std::ostringstream md;
+  md << "| target | model | radius | seeds | success (median, min–max) | moves/cube | optimum/cube | moves / optimum |"
+     << " sample success | unstuck success |";
+  for (int m : ms) md << " repair m=" << m << " |";
+  md << " train time |\n|---|---|---|---|---|---|---|---|---|---|";
+  for (std::size_t i = 0; i < ms.size(); ++i) md << "---|";
+  md << "---|\n";
+  for (const std::string& target : in_order_of_appearance(rows, target_of))
+    for (const std::string& label : in_order_of_appearance(rows, model_label_of)) {
+      std::map<std::string, std::vector<double>> columns;
+      int seeds = 0, radius = 0;
+      for (const json& row : rows) {
+        if (target_of(row) != target || model_label_of(row) != label) continue;
+        ++seeds;
+        radius = int(number(row, "radius"));
+        for (const auto& [key, value] : row.items())
+          if (value.is_number() || value.is_null()) columns[key].push_back(number(row, key));
+      }
+      if (seeds == 0) continue;
+      auto median = [&](const std::string& key) { return columns.count(key) ? quantile(columns[key], 0.5) : kNaN; };
+      const std::vector<double>& success = columns["success_rate"];
+      md << "| " << target << " | " << label << " | " << radius << " | " << seeds << " | "
+         << cell(100 * median("success_rate"), "%.1f%%") << " (" << cell(100 * quantile(success, 0), "%.1f") << "–"
+         << cell(100 * quantile(success, 1), "%.1f") << ") | " << cell(median("moves_per_cube"), "%.2f") << " | "
+         << cell(median("optimal_moves_per_cube"), "%.2f") << " | " << cell(median("optimal_ratio"), "%.2f") << " | "
+         << cell(100 * median("success_rate_sample"), "%.1f%%") << " | "
+         << cell(100 * median("success_rate_unstuck"), "%.1f%%") << " |";
+      for (int m : ms) md << " " << cell(median("repair_moves_m" + std::to_string(m)), "%.2f") << " |";
+      md << " " << cell(median("train_seconds"), "%.0f s") << " |\n";
+    }
+  md << "\nMedians over seeds. Moves per cube and moves / optimum over successful episodes (500 per run, greedy,\n"
+        "masks from the local check at the model's radius); repair columns: moves to restore the target after m\n"
+        "random moves (greedy, medians over seeds of each run's mean over its successes).\n";
+  const std::string path = options.out_dir + "/summary.md";
+  write_file_atomically(path, md.str());
+  return path;
+}
+
+}  // namespace
+
+double paper_moves_per_cube(const std::string& target) {
+  static const std::map<std::string, double> reported = {{"line", 1.89}, {"table", 2.17}, {"chair", 1.43}, {"sunshield", 1.01}};
+  const auto it = reported.find(target);
+  return it == reported.end() ? kNaN : it->second;
+}
+
+std::vector<std::string> write_study_figures(const std::vector<json>& rows, const StudyFigureOptions& options) {
+  if (rows.empty()) throw std::invalid_argument("the results table has no rows (no finished runs)");
+  fs::create_directories(options.out_dir);
+  std::vector<std::string> written = {
+      locality_figure(rows, options, "fig4-success.svg", "success_rate", "success rate", 0),
+      locality_figure(rows, options, "fig4-moves.svg", "moves_per_cube", "moves per cube", options.moves_min_success),
+      locality_figure(rows, options, "fig4-optimal-ratio.svg", "optimal_ratio", "moves / exact optimum",
+                      options.moves_min_success),
+      training_figure(rows, options, "fig5-return.svg", &UpdateLog::episode_return, "mean episode return"),
+      training_figure(rows, options, "fig5-success.svg", &UpdateLog::success_rate, "training success rate"),
+      repair_figure(rows, options),
+      model_size_table(options),
+      summary_table(rows, options)};
+  if (const std::string morph = morph_figure(rows, options); !morph.empty()) written.push_back(morph);
+  return written;
+}
+
+}  // namespace cubeswarm::ppo

@@ -1,0 +1,105 @@
+#include "ppo/study_figures.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "ppo/metrics.hpp"
+#include "ppo/sweep.hpp"
+#include "support/text.hpp"
+
+namespace cubeswarm::ppo {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using cubeswarm::testing::occurrences;
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Three seeds of one model on the line, as a sweep would tabulate them, with their metrics.csv.
+struct StudyFixture : ::testing::Test {
+  std::string root = ::testing::TempDir() + "cubeswarm_figures_" + std::to_string(::getpid());
+  std::vector<json> rows;
+  StudyFigureOptions options;
+
+  void SetUp() override {
+    fs::remove_all(root);
+    const gnn::ModelConfig model{"cnn", 3, {1, 8, 32}, "exact"};
+    const double success[] = {0.5, 0.7, 0.9}, moves[] = {2, 3, 4};
+    for (int seed = 0; seed < 3; ++seed) {
+      rows.push_back({{"target", "line"}, {"family", "cnn"}, {"kernel", 3}, {"channels", "1-8-32"},
+                      {"variant", "exact"}, {"layers", 1}, {"radius", 1}, {"seed", seed},
+                      {"success_rate", success[seed]}, {"moves_per_cube", moves[seed]},
+                      {"optimal_moves_per_cube", 1.5}, {"optimal_ratio", moves[seed] / 1.5},
+                      {"success_rate_sample", 1.0}, {"repair_success_m1", 1.0}, {"repair_moves_m1", 1.0 + seed},
+                      {"repair_optimal_moves_m1", 1.0}, {"repair_ratio_m1", 1.0 + seed}, {"train_seconds", 60}});
+      const std::string dir = root + "/runs/" + run_subdir("line", model, std::uint64_t(seed));
+      fs::create_directories(dir);
+      std::vector<UpdateLog> log(4);
+      for (int u = 0; u < 4; ++u) log[u].update = u + 1, log[u].steps = 2048 * (u + 1), log[u].episode_return = u + seed;
+      write_metrics_csv(dir + "/metrics.csv", log);
+    }
+    options.out_dir = root + "/figures";
+    options.runs_dir = root + "/runs";
+  }
+  void TearDown() override { fs::remove_all(root); }
+};
+
+TEST_F(StudyFixture, WritesEveryFigureAndSkipsTheMorphWithoutModels) {
+  const std::vector<std::string> written = write_study_figures(rows, options);
+  for (const char* name : {"fig4-success.svg", "fig4-moves.svg", "fig4-optimal-ratio.svg", "fig5-return.svg",
+                           "fig5-success.svg", "fig6-repair.svg", "table1-model-sizes.md", "summary.md"}) {
+    const std::string path = options.out_dir + "/" + name;
+    EXPECT_NE(std::find(written.begin(), written.end(), path), written.end()) << name;
+    EXPECT_TRUE(fs::exists(path)) << name;
+  }
+  EXPECT_FALSE(fs::exists(options.out_dir + "/morph.svg"));  // the rows' runs have no models
+}
+
+TEST_F(StudyFixture, SummaryHoldsMediansOverSeeds) {
+  write_study_figures(rows, options);
+  const std::string summary = read(options.out_dir + "/summary.md");
+  // success 0.5, 0.7, 0.9: median 70%, range 50–90; moves 2, 3, 4: median 3; repair 1, 2, 3: median 2.
+  EXPECT_NE(summary.find("| line | cnn3-1-8-32 | 1 | 3 | 70.0% (50.0–90.0) | 3.00 | 1.50 | 2.00 | 100.0% | – | 2.00 | 60 s |"),
+            std::string::npos)
+      << summary;
+}
+
+TEST_F(StudyFixture, MovesAgainstRadiusOnlyForSuccessfulRunsWithThePapersValue) {
+  write_study_figures(rows, options);
+  const std::string moves = read(options.out_dir + "/fig4-moves.svg");
+  EXPECT_NE(moves.find("paper, best model"), std::string::npos);
+  // One family point (the single run at >= 80% success) and the paper's point.
+  EXPECT_EQ(occurrences(moves, "<circle"), 2);
+  EXPECT_NE(moves.find("success rate &gt;= 80%"), std::string::npos);
+}
+
+TEST_F(StudyFixture, ModelSizeTableMatchesSpec) {
+  write_study_figures(rows, options);
+  const std::string table = read(options.out_dir + "/table1-model-sizes.md");
+  EXPECT_NE(table.find("| cnn | 3×3 | [1, 64, 512, 32] | 2 | 312579 | 312579 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| mr | 5×5 | [1, 64, 512, 32] | 4 | 492674 | 492707 |"), std::string::npos) << table;
+}
+
+TEST_F(StudyFixture, RowsWithoutTheSweepsColumnsAreRejected) {
+  rows[1].erase("radius");
+  try {
+    write_study_figures(rows, options);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("\"radius\""), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(write_study_figures({}, options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cubeswarm::ppo

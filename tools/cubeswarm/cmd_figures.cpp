@@ -1,0 +1,68 @@
+// cubeswarm figures: the paper's figures and tables (Fig. 4, 5, 6, a morph, Table 1) from a sweep's
+// results table.
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "cubeswarm/cli.hpp"
+#include "ppo/study_figures.hpp"
+
+namespace cubeswarm {
+namespace {
+
+int run_figures(int argc, char** argv) {
+  cli::ArgParser args(
+      "figures",
+      "Draws the study's figures from the results table of `cubeswarm sweep` into --out: fig4-success.svg,\n"
+      "fig4-moves.svg, fig4-optimal-ratio.svg (against the local radius), fig5-return.svg, fig5-success.svg\n"
+      "(training curves, median and quartiles over seeds), fig6-repair.svg (repair moves for each m),\n"
+      "morph.svg (the --morph chain with the best run of --morph-model per target), table1-model-sizes.md and\n"
+      "summary.md. Training curves and the morph read the run directories (metrics.csv, model/) under --runs.\n"
+      "Prints {\"written\": [paths]} on stdout.",
+      {{"results", "FILE.json", "results.json written by cubeswarm sweep", "runs/sweep/results.json"},
+       {"runs", "DIR", "the sweep's --out holding the run directories (default: the folder of --results)"},
+       {"out", "DIR", "where the figures go", "docs/figures"},
+       {"morph", "FROM,T1,...", "start shape (name or file) and the target names whose models run in turn ('none': no morph)", "table,chair,line"},
+       {"morph-model", "LABEL", "model label of the morph (e.g. cnn3-1-64-512-32; default: best mean success)"},
+       {"mode", "greedy|sample|unstuck", "action choice of the morph", "greedy"}});
+  if (!args.parse(argc, argv)) return 0;
+  const std::string results_path = args.get("results");
+  nlohmann::json results;
+  try {
+    results = nlohmann::json::parse(cli::read_file(results_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw cli::InputError("--results " + results_path + " is not valid JSON: " + e.what());
+  }
+  if (!results.is_object() || !results.contains("rows") || !results["rows"].is_array())
+    throw cli::InputError("--results " + results_path + " has no \"rows\" array (is it a sweep's results.json?)");
+
+  ppo::StudyFigureOptions options;
+  options.out_dir = args.get("out");
+  options.runs_dir = args.has("runs") ? args.get("runs") : std::filesystem::path(results_path).parent_path().string();
+  if (options.runs_dir.empty()) options.runs_dir = ".";
+  options.morph_targets.clear();
+  if (args.get("morph") != "none") {
+    std::stringstream list(args.get("morph"));
+    for (std::string t; std::getline(list, t, ',');) options.morph_targets.push_back(t);
+    if (options.morph_targets.size() < 2) throw cli::UsageError("--morph needs a start shape and at least one target");
+  }
+  if (args.has("morph-model")) options.morph_model = args.get("morph-model");
+  try {
+    options.morph_mode = ppo::parse_action_mode(args.get("mode"));
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(std::string("--mode: ") + e.what());
+  }
+  std::vector<std::string> written;
+  try {
+    written = ppo::write_study_figures(results["rows"].get<std::vector<nlohmann::json>>(), options);
+  } catch (const std::invalid_argument& e) {
+    throw cli::InputError("--results " + results_path + ": " + e.what());
+  }
+  std::cout << nlohmann::json{{"written", written}}.dump() << "\n";
+  return 0;
+}
+
+const bool registered = cli::register_command({"figures", "draw the study's figures and tables from sweep results", run_figures});
+
+}  // namespace
+}  // namespace cubeswarm
