@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/text.hpp"
+
 namespace cubeswarm::env {
 namespace {
 
@@ -49,11 +51,9 @@ TEST(Target, ChairCellsWithRowZeroOnTop) {
 
 TEST(Target, DataFilesEqualTheEmbeddedBuiltins) {
   for (const std::string& name : builtin_target_names()) {
-    std::ifstream file(std::string(CUBESWARM_DATA_DIR) + "/targets/" + name + ".txt");
-    ASSERT_TRUE(file) << name;
-    std::stringstream text;
-    text << file.rdbuf();
-    EXPECT_EQ(text.str(), builtin_target_ascii(name)) << name;
+    EXPECT_EQ(cubeswarm::testing::file_text(std::string(CUBESWARM_DATA_DIR) + "/targets/" + name + ".txt"),
+              builtin_target_ascii(name))
+        << name;
   }
 }
 

@@ -16,14 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using cubeswarm::testing::file_text;
 using cubeswarm::testing::occurrences;
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Three seeds of one model on the line, as a sweep would tabulate them, with their metrics.csv.
 struct StudyFixture : ::testing::Test {
@@ -67,7 +61,7 @@ TEST_F(StudyFixture, WritesEveryFigureAndSkipsTheMorphWithoutModels) {
 
 TEST_F(StudyFixture, SummaryHoldsMediansOverSeeds) {
   write_study_figures(rows, options);
-  const std::string summary = read(options.out_dir + "/summary.md");
+  const std::string summary = file_text(options.out_dir + "/summary.md");
   // success 0.5, 0.7, 0.9: median 70%, range 50–90; moves 2, 3, 4: median 3; repair 1, 2, 3: median 2.
   EXPECT_NE(summary.find("| line | cnn3-1-8-32 | 1 | 3 | 70.0% (50.0–90.0) | 3.00 | 1.50 | 2.00 | 100.0% | – | 2.00 | 60 s |"),
             std::string::npos)
@@ -76,7 +70,7 @@ TEST_F(StudyFixture, SummaryHoldsMediansOverSeeds) {
 
 TEST_F(StudyFixture, MovesAgainstRadiusOnlyForSuccessfulRunsWithThePapersValue) {
   write_study_figures(rows, options);
-  const std::string moves = read(options.out_dir + "/fig4-moves.svg");
+  const std::string moves = file_text(options.out_dir + "/fig4-moves.svg");
   EXPECT_NE(moves.find("paper, best model"), std::string::npos);
   // One family point (the single run at >= 80% success) and the paper's point.
   EXPECT_EQ(occurrences(moves, "<circle"), 2);
@@ -85,7 +79,7 @@ TEST_F(StudyFixture, MovesAgainstRadiusOnlyForSuccessfulRunsWithThePapersValue) 
 
 TEST_F(StudyFixture, ModelSizeTableMatchesSpec) {
   write_study_figures(rows, options);
-  const std::string table = read(options.out_dir + "/table1-model-sizes.md");
+  const std::string table = file_text(options.out_dir + "/table1-model-sizes.md");
   EXPECT_NE(table.find("| cnn | 3×3 | [1, 64, 512, 32] | 2 | 312579 | 312579 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| mr | 5×5 | [1, 64, 512, 32] | 4 | 492674 | 492707 |"), std::string::npos) << table;
 }

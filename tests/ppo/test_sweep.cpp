@@ -97,10 +97,7 @@ TEST(SweepResults, CsvKeepsColumnOrderAndWritesNullAsEmpty) {
   ordered_json a = {{"target", "line"}, {"seed", 0}, {"success_rate", 0.5}, {"moves_per_cube", nullptr}};
   ordered_json b = {{"target", "a,b"}, {"seed", 1}, {"success_rate", 1.0}, {"moves_per_cube", 2.25}, {"extra", 7}};
   write_results(dir, {a, b}, 5);
-  std::ifstream csv(dir + "/results.csv");
-  std::stringstream text;
-  text << csv.rdbuf();
-  EXPECT_EQ(text.str(),
+  EXPECT_EQ(cubeswarm::testing::file_text(dir + "/results.csv"),
             "target,seed,success_rate,moves_per_cube,extra\n"
             "line,0,0.5,,\n"
             "\"a,b\",1,1.0,2.25,7\n");

@@ -2,6 +2,8 @@
 // Runs the real build/bin/cubeswarm (path in CUBESWARM_BINARY) as a user would, through popen.
 #include <gtest/gtest.h>
 
+#include "support/text.hpp"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -47,11 +49,6 @@ inline Result run(const std::string& args, const std::string& input = "") {
   return r;
 }
 
-inline std::string stderr_text() {
-  std::ifstream f(temp_path("cli_stderr.txt"));
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+inline std::string stderr_text() { return file_text(temp_path("cli_stderr.txt")); }
 
 }  // namespace cubeswarm::testing

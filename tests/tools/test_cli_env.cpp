@@ -116,17 +116,12 @@ TEST(CliRender, PictureAnimationAndNoHalfWrittenFile) {
   const std::string svg = temp_path("render.svg");
   std::remove(svg.c_str());
   EXPECT_EQ(run("render --out " + svg + " --target line", kBentLine + "\n").status, 0);
-  std::ifstream picture(svg);
-  std::stringstream text;
-  text << picture.rdbuf();
-  EXPECT_NE(text.str().find("</svg>"), std::string::npos);
-  EXPECT_EQ(text.str().find("<animate"), std::string::npos);
+  const std::string picture = file_text(svg);
+  EXPECT_NE(picture.find("</svg>"), std::string::npos);
+  EXPECT_EQ(picture.find("<animate"), std::string::npos);
 
   EXPECT_EQ(run("render --out " + svg, kBentLine + "\n" + kLine + "\n").status, 0);
-  std::ifstream animation(svg);
-  std::stringstream anim;
-  anim << animation.rdbuf();
-  EXPECT_NE(anim.str().find("<animate"), std::string::npos);
+  EXPECT_NE(file_text(svg).find("<animate"), std::string::npos);
 
   const std::string never = temp_path("never.svg");
   std::remove(never.c_str());

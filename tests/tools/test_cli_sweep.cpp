@@ -4,17 +4,12 @@
 #include <sstream>
 
 #include "support/cli_runner.hpp"
+#include "support/text.hpp"
 
 namespace {
 using namespace cubeswarm::testing;
+using cubeswarm::testing::file_text;
 namespace fs = std::filesystem;
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Sweep {
   std::string root, grid, out;
@@ -43,7 +38,7 @@ const Sweep& finished_sweep() {
 
 TEST(CliSweep, OneRowPerRunWithTheProtocolsColumns) {
   const Sweep& s = finished_sweep();
-  const std::string csv = read(s.out + "/results.csv");
+  const std::string csv = file_text(s.out + "/results.csv");
   std::stringstream lines(csv);
   std::string header;
   std::getline(lines, header);
@@ -90,7 +85,7 @@ TEST(CliSweep, EmitsASlurmArray) {
   const std::string out = s.root + "/slurm-out";
   const Result r = run("sweep --grid " + s.grid + " --out " + out + " --emit slurm");
   ASSERT_EQ(r.status, 0) << stderr_text();
-  const std::string script = read(out + "/sweep.slurm");
+  const std::string script = file_text(out + "/sweep.slurm");
   EXPECT_NE(script.find("#SBATCH --array=0-1\n"), std::string::npos) << script;
   EXPECT_NE(script.find("--only \"$SLURM_ARRAY_TASK_ID\""), std::string::npos) << script;
   EXPECT_TRUE(fs::is_directory(out + "/slurm"));
@@ -116,7 +111,7 @@ TEST(CliSweep, BadInputSaysWhatAndWhere) {
 TEST(CliSweep, ADirectoryHoldingAnotherRunIsNotOverwritten) {
   const Sweep& s = finished_sweep();
   const std::string other = s.root + "/other.json";
-  std::string grid = read(s.grid);
+  std::string grid = file_text(s.grid);
   grid.replace(grid.find("\"n_epochs\": 2"), 13, "\"n_epochs\": 3");
   std::ofstream(other) << grid;
   const Result r = run("sweep --grid " + other + " --out " + s.out + " --only 0");
@@ -134,7 +129,7 @@ TEST(CliFigures, DrawsFromTheResultsTable) {
   EXPECT_EQ(written.size(), 9u) << written;
   for (const char* name : {"fig4-success.svg", "fig5-return.svg", "fig6-repair.svg", "summary.md", "morph.svg"})
     EXPECT_TRUE(fs::exists(figures + "/" + name)) << name;
-  EXPECT_NE(read(figures + "/summary.md").find("| square | rot3-1-8-8 | 1 | 2 |"), std::string::npos);
+  EXPECT_NE(file_text(figures + "/summary.md").find("| square | rot3-1-8-8 | 1 | 2 |"), std::string::npos);
 }
 
 TEST(CliFigures, BadResultsSayWhat) {
