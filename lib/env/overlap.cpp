@@ -25,8 +25,14 @@ void OverlapTracker::fit_window(Plane& p, graph::Cell lo, graph::Cell hi, bool k
   if (keep_counts && p.width > 0) {
     const graph::Cell old_hi = {p.origin.x + p.width - 1, p.origin.y + p.height - 1};
     if (lo.x >= p.origin.x && lo.y >= p.origin.y && hi.x <= old_hi.x && hi.y <= old_hi.y) return;
-    lo = {std::min(lo.x, p.origin.x), std::min(lo.y, p.origin.y)};
-    hi = {std::max(hi.x, old_hi.x), std::max(hi.y, old_hi.y)};
+    // Keep only the translations that still cover a cube, so that the window follows an ensemble that
+    // crawls away instead of growing over all the ground it has covered.
+    for (int y = 0; y < p.height; ++y)
+      for (int x = 0; x < p.width; ++x)
+        if (p.count[std::size_t(y) * p.width + x] != 0) {
+          lo = {std::min(lo.x, p.origin.x + x), std::min(lo.y, p.origin.y + y)};
+          hi = {std::max(hi.x, p.origin.x + x), std::max(hi.y, p.origin.y + y)};
+        }
   }
   // A margin proportional to the extent keeps regrowth amortised O(1) per move.
   const int margin_x = std::max(4, (hi.x - lo.x + 1) / 4), margin_y = std::max(4, (hi.y - lo.y + 1) / 4);
@@ -35,8 +41,9 @@ void OverlapTracker::fit_window(Plane& p, graph::Cell lo, graph::Cell hi, bool k
   std::vector<std::int32_t> count(std::size_t(width) * height, 0);
   if (keep_counts)
     for (int y = 0; y < p.height; ++y)
-      std::copy_n(p.count.begin() + std::size_t(y) * p.width, p.width,
-                  count.begin() + std::size_t(y + p.origin.y - origin.y) * width + (p.origin.x - origin.x));
+      for (int x = 0; x < p.width; ++x)
+        if (const std::int32_t c = p.count[std::size_t(y) * p.width + x])
+          count[std::size_t(y + p.origin.y - origin.y) * width + (x + p.origin.x - origin.x)] = c;
   p.origin = origin;
   p.width = width;
   p.height = height;
@@ -84,6 +91,12 @@ void OverlapTracker::reset(const std::vector<graph::Cell>& cells) {
 void OverlapTracker::move(graph::Cell from, graph::Cell to) {
   add(from, -1);
   add(to, +1);
+}
+
+std::size_t OverlapTracker::window_cells() const {
+  std::size_t cells = 0;
+  for (const Plane& p : planes_) cells += p.count.size();
+  return cells;
 }
 
 Placement OverlapTracker::best_placement() const {

@@ -34,6 +34,8 @@ class OverlapTracker {
   /// A placement reaching value(): O(window area).
   Placement best_placement() const;
   const std::vector<graph::Cell>& target_cells() const { return target_; }
+  /// Cells of the count windows of all 8 symmetries together (memory; bounded by the ensemble's extent).
+  std::size_t window_cells() const;
 
  private:
   // Counts for one symmetry: count[(t.y - origin.y) * width + (t.x - origin.x)].

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
-#include <unordered_set>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -17,12 +16,41 @@
 namespace cubeswarm::ppo {
 namespace {
 
-std::string configuration_key(const graph::Ensemble& ensemble) {
-  const auto& cells = ensemble.positions();
-  std::string key(cells.size() * sizeof(graph::Cell), '\0');
-  std::memcpy(key.data(), cells.data(), key.size());
-  return key;
-}
+// The configurations one episode has been in, as 64-bit hashes of the cube positions in an
+// open-addressing table allocated once. (A set of strings allocated small blocks every step between
+// the forward's tensors and fragmented glibc's heap: 1.9 GB held for 56 MB in use on 100 sunshield
+// episodes.) A hash collision would count as a revisit: one sampled step, nothing worse.
+class VisitedConfigurations {
+ public:
+  explicit VisitedConfigurations(int max_entries) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * std::size_t(max_entries)) capacity *= 2;  // load factor at most 1/2
+    slots_.assign(capacity, 0);
+  }
+  /// Records the configuration; false when it was already recorded.
+  bool insert(const graph::Ensemble& ensemble) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+    for (const graph::Cell& c : ensemble.positions())
+      h = mix(h ^ (std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)));
+    if (h == 0) h = 1;  // 0 marks an empty slot
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      if (slots_[i] == h) return false;
+      if (slots_[i] == 0) {
+        slots_[i] = h;
+        return true;
+      }
+    }
+  }
+
+ private:
+  static std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  std::vector<std::uint64_t> slots_;
+};
 
 void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng& rng) {
   if (!config.start_cells.empty()) return episode.reset(config.start_cells);
@@ -66,7 +94,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 
   std::vector<env::Environment> episodes;
   std::vector<env::Rng> rngs;
-  std::vector<std::unordered_set<std::string>> visited(config.episodes);
+  std::vector<VisitedConfigurations> visited;  // unstuck mode only
   std::vector<std::uint8_t> revisiting(config.episodes, 0);  // the current configuration came before
   std::vector<int> running;
   episodes.reserve(config.episodes);
@@ -76,7 +104,10 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     start_episode(episodes[i], config, rngs[i]);
     if (solver) summary.results[i].optimal = solver->distance(episodes[i].ensemble().positions()).value_or(-1);
     if (config.record_paths) summary.results[i].path.push_back(episodes[i].ensemble().positions());
-    visited[i].insert(configuration_key(episodes[i].ensemble()));
+    if (config.mode == ActionMode::kUnstuck) {
+      visited.emplace_back(episodes[i].max_steps() + 1);
+      visited[i].insert(episodes[i].ensemble());
+    }
     if (episodes[i].terminated()) summary.results[i].success = true;  // a fixed start already on the target
     else running.push_back(i);
   }
@@ -124,7 +155,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       if (config.record_paths) result.path.push_back(episode.ensemble().positions());
       if (step.terminated) result.success = true;
       if (step.terminated || step.truncated) continue;
-      if (config.mode == ActionMode::kUnstuck) revisiting[i] = !visited[i].insert(configuration_key(episode.ensemble())).second;
+      if (config.mode == ActionMode::kUnstuck) revisiting[i] = !visited[i].insert(episode.ensemble());
       running.push_back(i);
     }
   }

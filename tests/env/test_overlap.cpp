@@ -77,6 +77,25 @@ TEST(Overlap, WindowGrowsWhenCubesWanderFar) {
   }
 }
 
+// An ensemble that crawls away (here a line whose last cube keeps jumping to the front) must not leave
+// the windows covering all the ground it has crossed: a 2000-step episode did that, 40 MB an episode.
+TEST(Overlap, WindowFollowsACrawlingEnsemble) {
+  const std::vector<Cell> target = builtin_target("sunshield").cells;
+  std::vector<Cell> cells;
+  for (int x = 0; x < 11; ++x) cells.push_back({x, 0});
+  OverlapTracker tracker(target);
+  tracker.reset(cells);
+  const std::size_t start = tracker.window_cells();
+  for (int step = 0; step < 2000; ++step) {
+    const int last = step % 11;  // cells[last] is the rearmost cube
+    const Cell to = {cells[last].x + 11, step / 400};
+    tracker.move(cells[last], to);
+    cells[last] = to;
+    if (step % 97 == 0) ASSERT_EQ(tracker.value(), overlap_brute_force(cells, target)) << "step " << step;
+  }
+  EXPECT_LE(tracker.window_cells(), 4 * start) << "the windows grew with the distance crawled";
+}
+
 TEST(Overlap, BestPlacementCoversThatManyCubes) {
   std::mt19937_64 rng(4);
   for (int trial = 0; trial < 50; ++trial) {
