@@ -39,6 +39,15 @@ void range_of(const Panel& panel, bool x_axis, double& lo, double& hi) {
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   if (!x_axis && panel.y_from_zero) lo = std::min(lo, 0.0);
   if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
+  // Dots must not sit on the frame: a margin around data drawn with markers.
+  const bool markers = std::any_of(panel.series.begin(), panel.series.end(), [](const Series& s) { return s.markers; });
+  if (markers) {
+    const double pad = 0.06 * (hi - lo);
+    hi += pad;
+    if (!(!x_axis && panel.y_from_zero && lo == 0)) lo -= pad;
+  }
+  if (x_axis && std::isfinite(panel.x_min)) lo = panel.x_min;
+  if (x_axis && std::isfinite(panel.x_max)) hi = panel.x_max;
 }
 
 void draw_panel(env::Svg& svg, const Panel& panel, double ox) {
@@ -97,8 +106,9 @@ void draw_panel(env::Svg& svg, const Panel& panel, double ox) {
           svg.line(px(s.x[i]), py(s.low[i]), px(s.x[i]), py(s.high[i]), "stroke=\"" + colour + "\" stroke-width=\"1.2\"");
       }
     if (!s.label.empty())
-      svg.text(ox + kLeft + 8, kTop + 16 + 15 * double(k), s.label,
-               "font-size=\"11\" text-anchor=\"start\" fill=\"" + colour + "\"");
+      svg.text(ox + kLeft + 8, kTop + 16 + 15 * double(k), s.label,  // a white halo keeps it readable over lines
+               "font-size=\"11\" text-anchor=\"start\" fill=\"" + colour +
+                   "\" stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\"");
   }
 }
 

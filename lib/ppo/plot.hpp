@@ -1,5 +1,6 @@
 #pragma once
 // Line charts as standalone SVG: training curves and the study's figures.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ struct Panel {
   std::string title, x_label, y_label;
   std::vector<Series> series;
   bool y_from_zero = false;
+  double x_min = NAN, x_max = NAN;  ///< fixed x range (NaN: from the data)
 };
 
 /// Panels side by side in one SVG document; NaN points are skipped (gaps).

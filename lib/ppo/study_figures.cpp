@@ -103,15 +103,20 @@ std::string write_svg(const StudyFigureOptions& options, const std::string& name
 // Fig. 4: one metric against the local radius, a panel per target and a series per family.
 std::string locality_figure(const std::vector<json>& rows, const StudyFigureOptions& options, const std::string& name,
                             const std::string& column, const std::string& y_label, double min_success) {
+  double max_radius = 4;  // the paper's axis, wider when the grid goes further
+  for (const json& row : rows) max_radius = std::max(max_radius, number(row, "radius"));
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
-    Panel panel{target, "local radius", y_label, {}, column == "success_rate"};
-    for (const std::string& family : in_order_of_appearance(rows, family_of)) {
+    Panel panel{target, "local radius", y_label, {}, column == "success_rate", 0.5, max_radius + 0.5};
+    const std::vector<std::string> families = in_order_of_appearance(rows, family_of);
+    for (std::size_t k = 0; k < families.size(); ++k) {
+      // Families side by side around each radius, so that equal values do not hide each other.
+      const double dodge = 0.08 * (double(k) - 0.5 * double(families.size() - 1));
       std::map<double, std::vector<double>> by_radius;
       for (const json& row : rows)
-        if (target_of(row) == target && family_label(row) == family && number(row, "success_rate") >= min_success)
-          by_radius[number(row, "radius")].push_back(number(row, column));
-      if (!by_radius.empty()) panel.series.push_back(quartile_series(family, by_radius));
+        if (target_of(row) == target && family_label(row) == families[k] && number(row, "success_rate") >= min_success)
+          by_radius[number(row, "radius") + dodge].push_back(number(row, column));
+      if (!by_radius.empty()) panel.series.push_back(quartile_series(families[k], by_radius));
     }
     if (column == "moves_per_cube" && std::isfinite(paper_moves_per_cube(target))) {
       Series paper{"paper, best model (mr 5×5, r = 4)", {4}, {paper_moves_per_cube(target)}, {}, {}, "#888", true};
