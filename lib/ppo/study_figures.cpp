@@ -317,12 +317,15 @@ std::string summary_table(const std::vector<json>& rows, const StudyFigureOption
          << cell(median("optimal_moves_per_cube"), "%.2f") << " | " << cell(median("optimal_ratio"), "%.2f") << " | "
          << cell(100 * median("success_rate_sample"), "%.1f%%") << " | "
          << cell(100 * median("success_rate_unstuck"), "%.1f%%") << " |";
-      for (int m : ms) md << " " << cell(median("repair_moves_m" + std::to_string(m)), "%.2f") << " |";
+      for (int m : ms)
+        md << " " << cell(median("repair_moves_m" + std::to_string(m)), "%.2f") << " ("
+           << cell(100 * median("repair_success_m" + std::to_string(m)), "%.0f%%") << ") |";
       md << " " << cell(median("train_seconds"), "%.0f s") << " |\n";
     }
   md << "\nMedians over seeds. Moves per cube and moves / optimum over successful episodes (500 per run, greedy,\n"
         "masks from the local check at the model's radius); repair columns: moves to restore the target after m\n"
-        "random moves (greedy, medians over seeds of each run's mean over its successes).\n";
+        "random moves (greedy, medians over seeds of each run's mean over its successes) and, in brackets, the\n"
+        "median share of the perturbed starts repaired.\n";
   const std::string path = options.out_dir + "/summary.md";
   write_file_atomically(path, md.str());
   return path;

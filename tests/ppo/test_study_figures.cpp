@@ -63,7 +63,7 @@ TEST_F(StudyFixture, SummaryHoldsMediansOverSeeds) {
   write_study_figures(rows, options);
   const std::string summary = file_text(options.out_dir + "/summary.md");
   // success 0.5, 0.7, 0.9: median 70%, range 50–90; moves 2, 3, 4: median 3; repair 1, 2, 3: median 2.
-  EXPECT_NE(summary.find("| line | cnn3-1-8-32 | 1 | 3 | 70.0% (50.0–90.0) | 3.00 | 1.50 | 2.00 | 100.0% | – | 2.00 | 60 s |"),
+  EXPECT_NE(summary.find("| line | cnn3-1-8-32 | 1 | 3 | 70.0% (50.0–90.0) | 3.00 | 1.50 | 2.00 | 100.0% | – | 2.00 (100%) | 60 s |"),
             std::string::npos)
       << summary;
 }
