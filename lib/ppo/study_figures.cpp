@@ -215,17 +215,19 @@ const json* best_run(const std::vector<json>& rows, const std::string& target, c
 std::string morph_figure(const std::vector<json>& rows, const StudyFigureOptions& options) {
   if (options.morph_targets.size() < 2) return "";
   std::string label = options.morph_model;
-  if (label.empty()) {  // the label with the best mean success over the chain's model targets
+  if (label.empty()) {  // of the labels with runs on every target of the chain, the best in mean success
     double best = -1;
     for (const std::string& candidate : in_order_of_appearance(rows, model_label_of)) {
       double sum = 0;
       int n = 0;
+      std::set<std::string> covered;
       for (const json& row : rows)
         if (model_label_of(row) == candidate &&
             std::find(options.morph_targets.begin() + 1, options.morph_targets.end(), target_of(row)) !=
                 options.morph_targets.end())
-          sum += number(row, "success_rate"), ++n;
-      if (n > 0 && sum / n > best) best = sum / n, label = candidate;
+          sum += number(row, "success_rate"), ++n, covered.insert(target_of(row));
+      const std::set<std::string> needed(options.morph_targets.begin() + 1, options.morph_targets.end());
+      if (covered == needed && sum / n > best) best = sum / n, label = candidate;
     }
   }
   std::vector<std::string> dirs;
