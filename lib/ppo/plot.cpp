@@ -76,7 +76,7 @@ void draw_panel(env::Svg& svg, const Panel& panel, double ox) {
            "font-size=\"12\" transform=\"rotate(-90 " + env::svg_number(ox + 14) + " " + env::svg_number(kTop + h / 2) + ")\"");
   for (std::size_t k = 0; k < panel.series.size(); ++k) {
     const Series& s = panel.series[k];
-    const std::string colour = s.colour.empty() ? kPalette[k % std::size(kPalette)] : s.colour;
+    const std::string colour = s.colour.empty() ? palette_colour(k) : s.colour;
     if (s.low.size() == s.x.size() && s.high.size() == s.x.size() && !s.x.empty()) {
       std::string points;
       for (std::size_t i = 0; i < s.x.size(); ++i)
@@ -113,6 +113,8 @@ void draw_panel(env::Svg& svg, const Panel& panel, double ox) {
 }
 
 }  // namespace
+
+std::string palette_colour(std::size_t k) { return kPalette[k % std::size(kPalette)]; }
 
 std::string line_charts_svg(const std::vector<Panel>& panels, const std::string& title) {
   const double width = kPanelWidth * double(std::max<std::size_t>(1, panels.size())), height = kPanelHeight + 26;

@@ -22,6 +22,9 @@ struct Panel {
   double x_min = NAN, x_max = NAN;  ///< fixed x range (NaN: from the data)
 };
 
+/// The k-th colour of the palette used for series without a colour of their own (cycling).
+std::string palette_colour(std::size_t k);
+
 /// Panels side by side in one SVG document; NaN points are skipped (gaps).
 std::string line_charts_svg(const std::vector<Panel>& panels, const std::string& title);
 

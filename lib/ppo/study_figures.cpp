@@ -116,7 +116,9 @@ std::string locality_figure(const std::vector<json>& rows, const StudyFigureOpti
       for (const json& row : rows)
         if (target_of(row) == target && family_label(row) == families[k] && number(row, "success_rate") >= min_success)
           by_radius[number(row, "radius") + dodge].push_back(number(row, column));
-      if (!by_radius.empty()) panel.series.push_back(quartile_series(families[k], by_radius));
+      if (by_radius.empty()) continue;
+      panel.series.push_back(quartile_series(families[k], by_radius));
+      panel.series.back().colour = palette_colour(k);  // the same colour for a family in every panel
     }
     if (column == "moves_per_cube" && std::isfinite(paper_moves_per_cube(target))) {
       Series paper{"paper, best model (mr 5×5, r = 4)", {4}, {paper_moves_per_cube(target)}, {}, {}, "#888", true};
@@ -135,7 +137,9 @@ std::string training_figure(const std::vector<json>& rows, const StudyFigureOpti
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "environment steps", y_label, {}, false};
-    for (const std::string& label : in_order_of_appearance(rows, model_label_of)) {
+    const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const std::string& label = labels[k];
       std::map<double, std::vector<double>> by_steps;
       for (const json& row : rows) {
         if (target_of(row) != target || model_label_of(row) != label) continue;
@@ -145,6 +149,7 @@ std::string training_figure(const std::vector<json>& rows, const StudyFigureOpti
       if (by_steps.empty()) continue;
       Series s = quartile_series(label, by_steps);
       s.markers = false;
+      s.colour = palette_colour(k);
       panel.series.push_back(s);
     }
     panels.push_back(panel);
@@ -168,7 +173,9 @@ std::string repair_figure(const std::vector<json>& rows, const StudyFigureOption
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "perturbation m (random moves)", "moves to repair", {}, true};
     std::map<double, std::vector<double>> optimum;
-    for (const std::string& label : in_order_of_appearance(rows, model_label_of)) {
+    const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const std::string& label = labels[k];
       std::map<double, std::vector<double>> by_m;
       for (const json& row : rows) {
         if (target_of(row) != target || model_label_of(row) != label) continue;
@@ -179,7 +186,9 @@ std::string repair_figure(const std::vector<json>& rows, const StudyFigureOption
           optimum[m].push_back(number(row, "repair_optimal_moves" + suffix));
         }
       }
-      if (!by_m.empty()) panel.series.push_back(quartile_series(label, by_m));
+      if (by_m.empty()) continue;
+      panel.series.push_back(quartile_series(label, by_m));
+      panel.series.back().colour = palette_colour(k);
     }
     if (!optimum.empty()) {
       Series exact = quartile_series("exact optimum (same starts)", optimum);
