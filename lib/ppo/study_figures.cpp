@@ -131,23 +131,29 @@ std::string locality_figure(const std::vector<json>& rows, const StudyFigureOpti
   return write_svg(options, name, line_charts_svg(panels, title));
 }
 
+// Each row's metrics.csv, read once for both training figures.
+std::vector<std::vector<UpdateLog>> training_logs(const std::vector<json>& rows, const StudyFigureOptions& options) {
+  std::vector<std::vector<UpdateLog>> logs;
+  for (const json& row : rows) logs.push_back(read_metrics_csv(run_dir(options, row) + "/metrics.csv", 1 << 30));
+  return logs;
+}
+
 // Fig. 5: a training metric against environment steps, median and quartiles over seeds.
-std::string training_figure(const std::vector<json>& rows, const StudyFigureOptions& options, const std::string& name,
-                            double UpdateLog::*metric, const std::string& y_label) {
+std::string training_figure(const std::vector<json>& rows, const std::vector<std::vector<UpdateLog>>& logs,
+                            const StudyFigureOptions& options, const std::string& name, double UpdateLog::*metric,
+                            const std::string& y_label) {
+  const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "environment steps", y_label, {}, false};
-    const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
     for (std::size_t k = 0; k < labels.size(); ++k) {
-      const std::string& label = labels[k];
       std::map<double, std::vector<double>> by_steps;
-      for (const json& row : rows) {
-        if (target_of(row) != target || model_label_of(row) != label) continue;
-        for (const UpdateLog& log : read_metrics_csv(run_dir(options, row) + "/metrics.csv", 1 << 30))
-          by_steps[double(log.steps)].push_back(log.*metric);
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        if (target_of(rows[r]) != target || model_label_of(rows[r]) != labels[k]) continue;
+        for (const UpdateLog& log : logs[r]) by_steps[double(log.steps)].push_back(log.*metric);
       }
       if (by_steps.empty()) continue;
-      Series s = quartile_series(label, by_steps);
+      Series s = quartile_series(labels[k], by_steps);
       s.markers = false;
       s.colour = palette_colour(k);
       panel.series.push_back(s);
@@ -169,11 +175,11 @@ std::vector<int> repair_perturbations(const std::vector<json>& rows) {
 // Fig. 6: moves to repair m random moves, for runs that repair at least min_success of the starts.
 std::string repair_figure(const std::vector<json>& rows, const StudyFigureOptions& options) {
   const std::vector<int> ms = repair_perturbations(rows);
+  const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "perturbation m (random moves)", "moves to repair", {}, true};
     std::map<double, std::vector<double>> optimum;
-    const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
     for (std::size_t k = 0; k < labels.size(); ++k) {
       const std::string& label = labels[k];
       std::map<double, std::vector<double>> by_m;
@@ -353,13 +359,14 @@ double paper_moves_per_cube(const std::string& target) {
 std::vector<std::string> write_study_figures(const std::vector<json>& rows, const StudyFigureOptions& options) {
   if (rows.empty()) throw std::invalid_argument("the results table has no rows (no finished runs)");
   fs::create_directories(options.out_dir);
+  const std::vector<std::vector<UpdateLog>> logs = training_logs(rows, options);
   std::vector<std::string> written = {
       locality_figure(rows, options, "fig4-success.svg", "success_rate", "success rate", 0),
       locality_figure(rows, options, "fig4-moves.svg", "moves_per_cube", "moves per cube", options.moves_min_success),
       locality_figure(rows, options, "fig4-optimal-ratio.svg", "optimal_ratio", "moves / exact optimum",
                       options.moves_min_success),
-      training_figure(rows, options, "fig5-return.svg", &UpdateLog::episode_return, "mean episode return"),
-      training_figure(rows, options, "fig5-success.svg", &UpdateLog::success_rate, "training success rate"),
+      training_figure(rows, logs, options, "fig5-return.svg", &UpdateLog::episode_return, "mean episode return"),
+      training_figure(rows, logs, options, "fig5-success.svg", &UpdateLog::success_rate, "training success rate"),
       repair_figure(rows, options),
       model_size_table(options),
       summary_table(rows, options)};

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -258,13 +259,18 @@ std::vector<SweepRun> plan_sweep(const SweepGrid& grid, const std::string& out_d
   return runs;
 }
 
-bool run_finished(const SweepRun& run, const SweepGrid& grid) {
+// The run's row when dir/result.json was written for this grid's settings (one read for the check and the row).
+std::optional<ordered_json> finished_row(const SweepRun& run, const SweepGrid& grid) {
   const std::string path = run.dir + "/result.json";
-  if (!is_file(path)) return false;
-  const json stored = read_json_file(path);
-  return stored.value("train_config", json()) == to_json(run.config) &&
-         stored.value("evaluation", json()) == evaluation_settings(grid);
+  if (!is_file(path)) return std::nullopt;
+  const ordered_json stored = read_json_file<ordered_json>(path);
+  if (stored.value("train_config", ordered_json()) != ordered_json(to_json(run.config)) ||
+      stored.value("evaluation", ordered_json()) != ordered_json(evaluation_settings(grid)))
+    return std::nullopt;
+  return stored.at("row");
 }
+
+bool run_finished(const SweepRun& run, const SweepGrid& grid) { return finished_row(run, grid).has_value(); }
 
 void execute_run(const SweepRun& run, const SweepGrid& grid, bool progress) {
   const json planned = to_json(run.config);
@@ -339,7 +345,7 @@ void execute_run(const SweepRun& run, const SweepGrid& grid, bool progress) {
 std::vector<ordered_json> collect_results(const std::vector<SweepRun>& runs, const SweepGrid& grid) {
   std::vector<ordered_json> rows;
   for (const SweepRun& run : runs)
-    if (run_finished(run, grid)) rows.push_back(read_json_file<ordered_json>(run.dir + "/result.json").at("row"));
+    if (std::optional<ordered_json> row = finished_row(run, grid)) rows.push_back(std::move(*row));
   return rows;
 }
 
