@@ -187,7 +187,9 @@ std::string repair_figure(const std::vector<json>& rows, const StudyFigureOption
         if (target_of(row) != target || model_label_of(row) != label) continue;
         for (int m : ms) {
           const std::string suffix = "_m" + std::to_string(m);
-          if (number(row, "repair_success" + suffix) < options.repair_min_success) continue;
+          // Grids without this m (or without a repair test) share the table.
+          if (!row.contains("repair_success" + suffix) || number(row, "repair_success" + suffix) < options.repair_min_success)
+            continue;
           by_m[m].push_back(number(row, "repair_moves" + suffix));
           optimum[m].push_back(number(row, "repair_optimal_moves" + suffix));
         }

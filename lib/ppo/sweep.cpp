@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -235,44 +237,55 @@ SweepGrid sweep_grid_from_json(const json& j) {
   return grid;
 }
 
-std::vector<SweepRun> plan_sweep(const SweepGrid& grid, const std::string& out_dir) {
-  const TrainConfig base = train_config_from_json(grid.train);
+std::vector<SweepRun> plan_sweep(const std::vector<SweepGrid>& grids, const std::string& out_dir) {
   std::vector<SweepRun> runs;
-  for (const std::string& target_spec : grid.targets) {
-    const env::Target target = env::resolve_target(target_spec);
-    for (const gnn::ModelConfig& model : grid.models)
-      for (std::uint64_t seed : grid.seeds) {
-        SweepRun run;
-        run.index = int(runs.size());
-        run.target = target.name;
-        run.dir = out_dir + "/" + run_subdir(target.name, model, seed);
-        run.config = base;
-        run.config.target = target_spec;
-        run.config.model = model;
-        run.config.seed = seed;
-        const auto steps = grid.steps.find(target.name);
-        run.config.total_steps = steps == grid.steps.end() ? 0 : steps->second;
-        run.config = with_target_budget(run.config, target);
-        runs.push_back(run);
-      }
+  std::map<std::string, std::size_t> grid_of_dir;
+  for (std::size_t g = 0; g < grids.size(); ++g) {
+    const auto grid = std::make_shared<const SweepGrid>(grids[g]);
+    const TrainConfig base = train_config_from_json(grid->train);
+    for (const std::string& target_spec : grid->targets) {
+      const env::Target target = env::resolve_target(target_spec);
+      for (const gnn::ModelConfig& model : grid->models)
+        for (std::uint64_t seed : grid->seeds) {
+          SweepRun run;
+          run.index = int(runs.size());
+          run.target = target.name;
+          run.dir = out_dir + "/" + run_subdir(target.name, model, seed);
+          run.config = base;
+          run.config.target = target_spec;
+          run.config.model = model;
+          run.config.seed = seed;
+          const auto steps = grid->steps.find(target.name);
+          run.config.total_steps = steps == grid->steps.end() ? 0 : steps->second;
+          run.config = with_target_budget(run.config, target);
+          run.grid = grid;
+          // Two grids evaluating one directory with different settings would redo each other's work.
+          // (Within a grid, sweep_grid_from_json already refuses repeated targets, models and seeds.)
+          if (const auto [it, inserted] = grid_of_dir.emplace(run.dir, g); !inserted)
+            throw std::invalid_argument("grids " + std::to_string(it->second + 1) + " and " + std::to_string(g + 1) +
+                                        " both plan " + run.dir + " (a run belongs to one grid)");
+          runs.push_back(run);
+        }
+    }
   }
   return runs;
 }
 
 // The run's row when dir/result.json was written for this grid's settings (one read for the check and the row).
-std::optional<ordered_json> finished_row(const SweepRun& run, const SweepGrid& grid) {
+std::optional<ordered_json> finished_row(const SweepRun& run) {
   const std::string path = run.dir + "/result.json";
   if (!is_file(path)) return std::nullopt;
   const ordered_json stored = read_json_file<ordered_json>(path);
   if (stored.value("train_config", ordered_json()) != ordered_json(to_json(run.config)) ||
-      stored.value("evaluation", ordered_json()) != ordered_json(evaluation_settings(grid)))
+      stored.value("evaluation", ordered_json()) != ordered_json(evaluation_settings(*run.grid)))
     return std::nullopt;
   return stored.at("row");
 }
 
-bool run_finished(const SweepRun& run, const SweepGrid& grid) { return finished_row(run, grid).has_value(); }
+bool run_finished(const SweepRun& run) { return finished_row(run).has_value(); }
 
-void execute_run(const SweepRun& run, const SweepGrid& grid, bool progress) {
+void execute_run(const SweepRun& run, bool progress) {
+  const SweepGrid& grid = *run.grid;
   const json planned = to_json(run.config);
   const std::string config_path = run.dir + "/config.json";
   const bool trained = is_file(trained_model_dir(run.dir) + "/model.json");
@@ -342,10 +355,10 @@ void execute_run(const SweepRun& run, const SweepGrid& grid, bool progress) {
                  100 * row["success_rate"].get<double>(), row["moves_per_cube"].dump().c_str());
 }
 
-std::vector<ordered_json> collect_results(const std::vector<SweepRun>& runs, const SweepGrid& grid) {
+std::vector<ordered_json> collect_results(const std::vector<SweepRun>& runs) {
   std::vector<ordered_json> rows;
   for (const SweepRun& run : runs)
-    if (std::optional<ordered_json> row = finished_row(run, grid)) rows.push_back(std::move(*row));
+    if (std::optional<ordered_json> row = finished_row(run)) rows.push_back(std::move(*row));
   return rows;
 }
 

@@ -4,6 +4,7 @@
 // (`cubeswarm sweep`) runs the plan in-process, in parallel child processes, or as a Slurm job array.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,18 +50,21 @@ struct SweepRun {
   std::string dir;        ///< OUT/<target>/<model label>/seed-<s>
   std::string target;     ///< the target's name
   TrainConfig config;     ///< with the target's budgets filled in (as config.json holds it)
+  std::shared_ptr<const SweepGrid> grid;  ///< the grid that planned it: its evaluation settings
 };
 
-/// Every run of the grid, targets outermost, then models, then seeds.
-std::vector<SweepRun> plan_sweep(const SweepGrid& grid, const std::string& out_dir);
+/// Every run of the grids, one grid after the other (a study made of several grids, e.g. a first grid
+/// and its extension, shares one results table); within a grid targets outermost, then models, then
+/// seeds. Throws std::invalid_argument when two grids plan the same run directory.
+std::vector<SweepRun> plan_sweep(const std::vector<SweepGrid>& grids, const std::string& out_dir);
 
-/// The run's row is in dir/result.json, for this grid's evaluation settings.
-bool run_finished(const SweepRun& run, const SweepGrid& grid);
+/// The run's row is in dir/result.json, for its grid's evaluation settings.
+bool run_finished(const SweepRun& run);
 
 /// Trains the run (resuming from its latest checkpoint, or skipping when the model is already there),
 /// evaluates it in every mode, runs the repair test and writes dir/result.json last. Throws
 /// std::runtime_error when dir holds a run with a different training config.
-void execute_run(const SweepRun& run, const SweepGrid& grid, bool progress);
+void execute_run(const SweepRun& run, bool progress);
 
 /// The rows of the finished runs, in plan order. A row has target, cubes, family, kernel, channels,
 /// variant, layers, radius, parameters, seed, steps, threads, train_seconds; for the first mode
@@ -68,7 +72,7 @@ void execute_run(const SweepRun& run, const SweepGrid& grid, bool progress);
 /// stuck_episodes; for the others success_rate_<mode>, moves_per_cube_<mode>, optimal_ratio_<mode>;
 /// per repair m: repair_success_m<m>, repair_moves_m<m>, repair_optimal_moves_m<m>, repair_ratio_m<m>;
 /// and dir, in that order. Missing numbers (no success, no optimum) are null.
-std::vector<nlohmann::ordered_json> collect_results(const std::vector<SweepRun>& runs, const SweepGrid& grid);
+std::vector<nlohmann::ordered_json> collect_results(const std::vector<SweepRun>& runs);
 
 /// out_dir/results.csv and out_dir/results.json ({"runs_planned", "runs_finished", "rows"}), atomically.
 void write_results(const std::string& out_dir, const std::vector<nlohmann::ordered_json>& rows, int runs_planned);

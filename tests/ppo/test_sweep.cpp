@@ -69,7 +69,7 @@ TEST(SweepPlan, TargetsThenModelsThenSeedsWithTheTargetsBudgets) {
   json g = minimal_grid();
   g["steps"] = {{"line", 5000}};
   g["train"] = {{"threads", 1}};
-  const std::vector<SweepRun> runs = plan_sweep(sweep_grid_from_json(g), "out");
+  const std::vector<SweepRun> runs = plan_sweep({sweep_grid_from_json(g)}, "out");
   ASSERT_EQ(runs.size(), 8u);
   EXPECT_EQ(runs[0].dir, "out/line/cnn3-1-64-512-32/seed-0");
   EXPECT_EQ(runs[1].dir, "out/line/cnn3-1-64-512-32/seed-1");
@@ -83,6 +83,36 @@ TEST(SweepPlan, TargetsThenModelsThenSeedsWithTheTargetsBudgets) {
   EXPECT_EQ(runs[3].config.seed, 1u);
   EXPECT_EQ(runs[3].config.threads, 1);
   EXPECT_EQ(runs[2].config.model.family, "mr");
+}
+
+TEST(SweepPlan, SeveralGridsOneAfterTheOtherEachRunWithItsGrid) {
+  json extension = minimal_grid();
+  extension["models"] = {{{"family", "rot"}, {"kernel", 3}, {"channels", {1, 8192, 32}}}};
+  extension["seeds"] = {0};
+  extension["eval"] = {{"modes", {"greedy"}}, {"episodes", 50}};
+  const std::vector<SweepRun> runs =
+      plan_sweep({sweep_grid_from_json(minimal_grid()), sweep_grid_from_json(extension)}, "out");
+  ASSERT_EQ(runs.size(), 10u);
+  EXPECT_EQ(runs[8].index, 8);
+  EXPECT_EQ(runs[8].dir, "out/line/rot3-1-8192-32/seed-0");
+  EXPECT_EQ(runs[9].dir, "out/table/rot3-1-8192-32/seed-0");
+  EXPECT_EQ(runs[0].grid->eval_episodes, 500);
+  EXPECT_EQ(runs[9].grid->eval_episodes, 50);
+  EXPECT_EQ(runs[0].grid, runs[7].grid);  // one copy per grid
+
+  auto plan_error = [](const std::vector<json>& grids) {
+    std::vector<SweepGrid> parsed;
+    for (const json& g : grids) parsed.push_back(sweep_grid_from_json(g));
+    try {
+      plan_sweep(parsed, "out");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // A run planned by two grids would be evaluated back and forth under two settings.
+  EXPECT_EQ(plan_error({minimal_grid(), extension, extension}),
+            "grids 2 and 3 both plan out/line/rot3-1-8192-32/seed-0 (a run belongs to one grid)");
 }
 
 TEST(SweepPlan, LabelsAndSubdirs) {
@@ -110,10 +140,9 @@ TEST(SweepResults, CsvKeepsColumnOrderAndWritesNullAsEmpty) {
 }
 
 TEST(SweepResults, NothingIsFinishedInAnEmptyDirectory) {
-  const std::vector<SweepRun> runs = plan_sweep(sweep_grid_from_json(minimal_grid()), "/nonexistent/sweep");
-  const SweepGrid grid = sweep_grid_from_json(minimal_grid());
-  EXPECT_FALSE(run_finished(runs[0], grid));
-  EXPECT_TRUE(collect_results(runs, grid).empty());
+  const std::vector<SweepRun> runs = plan_sweep({sweep_grid_from_json(minimal_grid())}, "/nonexistent/sweep");
+  EXPECT_FALSE(run_finished(runs[0]));
+  EXPECT_TRUE(collect_results(runs).empty());
 }
 
 TEST(SweepSlurm, OneArrayTaskPerRun) {

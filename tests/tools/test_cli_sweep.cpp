@@ -120,6 +120,39 @@ TEST(CliSweep, ADirectoryHoldingAnotherRunIsNotOverwritten) {
       << stderr_text();
 }
 
+TEST(CliSweep, AnExtensionGridSharesTheTableAndKeepsItsOwnSettings) {
+  const Sweep& s = finished_sweep();
+  const std::string out = s.root + "/study";
+  fs::copy(s.out, out, fs::copy_options::recursive);
+  const std::string extension = s.root + "/extension.json";
+  std::string grid = file_text(s.grid);
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"\"seeds\": [0, 1]", "\"seeds\": [2]"},
+                                 {"\"modes\": [\"greedy\", \"unstuck\"]", "\"modes\": [\"greedy\"]"},
+                                 {"\"perturbations\": [1, 2]", "\"perturbations\": []"}}) {
+    ASSERT_NE(grid.find(from), std::string::npos) << from;
+    grid.replace(grid.find(from), from.size(), to);
+  }
+  std::ofstream(extension) << grid;
+  const Result r = run("sweep --grid " + s.grid + "," + extension + " --out " + out + " --jobs 2 --quiet");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_NE(stderr_text().find("3 runs planned, 2 already finished, 1 to run"), std::string::npos) << stderr_text();
+  std::ifstream json_file(out + "/results.json");
+  const nlohmann::json rows = nlohmann::json::parse(json_file)["rows"];
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2]["seed"], 2);
+  EXPECT_TRUE(rows[0].contains("success_rate_unstuck") && rows[0].contains("repair_moves_m2"));
+  EXPECT_FALSE(rows[2].contains("success_rate_unstuck") || rows[2].contains("repair_moves_m1"));
+  EXPECT_FALSE(fs::exists(out + "/square/rot3-1-8-8/seed-2/repair.json"));
+  // The figures take the mixed table (rows without repair columns included).
+  const Result figures = run("figures --results " + out + "/results.json --out " + s.root + "/study-figures --morph none");
+  EXPECT_EQ(figures.status, 0) << stderr_text();
+  // The first grid alone still sees its own two runs finished.
+  EXPECT_EQ(nlohmann::json::parse(run("sweep --grid " + s.grid + " --out " + out + " --collect").out)["runs_finished"], 2);
+  // One directory in two grids is refused before anything runs.
+  EXPECT_EQ(run("sweep --grid " + s.grid + "," + s.grid + " --out " + out).status, 2);
+  EXPECT_NE(stderr_text().find("grids 1 and 2 both plan"), std::string::npos) << stderr_text();
+}
+
 TEST(CliFigures, DrawsFromTheResultsTable) {
   const Sweep& s = finished_sweep();
   const std::string figures = s.root + "/figures";

@@ -5,12 +5,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "cubeswarm/cli.hpp"
 #include "ppo/sweep.hpp"
@@ -39,13 +41,13 @@ std::string format_minutes(double seconds) {
 // indices of the runs that failed.
 class SweepDriver {
  public:
-  SweepDriver(const ppo::SweepGrid& grid, std::vector<ppo::SweepRun> runs, std::string out_dir, bool quiet)
-      : grid_(grid), runs_(std::move(runs)), out_dir_(std::move(out_dir)), quiet_(quiet) {}
+  SweepDriver(std::vector<ppo::SweepRun> runs, std::string out_dir, bool quiet)
+      : runs_(std::move(runs)), out_dir_(std::move(out_dir)), quiet_(quiet) {}
 
   std::vector<int> run_all(int jobs, const std::vector<std::string>& child_command) {
     std::vector<int> pending;
     for (const ppo::SweepRun& run : runs_)
-      if (!ppo::run_finished(run, grid_)) pending.push_back(run.index);
+      if (!ppo::run_finished(run)) pending.push_back(run.index);
     std::fprintf(stderr, "[sweep] %zu runs planned, %zu already finished, %zu to run with %d job%s\n", runs_.size(),
                  runs_.size() - pending.size(), pending.size(), jobs, jobs == 1 ? "" : "s");
     write_table();
@@ -55,7 +57,7 @@ class SweepDriver {
       for (int index : pending) {
         bool ok = true;
         try {
-          ppo::execute_run(runs_[index], grid_, !quiet_);
+          ppo::execute_run(runs_[index], !quiet_);
         } catch (const std::exception& e) {
           std::fprintf(stderr, "[sweep] run %d (%s) failed: %s\n", index, runs_[index].dir.c_str(), e.what());
           ok = false;
@@ -89,7 +91,7 @@ class SweepDriver {
   }
 
   void write_table() const {
-    ppo::write_results(out_dir_, ppo::collect_results(runs_, grid_), int(runs_.size()));
+    ppo::write_results(out_dir_, ppo::collect_results(runs_), int(runs_.size()));
   }
 
  private:
@@ -125,7 +127,7 @@ class SweepDriver {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     std::string outcome = "failed";
     const std::vector<nlohmann::ordered_json> rows =
-        ok ? ppo::collect_results({runs_[index]}, grid_) : std::vector<nlohmann::ordered_json>{};
+        ok ? ppo::collect_results({runs_[index]}) : std::vector<nlohmann::ordered_json>{};
     if (!rows.empty()) {
       const nlohmann::ordered_json& row = rows.front();
       char buf[160];
@@ -140,7 +142,6 @@ class SweepDriver {
                  index, runs_[index].dir.c_str(), outcome.c_str());
   }
 
-  const ppo::SweepGrid& grid_;
   std::vector<ppo::SweepRun> runs_;
   std::string out_dir_;
   bool quiet_;
@@ -158,8 +159,10 @@ int run_sweep(int argc, char** argv) {
       "success_rate, moves_per_cube, optimal_ratio, repair columns and more (see docs/RESULTS.md). Runs that\n"
       "are finished are skipped and interrupted trainings resume from their checkpoints, so rerunning the same\n"
       "command continues the sweep. Grid keys: targets, models, seeds (required), steps, train, eval, repair\n"
-      "(configs/sweep-*.json are examples). Prints a JSON summary on stdout.",
-      {{"grid", "FILE.json", "the grid"},
+      "(configs/sweep-*.json are examples). Several grids (a first grid and its extension) are run one after\n"
+      "the other into one table; each run is evaluated with its own grid's settings. Prints a JSON summary on\n"
+      "stdout.",
+      {{"grid", "FILE.json[,FILE.json…]", "the grid, or several grids sharing one table (runs numbered in order)"},
        {"out", "DIR", "where the runs and the results table go", "runs/sweep"},
        {"jobs", "J", "runs at a time, each in its own process (set the grid's train.threads to match)", "1"},
        {"only", "I", "run only run I of the plan (what each parallel job and Slurm task does); no table"},
@@ -167,16 +170,27 @@ int run_sweep(int argc, char** argv) {
        {"emit", "slurm", "write OUT/sweep.slurm, a Slurm job-array script for the grid, instead of running it"},
        {"quiet", "", "no training progress lines (the sweep's own lines stay)"}});
   if (!args.parse(argc, argv)) return 0;
-  const std::string grid_path = args.get("grid"), out_dir = args.get("out");
-  ppo::SweepGrid grid;
-  try {
-    grid = ppo::sweep_grid_from_json(nlohmann::json::parse(cli::read_file(grid_path)));
-  } catch (const nlohmann::json::exception& e) {
-    throw cli::UsageError("--grid " + grid_path + " is not valid JSON: " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw cli::UsageError("--grid " + grid_path + ": " + e.what());
+  const std::string grid_list = args.get("grid"), out_dir = args.get("out");
+  std::vector<std::string> grid_paths;
+  std::vector<ppo::SweepGrid> grids;
+  std::stringstream list(grid_list);
+  for (std::string path; std::getline(list, path, ',');) {
+    if (path.empty()) throw cli::UsageError("--grid " + grid_list + ": an empty file name in the list");
+    try {
+      grids.push_back(ppo::sweep_grid_from_json(nlohmann::json::parse(cli::read_file(path))));
+    } catch (const nlohmann::json::exception& e) {
+      throw cli::UsageError("--grid " + path + " is not valid JSON: " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw cli::UsageError("--grid " + path + ": " + e.what());
+    }
+    grid_paths.push_back(path);
   }
-  const std::vector<ppo::SweepRun> runs = ppo::plan_sweep(grid, out_dir);
+  std::vector<ppo::SweepRun> runs;
+  try {
+    runs = ppo::plan_sweep(grids, out_dir);
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError("--grid " + grid_list + ": " + e.what());
+  }
   const int jobs = int(args.get_int("jobs"));
   if (jobs < 1) throw cli::UsageError("--jobs must be at least 1");
 
@@ -184,7 +198,7 @@ int run_sweep(int argc, char** argv) {
     const long long index = args.get_int("only");
     if (index < 0 || index >= (long long)runs.size())
       throw cli::UsageError("--only " + *only + ": the grid has runs 0 to " + std::to_string(runs.size() - 1));
-    if (!ppo::run_finished(runs[index], grid)) ppo::execute_run(runs[index], grid, !args.has("quiet"));
+    if (!ppo::run_finished(runs[index])) ppo::execute_run(runs[index], !args.has("quiet"));
     std::cout << nlohmann::json{{"run", index}, {"dir", runs[index].dir}}.dump() << "\n";
     return 0;
   }
@@ -194,10 +208,13 @@ int run_sweep(int argc, char** argv) {
     if (args.get("emit") != "slurm") throw cli::UsageError("--emit: only 'slurm' is supported, got '" + args.get("emit") + "'");
     // Absolute paths: Slurm tasks may start elsewhere.
     std::string line;
-    for (const std::string& part : {self, std::string("sweep"), std::string("--grid"), fs::absolute(grid_path).string(),
+    std::string absolute_grids;
+    for (const std::string& path : grid_paths) absolute_grids += (absolute_grids.empty() ? "" : ",") + fs::absolute(path).string();
+    for (const std::string& part : {self, std::string("sweep"), std::string("--grid"), absolute_grids,
                                     std::string("--out"), fs::absolute(out_dir).string()})
       line += (line.empty() ? "" : " ") + shell_quoted(part);
-    const int threads = ppo::train_config_from_json(grid.train).threads;
+    int threads = 1;  // the CPUs of the widest run
+    for (const ppo::SweepGrid& grid : grids) threads = std::max(threads, ppo::train_config_from_json(grid.train).threads);
     fs::create_directories(out_dir + "/slurm");
     const std::string script = out_dir + "/sweep.slurm";
     cli::write_file_atomically(script, ppo::slurm_script(line, fs::absolute(out_dir).string(), int(runs.size()), threads));
@@ -206,13 +223,13 @@ int run_sweep(int argc, char** argv) {
   }
 
   // Children run in this working directory, so the paths stay as given (and rows keep relative dirs).
-  std::vector<std::string> command = {self, "sweep", "--grid", grid_path, "--out", out_dir};
+  std::vector<std::string> command = {self, "sweep", "--grid", grid_list, "--out", out_dir};
   if (args.has("quiet")) command.push_back("--quiet");
-  SweepDriver driver(grid, runs, out_dir, args.has("quiet"));
+  SweepDriver driver(runs, out_dir, args.has("quiet"));
   std::vector<int> failed;
   if (args.has("collect")) driver.write_table();
   else failed = driver.run_all(jobs, command);
-  const std::vector<nlohmann::ordered_json> rows = ppo::collect_results(runs, grid);
+  const std::vector<nlohmann::ordered_json> rows = ppo::collect_results(runs);
   std::cout << nlohmann::json{{"runs_planned", runs.size()},
                               {"runs_finished", rows.size()},
                               {"failed_runs", failed},
