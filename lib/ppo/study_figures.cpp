@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <unistd.h>
 
@@ -80,6 +81,22 @@ std::string target_of(const json& row) { return text(row, "target"); }
 std::string model_label_of(const json& row) { return model_label(model_of(row)); }
 std::string family_of(const json& row) { return family_label(row); }
 
+// The models' labels, a family's models together and by radius (grids extending a study append theirs).
+std::vector<std::string> model_labels(const std::vector<json>& rows) {
+  const std::vector<std::string> families = in_order_of_appearance(rows, family_of);
+  std::vector<std::tuple<std::size_t, double, std::size_t, std::string>> order;
+  for (const json& row : rows) {
+    const std::string label = model_label_of(row);
+    if (std::any_of(order.begin(), order.end(), [&](const auto& o) { return std::get<3>(o) == label; })) continue;
+    const std::size_t family = std::find(families.begin(), families.end(), family_of(row)) - families.begin();
+    order.emplace_back(family, number(row, "radius"), order.size(), label);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::string> labels;
+  for (const auto& o : order) labels.push_back(std::get<3>(o));
+  return labels;
+}
+
 // Median and quartiles of y over groups of rows, against x: one point per distinct x.
 Series quartile_series(const std::string& label, const std::map<double, std::vector<double>>& values_at_x) {
   Series s;
@@ -142,7 +159,7 @@ std::vector<std::vector<UpdateLog>> training_logs(const std::vector<json>& rows,
 std::string training_figure(const std::vector<json>& rows, const std::vector<std::vector<UpdateLog>>& logs,
                             const StudyFigureOptions& options, const std::string& name, double UpdateLog::*metric,
                             const std::string& y_label) {
-  const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
+  const std::vector<std::string> labels = model_labels(rows);
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "environment steps", y_label, {}, false};
@@ -175,7 +192,7 @@ std::vector<int> repair_perturbations(const std::vector<json>& rows) {
 // Fig. 6: moves to repair m random moves, for runs that repair at least min_success of the starts.
 std::string repair_figure(const std::vector<json>& rows, const StudyFigureOptions& options) {
   const std::vector<int> ms = repair_perturbations(rows);
-  const std::vector<std::string> labels = in_order_of_appearance(rows, model_label_of);
+  const std::vector<std::string> labels = model_labels(rows);
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "perturbation m (random moves)", "moves to repair", {}, true};
@@ -234,7 +251,7 @@ std::string morph_figure(const std::vector<json>& rows, const StudyFigureOptions
   std::string label = options.morph_model;
   if (label.empty()) {  // of the labels with runs on every target of the chain, the best in mean success
     double best = -1;
-    for (const std::string& candidate : in_order_of_appearance(rows, model_label_of)) {
+    for (const std::string& candidate : model_labels(rows)) {
       double sum = 0;
       int n = 0;
       std::set<std::string> covered;
@@ -317,7 +334,7 @@ std::string summary_table(const std::vector<json>& rows, const StudyFigureOption
   for (std::size_t i = 0; i < ms.size(); ++i) md << "---|";
   md << "---|\n";
   for (const std::string& target : in_order_of_appearance(rows, target_of))
-    for (const std::string& label : in_order_of_appearance(rows, model_label_of)) {
+    for (const std::string& label : model_labels(rows)) {
       std::map<std::string, std::vector<double>> columns;
       int seeds = 0, radius = 0;
       for (const json& row : rows) {

@@ -68,6 +68,32 @@ TEST_F(StudyFixture, SummaryHoldsMediansOverSeeds) {
       << summary;
 }
 
+TEST_F(StudyFixture, AnExtensionsModelsJoinTheirFamilyInRadiusOrder) {
+  // An extension grid's rows come after the first grid's: a radius-3 and a radius-2 cnn, greedy only
+  // and without the repair test.
+  for (const auto& [channels, radius] : {std::pair<std::string, int>{"1-8-8-8-32", 3}, {"1-8-8-32", 2}}) {
+    json row = rows[0];
+    row["channels"] = channels, row["radius"] = radius, row["layers"] = radius;
+    for (const char* key : {"success_rate_sample", "repair_success_m1", "repair_moves_m1", "repair_optimal_moves_m1", "repair_ratio_m1"})
+      row.erase(key);
+    rows.push_back(row);
+    const std::string dir = options.runs_dir + "/line/cnn3-" + channels + "/seed-0";
+    fs::create_directories(dir);
+    fs::copy_file(options.runs_dir + "/line/cnn3-1-8-32/seed-0/metrics.csv", dir + "/metrics.csv");
+  }
+  write_study_figures(rows, options);
+  const std::string summary = file_text(options.out_dir + "/summary.md");
+  const std::size_t r1 = summary.find("| line | cnn3-1-8-32 | 1 | 3 |"), r2 = summary.find("| line | cnn3-1-8-8-32 | 2 | 1 |"),
+                    r3 = summary.find("| line | cnn3-1-8-8-8-32 | 3 | 1 |");
+  ASSERT_NE(r3, std::string::npos) << summary;
+  EXPECT_LT(r1, r2);
+  EXPECT_LT(r2, r3);
+  // Without the repair columns: dashes in the summary (and no points in the repair figure).
+  EXPECT_NE(summary.find("| line | cnn3-1-8-8-32 | 2 | 1 | 50.0% (50.0–50.0) | 2.00 | 1.50 | 1.33 | – | – | – (–) |"),
+            std::string::npos)
+      << summary;
+}
+
 TEST_F(StudyFixture, MovesAgainstRadiusOnlyForSuccessfulRunsWithThePapersValue) {
   write_study_figures(rows, options);
   const std::string moves = file_text(options.out_dir + "/fig4-moves.svg");
