@@ -38,6 +38,7 @@ void range_of(const Panel& panel, bool x_axis, double& lo, double& hi) {
     }
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   if (!x_axis && panel.y_from_zero) lo = std::min(lo, 0.0);
+  if (!x_axis && std::isfinite(panel.y_top_at_least)) hi = std::max(hi, panel.y_top_at_least);
   if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
   // Dots must not sit on the frame: a margin around data drawn with markers.
   const bool markers = std::any_of(panel.series.begin(), panel.series.end(), [](const Series& s) { return s.markers; });

@@ -20,6 +20,7 @@ struct Panel {
   std::vector<Series> series;
   bool y_from_zero = false;
   double x_min = NAN, x_max = NAN;  ///< fixed x range (NaN: from the data)
+  double y_top_at_least = NAN;      ///< the y axis reaches at least this (a rate's 1), NaN: the data's top
 };
 
 /// The k-th colour of the palette used for series without a colour of their own (cycling).

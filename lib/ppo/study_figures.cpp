@@ -125,6 +125,7 @@ std::string locality_figure(const std::vector<json>& rows, const StudyFigureOpti
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "local radius", y_label, {}, column == "success_rate", 0.5, max_radius + 0.5};
+    if (column == "success_rate") panel.y_top_at_least = 1;
     const std::vector<std::string> families = in_order_of_appearance(rows, family_of);
     for (std::size_t k = 0; k < families.size(); ++k) {
       // Families side by side around each radius, so that equal values do not hide each other.
@@ -163,6 +164,7 @@ std::string training_figure(const std::vector<json>& rows, const std::vector<std
   std::vector<Panel> panels;
   for (const std::string& target : in_order_of_appearance(rows, target_of)) {
     Panel panel{target, "environment steps", y_label, {}, false};
+    if (metric == &UpdateLog::success_rate) panel.y_top_at_least = 1;
     for (std::size_t k = 0; k < labels.size(); ++k) {
       std::map<double, std::vector<double>> by_steps;
       for (std::size_t r = 0; r < rows.size(); ++r) {

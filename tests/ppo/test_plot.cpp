@@ -31,5 +31,12 @@ TEST(LineCharts, MarkersWithWhiskersAndDashedReferences) {
   EXPECT_EQ(occurrences(svg, "stroke-width=\"1.2\""), 2); // a whisker per point for the band
 }
 
+TEST(LineCharts, ARatesAxisReachesOneWhateverTheData) {
+  Panel rate{"r", "x", "success", {Series{"s", {2, 3}, {0, 0.3}, {}, {}, ""}}, true};
+  EXPECT_EQ(line_charts_svg({rate}, "t").find(">1<"), std::string::npos);  // ticks stop near 0.3
+  rate.y_top_at_least = 1;
+  EXPECT_NE(line_charts_svg({rate}, "t").find(">1<"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo
