@@ -335,8 +335,9 @@ std::string summary_table(const std::vector<json>& rows, const StudyFigureOption
   md << " train time |\n|---|---|---|---|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < ms.size(); ++i) md << "---|";
   md << "---|\n";
+  const std::vector<std::string> labels = model_labels(rows);
   for (const std::string& target : in_order_of_appearance(rows, target_of))
-    for (const std::string& label : model_labels(rows)) {
+    for (const std::string& label : labels) {
       std::map<std::string, std::vector<double>> columns;
       int seeds = 0, radius = 0;
       for (const json& row : rows) {

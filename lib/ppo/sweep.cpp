@@ -264,7 +264,7 @@ std::vector<SweepRun> plan_sweep(const std::vector<SweepGrid>& grids, const std:
           if (const auto [it, inserted] = grid_of_dir.emplace(run.dir, g); !inserted)
             throw std::invalid_argument("grids " + std::to_string(it->second + 1) + " and " + std::to_string(g + 1) +
                                         " both plan " + run.dir + " (a run belongs to one grid)");
-          runs.push_back(run);
+          runs.push_back(std::move(run));
         }
     }
   }

@@ -90,9 +90,14 @@ class SweepDriver {
     return failed_;
   }
 
-  void write_table() const {
-    ppo::write_results(out_dir_, ppo::collect_results(runs_), int(runs_.size()));
+  void write_table() {
+    const std::vector<nlohmann::ordered_json> rows = ppo::collect_results(runs_);
+    ppo::write_results(out_dir_, rows, int(runs_.size()));
+    finished_runs_ = rows.size();
   }
+
+  /// The rows of the table written last.
+  std::size_t finished_runs() const { return finished_runs_; }
 
  private:
   // `child_command --only INDEX`, its output appended to the run's sweep.log.
@@ -147,6 +152,7 @@ class SweepDriver {
   bool quiet_;
   Clock::time_point start_;
   int remaining_ = 0, done_ = 0;
+  std::size_t finished_runs_ = 0;
   std::vector<int> failed_;
 };
 
@@ -214,7 +220,7 @@ int run_sweep(int argc, char** argv) {
                                     std::string("--out"), fs::absolute(out_dir).string()})
       line += (line.empty() ? "" : " ") + shell_quoted(part);
     int threads = 1;  // the CPUs of the widest run
-    for (const ppo::SweepGrid& grid : grids) threads = std::max(threads, ppo::train_config_from_json(grid.train).threads);
+    for (const ppo::SweepRun& run : runs) threads = std::max(threads, run.config.threads);
     fs::create_directories(out_dir + "/slurm");
     const std::string script = out_dir + "/sweep.slurm";
     cli::write_file_atomically(script, ppo::slurm_script(line, fs::absolute(out_dir).string(), int(runs.size()), threads));
@@ -229,9 +235,8 @@ int run_sweep(int argc, char** argv) {
   std::vector<int> failed;
   if (args.has("collect")) driver.write_table();
   else failed = driver.run_all(jobs, command);
-  const std::vector<nlohmann::ordered_json> rows = ppo::collect_results(runs);
   std::cout << nlohmann::json{{"runs_planned", runs.size()},
-                              {"runs_finished", rows.size()},
+                              {"runs_finished", driver.finished_runs()},
                               {"failed_runs", failed},
                               {"results", out_dir + "/results.csv"}}
                    .dump()
