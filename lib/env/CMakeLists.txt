@@ -7,6 +7,7 @@ add_library(cubeswarm_env
   initial.cpp
   reward.cpp
   environment.cpp
+  start_distribution.cpp
   vec_env.cpp
   solver.cpp
   svg.cpp

@@ -1,5 +1,6 @@
 #include "env/environment.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -9,10 +10,11 @@ namespace cubeswarm::env {
 
 Environment::Environment(Target target, int max_steps)
     : target_(std::move(target)),
-      max_steps_(max_steps > 0 ? max_steps : target_.max_steps),
+      step_limit_(max_steps > 0 ? max_steps : target_.max_steps),
+      max_steps_(step_limit_),
       ensemble_(target_.cells),
       overlap_(target_.cells) {
-  if (max_steps_ <= 0) throw std::invalid_argument("episode step limit must be positive");
+  if (step_limit_ <= 0) throw std::invalid_argument("episode step limit must be positive");
   reset(target_.cells);
 }
 
@@ -24,14 +26,21 @@ void Environment::reset(const std::vector<graph::Cell>& cells) {
   ensemble_ = graph::Ensemble(cells);
   overlap_.reset(cells);
   steps_ = 0;
+  max_steps_ = step_limit_;
   global_mask_valid_ = false;
 }
 
-void Environment::resume(const std::vector<graph::Cell>& cells, int steps) {
+void Environment::limit_episode(int max_steps) {
+  if (max_steps <= 0) throw std::invalid_argument("episode step limit must be positive");
+  max_steps_ = std::min(max_steps, step_limit_);
+}
+
+void Environment::resume(const std::vector<graph::Cell>& cells, int steps, int max_steps) {
+  reset(cells);
+  if (max_steps > 0) limit_episode(max_steps);
   if (steps < 0 || steps >= max_steps_)
     throw std::invalid_argument("cannot resume an episode at step " + std::to_string(steps) + " of " +
                                 std::to_string(max_steps_));
-  reset(cells);
   steps_ = steps;
 }
 

@@ -32,8 +32,12 @@ class Environment {
   void reset(const std::vector<graph::Cell>& cells);
   void reset_random_growth(Rng& rng);            // SPEC §3 random growth
   void reset_perturbed(int moves, Rng& rng);     // the target after `moves` random legal moves
-  /// Continues an episode saved after `steps` steps in configuration `cells` (checkpoints).
-  void resume(const std::vector<graph::Cell>& cells, int steps);
+  /// This episode ends after min(max_steps, the configured S_max) steps (a reset restores S_max); the
+  /// reward's S_max is this limit. For curriculum starts close to the target.
+  void limit_episode(int max_steps);
+  /// Continues an episode saved after `steps` steps in configuration `cells` (checkpoints), with its
+  /// limit `max_steps` (0: the configured S_max).
+  void resume(const std::vector<graph::Cell>& cells, int steps, int max_steps = 0);
 
   /// Action a in [0, 2N). Legal (global check): the move is made. Illegal: nothing changes, but it still
   /// counts as a step and is rewarded with O(t) = O(t-1). Throws std::logic_error after the episode
@@ -49,7 +53,7 @@ class Environment {
   int num_actions() const { return 2 * target_.size(); }
   int overlap() const { return overlap_.value(); }
   int steps() const { return steps_; }
-  int max_steps() const { return max_steps_; }
+  int max_steps() const { return max_steps_; }  ///< this episode's step limit
   bool terminated() const { return env::terminates(overlap(), num_cubes()); }
   bool truncated() const { return env::truncates(overlap(), num_cubes(), steps_, max_steps_); }
   bool done() const { return terminated() || truncated(); }
@@ -58,7 +62,8 @@ class Environment {
 
  private:
   Target target_;
-  int max_steps_;
+  int step_limit_;  // the configured S_max
+  int max_steps_;   // this episode's limit
   graph::Ensemble ensemble_;
   OverlapTracker overlap_;
   int steps_ = 0;

@@ -115,6 +115,22 @@ std::vector<Move> OptimalSolver::optimal_path(const std::vector<graph::Cell>& ce
   return path;
 }
 
+void OptimalSolver::optimal_actions(const graph::Ensemble& ensemble, const std::uint8_t* legal,
+                                    std::uint8_t* out) const {
+  std::vector<graph::Cell> cells = ensemble.positions();
+  const int actions = 2 * int(cells.size());
+  std::fill(out, out + actions, std::uint8_t(0));
+  const std::optional<int> here = lookup(cells);
+  if (!here || *here == 0) return;
+  for (int a = 0; a < actions; ++a) {
+    if (!legal[a]) continue;
+    const Move m = move_of_legal_action(ensemble, a);
+    cells[m.cube] = m.to;
+    out[a] = lookup(cells) == *here - 1;
+    cells[m.cube] = m.from;
+  }
+}
+
 std::shared_ptr<const OptimalSolver> cached_solver(const Target& target) {
   if (target.size() > kMaxSolverCubes) throw std::invalid_argument(too_many(target));
   static std::mutex mutex;

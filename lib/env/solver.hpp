@@ -16,6 +16,7 @@
 #include "env/moves.hpp"
 #include "env/target.hpp"
 #include "graph/cell.hpp"
+#include "graph/ensemble.hpp"
 
 namespace cubeswarm::env {
 
@@ -38,6 +39,10 @@ class OptimalSolver {
   /// A shortest sequence of moves (cube indices of `cells`); empty when already at the target. Throws
   /// std::invalid_argument when unreachable.
   std::vector<Move> optimal_path(const std::vector<graph::Cell>& cells) const;
+  /// The optimal next actions (demonstration labels): out[a] = 1 iff action a is legal (global check)
+  /// and leads to a configuration one move closer to the target; all 0 at the target or when
+  /// unreachable. `legal` holds the ensemble's global mask, `out` 2N bytes. O(number of legal moves).
+  void optimal_actions(const graph::Ensemble& ensemble, const std::uint8_t* legal, std::uint8_t* out) const;
 
   const Target& target() const { return target_; }
   std::size_t num_states() const { return distance_.size(); }  // configurations reached, up to translation

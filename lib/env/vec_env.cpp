@@ -10,35 +10,30 @@
 
 namespace cubeswarm::env {
 
-VecEnv::VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps, InitialDistribution initial)
-    : target_(std::move(target)), initial_(initial) {
+VecEnv::VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps, StartDistribution start)
+    : target_(std::move(target)), start_(std::move(start)) {
   if (num_envs < 1) throw std::invalid_argument("VecEnv needs at least one environment");
+  start_.validate();
   for (int e = 0; e < num_envs; ++e) {
     envs_.emplace_back(target_, max_steps);
     rngs_.emplace_back(derive_seed(seed, std::uint64_t(e)));
     finals_.emplace_back(target_.cells);
   }
   returns_.assign(num_envs, 0);
+  start_moves_.assign(num_envs, 0);
   masks_.assign(std::size_t(num_envs) * num_actions(), 0);
   terminated_.assign(num_envs, 0);
   truncated_.assign(num_envs, 0);
   rewards_.assign(num_envs, 0);
 }
 
+void VecEnv::set_start_distribution(StartDistribution start) {
+  start.validate();
+  start_ = std::move(start);
+}
+
 void VecEnv::start_episode(int e) {
-  Environment& env = envs_[e];
-  if (initial_.kind == InitialDistribution::kRandomGrowth) {
-    env.reset_random_growth(rngs_[e]);
-  } else {
-    constexpr int kMaxRedraws = 1000;
-    int attempt = 0;
-    do {
-      if (++attempt > kMaxRedraws)
-        throw std::runtime_error("perturbing target '" + target_.name + "' by " + std::to_string(initial_.moves) +
-                                 " moves leads back onto the target in " + std::to_string(kMaxRedraws) + " draws");
-      env.reset_perturbed(initial_.moves, rngs_[e]);
-    } while (env.terminated());
-  }
+  start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e]);
   returns_[e] = 0;
 }
 
@@ -71,7 +66,7 @@ void VecEnv::step(const std::int64_t* actions) {
     returns_[e] += r.reward;
     if (r.terminated || r.truncated) {
       finals_[e] = env.ensemble();
-      finished_.push_back({e, returns_[e], env.steps(), r.terminated, r.overlap});
+      finished_.push_back({e, returns_[e], env.steps(), r.terminated, r.overlap, start_moves_[e]});
       start_episode(e);
     }
     write_mask(e);
@@ -80,10 +75,10 @@ void VecEnv::step(const std::int64_t* actions) {
 
 std::string VecEnv::save_state() const {
   std::ostringstream os;
-  os << "cubeswarm-vecenv-v1 " << num_envs() << ' ' << num_cubes() << ' ' << int(initial_.kind) << ' '
-     << initial_.moves << '\n';
+  os << "cubeswarm-vecenv-v2 " << num_envs() << ' ' << num_cubes() << '\n' << start_.to_text() << '\n';
   for (int e = 0; e < num_envs(); ++e) {
-    os << envs_[e].steps() << ' ' << std::hexfloat << returns_[e] << std::defaultfloat;
+    os << envs_[e].steps() << ' ' << envs_[e].max_steps() << ' ' << start_moves_[e] << ' ' << std::hexfloat
+       << returns_[e] << std::defaultfloat;
     for (graph::Cell c : envs_[e].ensemble().positions()) os << ' ' << c.x << ' ' << c.y;
     os << '\n' << rngs_[e] << '\n';
   }
@@ -93,22 +88,25 @@ std::string VecEnv::save_state() const {
 void VecEnv::load_state(const std::string& text) {
   std::istringstream is(text);
   std::string tag;
-  int envs = 0, cubes = 0, kind = 0, moves = 0;
-  is >> tag >> envs >> cubes >> kind >> moves;
-  if (!is || tag != "cubeswarm-vecenv-v1" || envs != num_envs() || cubes != num_cubes())
+  int envs = 0, cubes = 0;
+  std::string start_line;
+  is >> tag >> envs >> cubes;
+  is.ignore(1);
+  std::getline(is, start_line);
+  if (!is || tag != "cubeswarm-vecenv-v2" || envs != num_envs() || cubes != num_cubes())
     throw std::invalid_argument("environment state does not match " + std::to_string(num_envs()) +
                                 " environments of " + std::to_string(num_cubes()) + " cubes");
-  initial_ = {InitialDistribution::Kind(kind), moves};
+  start_ = StartDistribution::from_text(start_line);
   std::vector<graph::Cell> cells(cubes);
   for (int e = 0; e < envs; ++e) {
-    int steps = 0;
+    int steps = 0, limit = 0;
     std::string return_text;
-    is >> steps >> return_text;
+    is >> steps >> limit >> start_moves_[e] >> return_text;
     for (graph::Cell& c : cells) is >> c.x >> c.y;
     is >> rngs_[e];
     if (!is) throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e));
     returns_[e] = std::strtod(return_text.c_str(), nullptr);
-    envs_[e].resume(cells, steps);
+    envs_[e].resume(cells, steps, limit);
     rewards_[e] = 0;
     terminated_[e] = truncated_[e] = 0;
     write_mask(e);

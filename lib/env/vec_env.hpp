@@ -10,19 +10,11 @@
 
 #include "env/environment.hpp"
 #include "env/random.hpp"
+#include "env/start_distribution.hpp"
 #include "env/target.hpp"
 #include "graph/ensemble.hpp"
 
 namespace cubeswarm::env {
-
-/// Where episodes start: random growth, or the target perturbed by `moves` random legal moves
-/// (redrawn when the moves lead back onto the target, since such an episode would have no step).
-struct InitialDistribution {
-  enum Kind { kRandomGrowth, kPerturbed } kind = kRandomGrowth;
-  int moves = 0;
-  static InitialDistribution random_growth() { return {kRandomGrowth, 0}; }
-  static InitialDistribution perturbed(int m) { return {kPerturbed, m}; }
-};
 
 struct EpisodeStats {
   int env = 0;          // which environment
@@ -30,17 +22,18 @@ struct EpisodeStats {
   int length = 0;       // steps
   bool success = false; // terminated (reached the target)
   int final_overlap = 0;
+  int start_moves = 0;  // the start's perturbation m (0 = random growth)
 };
 
 class VecEnv {
  public:
   /// Environment e draws from its own stream Rng(derive_seed(seed, e)). `max_steps` <= 0: target's S_max.
   VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps = 0,
-         InitialDistribution initial = InitialDistribution::random_growth());
+         StartDistribution start = StartDistribution::random_growth());
 
   /// Takes effect at each environment's next (auto-)reset; the curriculum hook.
-  void set_initial_distribution(InitialDistribution initial) { initial_ = initial; }
-  InitialDistribution initial_distribution() const { return initial_; }
+  void set_start_distribution(StartDistribution start);
+  const StartDistribution& start_distribution() const { return start_; }
 
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();
@@ -66,7 +59,7 @@ class VecEnv {
   const std::uint8_t* terminated() const { return terminated_.data(); }
   const std::uint8_t* truncated() const { return truncated_.data(); }
   /// Everything the next step depends on (configurations mid-episode, step counters, returns, random
-  /// streams, initial distribution) as text, and its inverse for a VecEnv of the same target and
+  /// streams, start distribution, each episode's start perturbation) as text, and its inverse for a VecEnv of the same target and
   /// size; load_state throws std::invalid_argument on a mismatch or malformed text.
   std::string save_state() const;
   void load_state(const std::string& text);
@@ -79,11 +72,12 @@ class VecEnv {
   void write_mask(int e);
 
   Target target_;
-  InitialDistribution initial_;
+  StartDistribution start_;
   std::vector<Environment> envs_;
   std::vector<Rng> rngs_;
   std::vector<graph::Ensemble> finals_;
   std::vector<double> returns_;
+  std::vector<int> start_moves_;
   std::vector<std::uint8_t> masks_, terminated_, truncated_;
   std::vector<float> rewards_;
   std::vector<EpisodeStats> finished_;

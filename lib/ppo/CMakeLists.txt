@@ -9,6 +9,7 @@ add_library(cubeswarm_ppo
   metrics.cpp
   checkpoint.cpp
   rollout.cpp
+  start_curriculum.cpp
   trainer.cpp
   evaluate.cpp
   trained_policy.cpp

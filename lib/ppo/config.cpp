@@ -14,8 +14,10 @@ namespace cubeswarm::ppo {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, target, episode_steps, total_steps, num_envs, model, path, n_steps, batch_size, n_epochs,
                                                 learning_rate, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
-                                                vf_coef, max_grad_norm, curriculum, curriculum_start,
-                                                curriculum_max, curriculum_success, seed, threads, checkpoint_every)
+                                                vf_coef, max_grad_norm, curriculum, curriculum_max,
+                                                curriculum_window, curriculum_floor, curriculum_random_min,
+                                                curriculum_random_max, curriculum_steps_per_move, imitation_coef,
+                                                imitation_decay, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -32,8 +34,15 @@ void validate(const TrainConfig& c) {
   require(c.gamma > 0 && c.gamma <= 1 && c.gae_lambda >= 0 && c.gae_lambda <= 1, "gamma in (0, 1], gae_lambda in [0, 1]");
   require(c.clip_range > 0, "clip_range must be positive");
   require(c.max_grad_norm > 0, "max_grad_norm must be positive");
-  require(c.curriculum_start > 0 && c.curriculum_max >= c.curriculum_start, "curriculum_start in [1, curriculum_max]");
-  require(c.curriculum_success > 0 && c.curriculum_success <= 1, "curriculum_success in (0, 1]");
+  require(c.curriculum_max >= 1 && c.curriculum_max <= 64 && (c.curriculum_max & (c.curriculum_max - 1)) == 0,
+          "curriculum_max must be a power of two from 1 to 64 (the levels are 1, 2, 4, …, curriculum_max)");
+  require(c.curriculum_window >= 1, "curriculum_window must be positive");
+  require(c.curriculum_floor > 0, "curriculum_floor must be positive");
+  require(c.curriculum_random_min >= 0 && c.curriculum_random_min <= c.curriculum_random_max &&
+              c.curriculum_random_max <= 1,
+          "need 0 <= curriculum_random_min <= curriculum_random_max <= 1");
+  require(c.curriculum_steps_per_move >= 0, "curriculum_steps_per_move must be non-negative");
+  require(c.imitation_coef >= 0, "imitation_coef must be non-negative");
   require(c.threads > 0, "threads must be positive");
   require(c.checkpoint_every >= 0, "checkpoint_every must be non-negative");
 }
@@ -53,10 +62,14 @@ nlohmann::json to_json(const TrainConfig& config) {
 TrainConfig train_config_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw std::invalid_argument("training config must be a JSON object");
   const nlohmann::json known = to_json(TrainConfig{});
-  for (const auto& [key, value] : j.items())
+  // Keys of the doubling curriculum that the adaptive one replaced: older runs' config.json stay readable.
+  static const char* const kRetired[] = {"curriculum_start", "curriculum_success"};
+  nlohmann::json current = j;
+  for (const char* key : kRetired) current.erase(key);
+  for (const auto& [key, value] : current.items())
     if (!known.contains(key)) throw std::invalid_argument("unknown training config key \"" + key + "\"");
   try {
-    return j.get<TrainConfig>();
+    return current.get<TrainConfig>();
   } catch (const nlohmann::json::exception& e) {  // ModelConfig::from_json throws invalid_argument itself
     throw std::invalid_argument(std::string("training config has a value of the wrong type: ") + e.what());
   }

@@ -39,11 +39,22 @@ struct TrainConfig {
   double vf_coef = 0.5;
   double max_grad_norm = 0.5;
 
-  // --- curriculum (off by default): perturbed targets first, then random starts ---
-  bool curriculum = false;
-  int curriculum_start = 1;          ///< initial number of random moves away from the target
-  int curriculum_max = 32;           ///< past this perturbation, switch to random-growth starts
-  double curriculum_success = 0.8;   ///< success rate of recent episodes that doubles the perturbation
+  // --- start distribution: the adaptive reverse curriculum (ppo/start_curriculum.hpp) ---
+  bool curriculum = false;              ///< false: every episode starts from random growth (SPEC §3)
+  int curriculum_max = 32;              ///< largest perturbation level m (levels 1, 2, 4, …)
+  int curriculum_window = 20;           ///< episodes per level in its success estimate
+  double curriculum_floor = 0.05;       ///< weight every level keeps
+  double curriculum_random_min = 0.1;   ///< random-growth share once anything is learned
+  double curriculum_random_max = 0.9;   ///< random-growth share when every level is mastered
+  int curriculum_steps_per_move = 20;   ///< a start m moves away ends after min(S_max, this · m) steps (0: S_max)
+
+  // --- demonstrations from the exact optimum (SPEC §4, N <= 11) ---
+  /// Weight of the imitation loss −log Σ_{a optimal} π(a|s) over the rollout's own states, labelled
+  /// by the solver (DAgger-style relabelling as an auxiliary loss beside PPO's); 0 = off.
+  double imitation_coef = 0.0;
+  /// true: the weight falls linearly from imitation_coef at the first update to 0 at the last (demonstrations
+  /// guide the start, PPO's own objective has the last word); false: constant.
+  bool imitation_decay = false;
 
   // --- run ---
   std::uint64_t seed = 0;

@@ -54,12 +54,7 @@ class VisitedConfigurations {
 
 void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng& rng) {
   if (!config.start_cells.empty()) return episode.reset(config.start_cells);
-  const env::InitialDistribution& start = config.start;
-  // A perturbation can lead back onto the target; such a start has nothing to repair, so redraw.
-  do {
-    if (start.kind == env::InitialDistribution::kPerturbed) episode.reset_perturbed(start.moves, rng);
-    else episode.reset_random_growth(rng);
-  } while (episode.terminated());
+  env::start_episode(episode, config.start, rng);
 }
 
 }  // namespace
@@ -141,6 +136,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     const gnn::MaskedCategorical dist(out.logits, mask_tensor, batch);
     const torch::Tensor greedy = dist.mode().contiguous();
     const torch::Tensor sampled = config.mode == ActionMode::kGreedy ? greedy : dist.sample(generator).contiguous();
+    std::vector<std::uint8_t> optimal(2 * N);
 
     for (std::size_t k = 0; k < acting.size(); ++k) {
       const int i = acting[k];
@@ -148,8 +144,12 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       EpisodeResult& result = summary.results[i];
       const bool sample = config.mode == ActionMode::kSample || (config.mode == ActionMode::kUnstuck && revisiting[i]);
       const int action = int((sample ? sampled : greedy).data_ptr<std::int64_t>()[k]);
-      if (!connectivity.is_global() && !episode.legal_mask(env::Connectivity::global())[action])
-        ++result.globally_illegal;
+      const std::vector<std::uint8_t>& global_mask = episode.legal_mask(env::Connectivity::global());
+      if (!global_mask[action]) ++result.globally_illegal;
+      if (solver) {
+        solver->optimal_actions(episode.ensemble(), global_mask.data(), optimal.data());
+        result.optimal_moves += optimal[action];
+      }
       const env::StepResult step = episode.step(action);
       ++result.moves;
       if (config.record_paths) result.path.push_back(episode.ensemble().positions());
@@ -162,8 +162,11 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 
   int successes = 0, with_optimum = 0;
   double moves = 0, optimal_moves = 0, ratio = 0;
+  long long executed = 0, executed_optimal = 0;
   for (const EpisodeResult& r : summary.results) {
     summary.globally_illegal_moves += r.globally_illegal;
+    executed += r.moves;
+    executed_optimal += r.optimal_moves;
     summary.stuck_episodes += r.stuck;
     if (!r.success) continue;
     ++successes;
@@ -179,6 +182,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   summary.moves_per_cube = successes ? moves / successes : nan;
   summary.optimal_ratio = with_optimum ? ratio / with_optimum : nan;
   summary.optimal_moves_per_cube = with_optimum ? optimal_moves / with_optimum : nan;
+  summary.optimal_move_share = solver && executed ? double(executed_optimal) / double(executed) : nan;
   return summary;
 }
 
@@ -189,6 +193,7 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"moves_per_cube", number_or_null(s.moves_per_cube)},
       {"optimal_ratio", number_or_null(s.optimal_ratio)},
       {"optimal_moves_per_cube", number_or_null(s.optimal_moves_per_cube)},
+      {"optimal_move_share", number_or_null(s.optimal_move_share)},
       {"globally_illegal_moves", s.globally_illegal_moves},
       {"stuck_episodes", s.stuck_episodes},
       {"episodes", s.episodes},
@@ -197,7 +202,7 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"radius", s.config.radius < 0 ? nlohmann::json("global") : nlohmann::json(s.config.radius)},
       {"seed", s.config.seed},
   };
-  if (s.config.start.kind == env::InitialDistribution::kPerturbed) j["perturbation"] = s.config.start.moves;
+  if (const int m = s.config.start.single_perturbation()) j["perturbation"] = m;
   return j;
 }
 

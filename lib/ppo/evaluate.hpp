@@ -30,7 +30,7 @@ struct EvalConfig {
   ActionMode mode = ActionMode::kGreedy;
   int radius = -1;       ///< local connectivity radius of the masks; -1 = global check
   int max_steps = 0;     ///< 0 = the target's S_max
-  env::InitialDistribution start = env::InitialDistribution::random_growth();
+  env::StartDistribution start = env::StartDistribution::random_growth();
   std::vector<graph::Cell> start_cells;  ///< when not empty: every episode starts here (morphing)
   bool optimal = true;   ///< compute the exact optimum of each start (N <= 11 only)
   bool record_paths = false;
@@ -41,6 +41,7 @@ struct EpisodeResult {
   int moves = 0;                 ///< moves executed until success (or until the episode ended)
   int optimal = -1;              ///< exact minimum from the start; -1 when not computed
   int globally_illegal = 0;      ///< executed moves the global check would have refused
+  int optimal_moves = 0;         ///< executed moves that were optimal (one closer to the target); with the optimum
   bool stuck = false;            ///< ended early: no locally legal action
   std::vector<std::vector<graph::Cell>> path;  ///< configurations visited (record_paths)
 };
@@ -54,6 +55,7 @@ struct EvalSummary {
   double optimal_moves_per_cube = 0;   ///< the optimum of the same (successful) starts, per cube
   double optimal_ratio = 0;            ///< mean of moves / optimal over successes (NaN without optimum)
   long long globally_illegal_moves = 0;
+  double optimal_move_share = 0;       ///< executed moves (all episodes) that were optimal (NaN without optimum)
   int stuck_episodes = 0;
   std::vector<EpisodeResult> results;
 };
@@ -62,7 +64,8 @@ struct EvalSummary {
 EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const EvalConfig& config);
 
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
-/// optimal_moves_per_cube, globally_illegal_moves, stuck_episodes, episodes, mode, radius, seed.
+/// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
+/// radius, seed.
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace cubeswarm::ppo

@@ -1,5 +1,6 @@
 #include "ppo/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -15,7 +16,7 @@ namespace {
 
 // One table of columns serves writing and reading.
 struct Column {
-  const char* name;
+  std::string name;
   std::function<double(const UpdateLog&)> get;
   std::function<void(UpdateLog&, double)> set;
 };
@@ -31,12 +32,28 @@ const std::vector<Column>& columns() {
       CUBESWARM_COLUMN(explained_variance), CUBESWARM_COLUMN(episodes),
       CUBESWARM_COLUMN(episode_return), CUBESWARM_COLUMN(episode_length),
       CUBESWARM_COLUMN(success_rate),   CUBESWARM_COLUMN(steps_per_second),
-      CUBESWARM_COLUMN(curriculum_moves), CUBESWARM_COLUMN(env_seconds),
+      CUBESWARM_COLUMN(env_seconds),    CUBESWARM_COLUMN(label_seconds),
       CUBESWARM_COLUMN(rollout_forward_seconds), CUBESWARM_COLUMN(update_forward_seconds),
       CUBESWARM_COLUMN(backward_seconds), CUBESWARM_COLUMN(optimizer_seconds),
-      CUBESWARM_COLUMN(flops),
+      CUBESWARM_COLUMN(flops),          CUBESWARM_COLUMN(imitation_loss),
+      CUBESWARM_COLUMN(optimal_action_share), CUBESWARM_COLUMN(labelled_states),
+      CUBESWARM_COLUMN(start_random_share), CUBESWARM_COLUMN(random_growth_success),
   };
-  return table;
+  static const std::vector<Column> with_levels = [] {
+    std::vector<Column> all = table;
+    for (int k = 0; k < kLoggedLevels; ++k) {  // start_share_m1, …, start_share_m64, then success_m1, …
+      all.push_back({"start_share_m" + std::to_string(1 << k),
+                     [k](const UpdateLog& r) { return r.start_share[k]; },
+                     [k](UpdateLog& r, double v) { r.start_share[k] = v; }});
+    }
+    for (int k = 0; k < kLoggedLevels; ++k) {
+      all.push_back({"success_m" + std::to_string(1 << k),
+                     [k](const UpdateLog& r) { return r.level_success[k]; },
+                     [k](UpdateLog& r, double v) { r.level_success[k] = v; }});
+    }
+    return all;
+  }();
+  return with_levels;
 }
 #undef CUBESWARM_COLUMN
 
@@ -60,25 +77,33 @@ void write_metrics_csv(const std::string& path, const std::vector<UpdateLog>& lo
 std::vector<UpdateLog> read_metrics_csv(const std::string& path, int up_to_update) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  std::string line;
+  // Columns by name: columns this version does not log (older runs') are skipped, and columns an
+  // older file lacks keep their defaults, so the metrics of earlier runs stay readable.
+  std::string line, cell;
   std::getline(in, line);
+  std::vector<const Column*> layout;
+  for (std::stringstream header(line); std::getline(header, cell, ',');) {
+    const Column* column = nullptr;
+    for (const Column& c : columns())
+      if (c.name == cell) column = &c;
+    layout.push_back(column);
+  }
   std::vector<UpdateLog> log;
   for (int number = 2; std::getline(in, line); ++number) {
     std::stringstream ss(line);
-    std::string cell;
     UpdateLog row;
     std::size_t c = 0;
-    for (; std::getline(ss, cell, ',') && c < columns().size(); ++c) {
+    for (; std::getline(ss, cell, ',') && c < layout.size(); ++c) {
       char* end = nullptr;
       const double v = std::strtod(cell.c_str(), &end);
       if (cell.empty() || *end != '\0')
-        throw std::runtime_error(path + ":" + std::to_string(number) + ": column " + columns()[c].name +
+        throw std::runtime_error(path + ":" + std::to_string(number) + ": column " + std::to_string(c + 1) +
                                  " is not a number");
-      columns()[c].set(row, v);
+      if (layout[c]) layout[c]->set(row, v);
     }
-    if (c != columns().size())
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected " +
-                               std::to_string(columns().size()) + " columns");
+    if (c != layout.size())
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected " + std::to_string(layout.size()) +
+                               " columns");
     if (row.update <= up_to_update) log.push_back(row);
   }
   return log;
@@ -88,17 +113,37 @@ void write_training_curve_svg(const std::string& path, const std::vector<UpdateL
   Series success{"success rate of finished episodes", {}, {}, {}, {}, ""};
   Series ret{"mean episode return", {}, {}, {}, {}, ""};
   Series length{"mean episode length", {}, {}, {}, {}, ""};
+  Series optimal{"sampled moves that were optimal", {}, {}, {}, {}, ""};
+  Series random_share{"random growth", {}, {}, {}, {}, ""};
+  std::vector<Series> levels(kLoggedLevels);
+  bool curriculum = false, demonstrations = false;
+  for (int k = 0; k < kLoggedLevels; ++k) levels[k].label = "m = " + std::to_string(1 << k);
   for (const UpdateLog& row : log) {
-    for (Series* s : {&success, &ret, &length}) s->x.push_back(double(row.steps));
+    for (Series* s : {&success, &ret, &length, &optimal, &random_share}) s->x.push_back(double(row.steps));
     success.y.push_back(row.success_rate);
     ret.y.push_back(row.episode_return);
     length.y.push_back(row.episode_length);
+    optimal.y.push_back(row.optimal_action_share);
+    random_share.y.push_back(row.start_random_share);
+    curriculum |= row.start_random_share < 1;
+    demonstrations |= std::isfinite(row.optimal_action_share);
+    for (int k = 0; k < kLoggedLevels; ++k) {
+      levels[k].x.push_back(double(row.steps));
+      levels[k].y.push_back(row.start_share[k]);
+    }
   }
-  const std::vector<Panel> panels = {
+  std::vector<Panel> panels = {
       {"success rate", "environment steps", "fraction", {success}, true},
       {"episode return", "environment steps", "return", {ret}, false},
       {"episode length", "environment steps", "steps", {length}, true},
   };
+  if (demonstrations) panels.push_back({"demonstrations", "environment steps", "fraction", {optimal}, true, NAN, NAN, 1});
+  if (curriculum) {
+    Panel starts{"start distribution (share of episodes)", "environment steps", "share", {random_share}, true, NAN, NAN, 1};
+    for (const Series& level : levels)
+      if (std::any_of(level.y.begin(), level.y.end(), [](double v) { return v > 0; })) starts.series.push_back(level);
+    panels.push_back(starts);
+  }
   write_file_atomically(path, line_charts_svg(panels, "cubeswarm training: " + title));
 }
 

@@ -1,14 +1,17 @@
 #include "ppo/rollout.hpp"
-#include "ppo/timing.hpp"
 
+#include <algorithm>
 
 #include <torch/torch.h>
 
+
 #include "gnn/masked_categorical.hpp"
+#include "ppo/timing.hpp"
 
 namespace cubeswarm::ppo {
 RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuffer& buffer,
-                              std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma) {
+                              std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma,
+                              const env::OptimalSolver* labeller) {
   torch::NoGradGuard no_grad;
   policy.net->eval();
   const int num_envs = envs.num_envs(), width = envs.num_actions();
@@ -32,6 +35,17 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     }
     result.env_seconds += seconds_since(t);
 
+    if (labeller) {
+      t = Clock::now();
+      for (int e = 0; e < num_envs; ++e) {
+        std::uint8_t* optimal = buffer.optimal(buffer.index(step, e));
+        labeller->optimal_actions(envs.ensemble(e), envs.mask(e), optimal);
+        if (std::find(optimal, optimal + width, std::uint8_t(1)) == optimal + width)
+          std::copy(envs.mask(e), envs.mask(e) + width, optimal);
+      }
+      result.label_seconds += seconds_since(t);
+    }
+
     t = Clock::now();
     const gnn::PolicyOutput out = policy.evaluate(current, batch);
     const gnn::MaskedCategorical dist(out.logits, mask_tensor(envs.masks(), num_envs, width), batch);
@@ -43,6 +57,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       buffer.actions[i] = actions.data_ptr<std::int64_t>()[e];
       buffer.log_probs[i] = log_prob.data_ptr<float>()[e];
       buffer.values[i] = value.data_ptr<float>()[e];
+      if (labeller) result.optimal_actions += buffer.optimal(i)[buffer.actions[i]];
     }
     result.forward_seconds += seconds_since(t);
     result.forward_nodes += std::int64_t(num_envs) * envs.num_cubes();
@@ -60,6 +75,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       }
     }
     for (const env::EpisodeStats& episode : envs.finished_episodes()) {
+      result.finished.push_back(episode);
       ++result.episodes;
       result.return_sum += episode.return_;
       result.length_sum += episode.length;

@@ -16,7 +16,8 @@ RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int num_cubes)
       n_envs_(n_envs),
       num_cubes_(num_cubes),
       positions_(actions.size() * num_cubes),
-      masks_(actions.size() * 2 * num_cubes) {}
+      masks_(actions.size() * 2 * num_cubes),
+      optimal_(masks_.size()) {}
 
 void RolloutBuffer::store_observation(int sample, const graph::Ensemble& ensemble, const std::uint8_t* mask,
                                       bool episode_start) {

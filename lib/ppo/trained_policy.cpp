@@ -33,7 +33,7 @@ nlohmann::json TrainedPolicy::repair(EvalConfig config, const std::vector<int>& 
   nlohmann::json rows = nlohmann::json::array();
   for (int m : perturbations) {
     if (m <= 0) throw std::invalid_argument("repair perturbations must be positive, got " + std::to_string(m));
-    config.start = env::InitialDistribution::perturbed(m);
+    config.start = env::StartDistribution::perturbed(m);
     nlohmann::json row = to_json(evaluate(config));
     row["moves"] = row["moves_per_cube"].is_number()
                        ? nlohmann::json(row["moves_per_cube"].get<double>() * impl_->target.size())

@@ -7,6 +7,7 @@
 
 #include <torch/torch.h>
 
+#include "env/solver.hpp"
 #include "env/target.hpp"
 #include "env/vec_env.hpp"
 #include "gnn/masked_categorical.hpp"
@@ -19,6 +20,7 @@
 #include "ppo/actor_critic.hpp"
 #include "ppo/rollout.hpp"
 #include "ppo/rollout_buffer.hpp"
+#include "ppo/start_curriculum.hpp"
 #include "ppo/timing.hpp"
 
 namespace cubeswarm::ppo {
@@ -36,6 +38,38 @@ double explained_variance(const std::vector<float>& values, const std::vector<fl
     var_d += d * d;
   }
   return var_r == 0 ? std::nan("") : 1.0 - var_d / var_r;
+}
+
+CurriculumSettings curriculum_settings(const TrainConfig& c) {
+  return {c.curriculum_max,        c.curriculum_window,       c.curriculum_floor,
+          c.curriculum_random_min, c.curriculum_random_max, c.curriculum_steps_per_move};
+}
+
+// The shares of a start distribution, per logged level.
+void log_start_distribution(const env::StartDistribution& d, UpdateLog& log) {
+  log.start_random_share = d.random_growth_share;
+  double total = 0;
+  for (double w : d.weights) total += w;
+  log.start_share.fill(0);
+  for (std::size_t k = 0; k < d.moves.size(); ++k)
+    for (int level = 0; level < kLoggedLevels; ++level)
+      if (d.moves[k] == 1 << level) log.start_share[level] = (1 - d.random_growth_share) * d.weights[k] / total;
+}
+
+void log_curriculum_estimates(const StartCurriculum& curriculum, UpdateLog& log) {
+  log.level_success.fill(std::nan(""));
+  for (std::size_t k = 0; k < curriculum.levels().size(); ++k)
+    for (int level = 0; level < kLoggedLevels; ++level)
+      if (curriculum.levels()[k] == 1 << level) log.level_success[level] = curriculum.level_success(int(k));
+  log.random_growth_success = curriculum.random_growth_success();
+}
+
+std::shared_ptr<const env::OptimalSolver> cached_solver_for_imitation(const env::Target& target) {
+  try {
+    return env::cached_solver(target);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("imitation_coef > 0 needs the exact solver's labels: ") + e.what());
+  }
 }
 
 std::string format_duration(double seconds) {
@@ -60,9 +94,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   torch::manual_seed(config.seed);
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
 
+  StartCurriculum curriculum(curriculum_settings(config));
   env::VecEnv envs(target, num_envs, config.seed, config.episode_steps,
-                   config.curriculum ? env::InitialDistribution::perturbed(config.curriculum_start)
-                                     : env::InitialDistribution::random_growth());
+                   config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth());
+  // Demonstrations: the exact solver labels every rollout state with its optimal moves.
+  const std::shared_ptr<const env::OptimalSolver> labeller =
+      config.imitation_coef > 0 ? cached_solver_for_imitation(target) : nullptr;
   ActorCritic policy{gnn::PolicyNet(config.model), config.path == "dense"};
   gnn::orthogonal_init(*policy.net, config.seed);
   torch::optim::Adam optimizer(policy.net->parameters(),
@@ -77,6 +114,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   if (options.resume) {
     const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator);
     first_update = state.update + 1;
+    if (config.curriculum) curriculum.load_state(state.curriculum);
     episode_start = state.episode_start;
     summary.log = read_metrics_csv(options.out_dir + "/metrics.csv", state.update);
     if (!summary.log.empty()) summary.steps = summary.log.back().steps, summary.seconds = summary.log.back().seconds;
@@ -90,14 +128,14 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   for (int update = first_update; update <= num_updates; ++update) {
     UpdateLog log;
     log.update = update;
-    log.curriculum_moves = envs.initial_distribution().kind == env::InitialDistribution::kPerturbed
-                               ? envs.initial_distribution().moves : 0;
+    log_start_distribution(envs.start_distribution(), log);
     const auto update_start = Clock::now();
 
-    // ---- rollout: n_steps steps of every environment, then advantages by GAE ----
+    // ---- rollout: n_steps steps of every environment (labelled by the solver), then advantages by GAE ----
     const RolloutResult rollout =
-        collect_rollout(policy, envs, buffer, episode_start, generator, float(config.gamma));
+        collect_rollout(policy, envs, buffer, episode_start, generator, float(config.gamma), labeller.get());
     log.env_seconds = rollout.env_seconds;
+    log.label_seconds = rollout.label_seconds;
     log.rollout_forward_seconds = rollout.forward_seconds;
     log.flops = forward_flops_per_node * double(rollout.forward_nodes);
     log.episodes = rollout.episodes;
@@ -107,12 +145,15 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.explained_variance = explained_variance(buffer.values, buffer.returns);
 
     // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
+    const double imitation_coef =
+        config.imitation_decay ? config.imitation_coef * double(num_updates - update) / double(std::max(1, num_updates - 1))
+                               : config.imitation_coef;
     policy.net->train();
     int minibatches = 0;
     gnn::GraphBatch batch;
     std::vector<graph::Ensemble> observations;
     std::vector<const graph::Ensemble*> observation_ptrs;
-    std::vector<std::uint8_t> masks;
+    std::vector<std::uint8_t> masks, optimal;
     for (int epoch = 0; epoch < config.n_epochs; ++epoch) {
       const torch::Tensor order = torch::randperm(buffer.size(), generator, torch::kInt64);
       const std::int64_t* perm = order.data_ptr<std::int64_t>();
@@ -122,12 +163,14 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         observations.clear();
         observation_ptrs.clear();
         masks.resize(std::size_t(B) * 2 * N);
+        optimal.resize(labeller ? masks.size() : 0);
         torch::Tensor actions = torch::empty({B}, torch::kInt64), old_log_prob = torch::empty({B}),
                       advantages = torch::empty({B}), returns = torch::empty({B});
         for (int b = 0; b < B; ++b) {
           const int i = int(perm[start + b]);
           observations.emplace_back(std::vector<graph::Cell>(buffer.positions(i), buffer.positions(i) + N));
           std::copy(buffer.mask(i), buffer.mask(i) + 2 * N, masks.begin() + std::size_t(b) * 2 * N);
+          if (labeller) std::copy(buffer.optimal(i), buffer.optimal(i) + 2 * N, optimal.begin() + std::size_t(b) * 2 * N);
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
           old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
           advantages.data_ptr<float>()[b] = buffer.advantages[i];
@@ -145,7 +188,14 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                  .mean();
         const torch::Tensor value_loss = torch::mse_loss(out.value, returns);
         const torch::Tensor entropy_loss = -dist.entropy().mean();
-        const torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
+        torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
+        // Imitation: raise the probability of the set of optimal moves (any shortest path will do).
+        torch::Tensor imitation_loss;
+        if (labeller) {
+          const torch::Tensor not_optimal = mask_tensor(optimal.data(), B, 2 * N).logical_not();
+          imitation_loss = -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean();
+          loss = loss + imitation_coef * imitation_loss;
+        }
         log.update_forward_seconds += seconds_since(t);
 
         t = Clock::now();
@@ -167,12 +217,14 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           log.policy_loss += policy_loss.item<double>();
           log.value_loss += value_loss.item<double>();
           log.entropy_loss += entropy_loss.item<double>();
+          if (labeller) log.imitation_loss += imitation_loss.item<double>();
         }
         log.flops += 3 * forward_flops_per_node * double(B) * N;
         ++minibatches;
       }
     }
-    for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss})
+    for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss,
+                      &log.imitation_loss})
       *x /= minibatches;
 
     // ---- bookkeeping: statistics, curriculum, log, checkpoint ----
@@ -182,31 +234,37 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.success_rate = log.episodes ? rollout.successes / log.episodes : nan;
     summary.steps += steps_per_update;
     log.steps = summary.steps;
+    log.optimal_action_share = labeller ? double(rollout.optimal_actions) / double(steps_per_update) : nan;
+    log.labelled_states = (summary.log.empty() ? 0 : summary.log.back().labelled_states) +
+                          (labeller ? steps_per_update : 0);
     log.seconds = seconds_before + seconds_since(run_start);
     log.steps_per_second = double(steps_per_update) / seconds_since(update_start);
     summary.flops += log.flops;
-    summary.log.push_back(log);
 
-    if (config.curriculum && log.curriculum_moves > 0 && log.episodes > 0 &&
-        log.success_rate >= config.curriculum_success) {
-      const int next = log.curriculum_moves * 2;
-      envs.set_initial_distribution(next > config.curriculum_max ? env::InitialDistribution::random_growth()
-                                                                 : env::InitialDistribution::perturbed(next));
+    if (config.curriculum) {
+      for (const env::EpisodeStats& episode : rollout.finished) curriculum.record(episode.start_moves, episode.success);
+      envs.set_start_distribution(curriculum.distribution());
     }
+    log_curriculum_estimates(curriculum, log);
 
+    summary.log.push_back(log);
     write_metrics_csv(options.out_dir + "/metrics.csv", summary.log);
     if (options.progress) {
       const double rate = double(summary.steps - (first_update - 1) * steps_per_update) / seconds_since(run_start);
       std::fprintf(stderr,
                    "[train] update %d/%d | %lld/%lld steps | %.0f steps/s | ETA %s | success %.0f%% of %d | "
-                   "return %.3f | kl %.4f | clip %.3f | ev %.2f\n",
+                   "return %.3f | kl %.4f | clip %.3f | ev %.2f",
                    update, num_updates, summary.steps, num_updates * steps_per_update, rate,
                    format_duration(double(num_updates - update) * steps_per_update / rate).c_str(),
                    100 * log.success_rate, log.episodes, log.episode_return, log.approx_kl, log.clip_fraction,
                    log.explained_variance);
+      if (config.curriculum) std::fprintf(stderr, " | random starts %.0f%%", 100 * log.start_random_share);
+      if (labeller) std::fprintf(stderr, " | optimal moves %.0f%%", 100 * log.optimal_action_share);
+      std::fputc('\n', stderr);
     }
     if ((config.checkpoint_every > 0 && update % config.checkpoint_every == 0) || update == num_updates)
-      save_checkpoint(options.out_dir, TrainingState{update, episode_start}, *policy.net, optimizer, envs, generator);
+      save_checkpoint(options.out_dir, TrainingState{update, episode_start, curriculum.save_state()}, *policy.net,
+                      optimizer, envs, generator);
     if (options.on_update) options.on_update(log);
   }
 

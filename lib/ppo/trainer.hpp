@@ -1,6 +1,7 @@
 #pragma once
 // Masked PPO (SPEC §6, the semantics of sb3-contrib's MaskablePPO) training a graph-native policy on a
 // batch of pivoting-cube environments. The whole loop is train() in trainer.cpp, top to bottom.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -9,6 +10,9 @@
 #include "ppo/config.hpp"
 
 namespace cubeswarm::ppo {
+
+/// Perturbation levels logged in metrics.csv: m = 1, 2, 4, …, 64 (curriculum_max is at most 64).
+inline constexpr int kLoggedLevels = 7;
 
 /// One row of metrics.csv, logged after every update.
 struct UpdateLog {
@@ -23,10 +27,19 @@ struct UpdateLog {
   int episodes = 0;        ///< episodes finished during this update's rollout
   double episode_return = 0, episode_length = 0, success_rate = 0;  ///< means over those episodes (NaN if none)
   double steps_per_second = 0;
-  int curriculum_moves = 0;  ///< perturbation of the starts (0 = random growth)
+  // The start distribution this update's rollout drew from (shares of episodes) and the curriculum's
+  // success estimates after it (NaN for levels not in the curriculum or not yet measured).
+  double start_random_share = 1;                 ///< random-growth starts
+  std::array<double, kLoggedLevels> start_share{};  ///< starts perturbed by m = 2^k moves
+  std::array<double, kLoggedLevels> level_success{};
+  double random_growth_success = 0;
+  // Demonstrations (imitation_coef > 0).
+  double imitation_loss = 0;           ///< mean −log Σ_{a optimal} π(a|s) over the minibatches
+  double optimal_action_share = 0;     ///< share of the rollout's sampled actions that were optimal (NaN: off)
+  long long labelled_states = 0;       ///< solver-labelled states so far (training cost beside the steps)
   // Where the time went (seconds, this update).
-  double env_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0, backward_seconds = 0,
-         optimizer_seconds = 0;
+  double env_seconds = 0, label_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0,
+         backward_seconds = 0, optimizer_seconds = 0;
   double flops = 0;          ///< matrix-product floating-point operations of this update (forward + backward)
 };
 

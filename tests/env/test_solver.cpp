@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 #include <unordered_map>
 
@@ -72,6 +73,39 @@ TEST(Solver, OptimalPathsAreConsistentAndReachTheTarget) {
     EXPECT_EQ(overlap(ens.positions(), chair.cells), 9);
     EXPECT_GE(*d, 9 - overlap(start, chair.cells));  // a move changes the overlap by at most one
   }
+}
+
+// Demonstration labels: exactly the legal moves after which the distance is one less.
+TEST(Solver, OptimalActionsAreTheMovesThatLowerTheDistanceByOne) {
+  const Target sunshield = builtin_target("sunshield");
+  const std::shared_ptr<const OptimalSolver> solver = cached_solver(sunshield);
+  Rng rng(5);
+  LegalMoves legal;
+  for (int i = 0; i < 200; ++i) {
+    const std::vector<Cell> start = i % 2 ? random_growth(sunshield, rng) : perturbed_target(sunshield, 1 + i % 7, rng);
+    const graph::Ensemble ens(start);
+    const std::vector<std::uint8_t> mask = legal.compute(ens, Connectivity::global());
+    std::vector<std::uint8_t> labels(mask.size(), 7);
+    solver->optimal_actions(ens, mask.data(), labels.data());
+    const int d = *solver->distance(start);
+    int optimal = 0;
+    for (int a = 0; a < int(mask.size()); ++a) {
+      bool expected = false;
+      if (const std::optional<Move> m = legal_move(ens, a, Connectivity::global())) {
+        std::vector<Cell> next = start;
+        next[m->cube] = m->to;
+        expected = solver->distance(next) == d - 1;
+      }
+      ASSERT_EQ(labels[a], expected) << "state " << i << " action " << a;
+      optimal += expected;
+    }
+    EXPECT_EQ(optimal > 0, d > 0) << "state " << i;
+  }
+  const graph::Ensemble target(sunshield.cells);
+  const std::vector<std::uint8_t> mask = legal.compute(target, Connectivity::global());
+  std::vector<std::uint8_t> labels(mask.size(), 7);
+  solver->optimal_actions(target, mask.data(), labels.data());
+  EXPECT_EQ(std::count(labels.begin(), labels.end(), 0), int(labels.size())) << "the target has no next move";
 }
 
 // The number of states reached is the number of fixed polyominoes when every one reaches the target.

@@ -78,7 +78,7 @@ TEST(VecEnv, TruncatedEpisodesAutoResetAndKeepTheFinalEnsemble) {
 
 TEST(VecEnv, PerturbedCurriculumTerminatesWithSuccessStats) {
   VecEnv v(builtin_target("line"), 2, 8);
-  v.set_initial_distribution(InitialDistribution::perturbed(1));
+  v.set_start_distribution(StartDistribution::perturbed(1));
   v.reset();
   for (int e = 0; e < 2; ++e) EXPECT_EQ(v.environment(e).overlap(), 8);
   // Undo the perturbation: the legal action that returns to the line.
@@ -95,6 +95,7 @@ TEST(VecEnv, PerturbedCurriculumTerminatesWithSuccessStats) {
     EXPECT_TRUE(s.success);
     EXPECT_EQ(s.length, 1);
     EXPECT_EQ(s.final_overlap, 9);
+    EXPECT_EQ(s.start_moves, 1);
     EXPECT_EQ(v.rewards()[s.env], 1.0f);
     EXPECT_TRUE(v.terminated()[s.env]);
     EXPECT_FALSE(v.truncated()[s.env]);

@@ -30,7 +30,7 @@ TEST(Evaluate, PathsAreLegalMoveChainsAndMetricsFollowFromThem) {
     config.mode = mode;
     config.radius = 2;
     config.max_steps = 40;
-    config.start = env::InitialDistribution::perturbed(2);
+    config.start = env::StartDistribution::perturbed(2);
     config.record_paths = true;
     const EvalSummary s = evaluate(*net, target, config);
     ASSERT_EQ(int(s.results.size()), 12);

@@ -4,6 +4,8 @@
 #include <torch/torch.h>
 
 #include "env/environment.hpp"
+#include "env/moves.hpp"
+#include "env/solver.hpp"
 #include "gnn/orthogonal_init.hpp"
 
 namespace cubeswarm::ppo {
@@ -59,6 +61,46 @@ TEST(CollectRollout, BootstrapsTruncatedStepsOnly) {
   }
   EXPECT_GT(truncations, 10);
   EXPECT_GE(result.episodes, truncations);  // finished episodes include the truncated ones
+}
+
+// The imitation targets of every stored state are the solver's optimal moves of that state, computed
+// here from distances alone; the count of optimal sampled actions agrees with them.
+TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
+  const env::Target target = env::builtin_target("table");
+  const std::shared_ptr<const env::OptimalSolver> solver = env::cached_solver(target);
+  const int n_steps = 60, n_envs = 3;
+  env::VecEnv envs(target, n_envs, 2, 40, env::StartDistribution{0.5, {1, 4}, {1, 1}});
+  envs.reset();
+  ActorCritic policy = small_policy();
+  RolloutBuffer buffer(n_steps, n_envs, target.size());
+  std::vector<std::uint8_t> episode_start(n_envs, 1);
+  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(9);
+  const RolloutResult result = collect_rollout(policy, envs, buffer, episode_start, generator, 0.99f, solver.get());
+
+  long long optimal_sampled = 0;
+  for (int i = 0; i < buffer.size(); ++i) {
+    const std::vector<graph::Cell> cells(buffer.positions(i), buffer.positions(i) + target.size());
+    const int d = *solver->distance(cells);
+    ASSERT_GT(d, 0) << "a stored observation is already on the target";
+    const graph::Ensemble ensemble(cells);
+    int optimal = 0;
+    for (int a = 0; a < buffer.num_actions(); ++a) {
+      bool expected = false;
+      if (const auto move = env::legal_move(ensemble, a, env::Connectivity::global())) {
+        std::vector<graph::Cell> next = cells;
+        next[move->cube] = move->to;
+        expected = solver->distance(next) == d - 1;
+      }
+      ASSERT_EQ(buffer.optimal(i)[a], expected) << "sample " << i << " action " << a;
+      optimal += expected;
+    }
+    ASSERT_GT(optimal, 0);
+    optimal_sampled += buffer.optimal(i)[buffer.actions[i]];
+  }
+  EXPECT_EQ(result.optimal_actions, optimal_sampled);
+  EXPECT_GT(result.episodes, 0);
+  for (const env::EpisodeStats& episode : result.finished)
+    EXPECT_TRUE(episode.start_moves == 0 || episode.start_moves == 1 || episode.start_moves == 4);
 }
 
 }  // namespace

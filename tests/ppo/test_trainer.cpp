@@ -1,6 +1,9 @@
 #include "ppo/trainer.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -29,6 +32,16 @@ TrainConfig tiny_config() {
   return c;
 }
 
+// The tiny run with both new paths on: the adaptive curriculum and the imitation loss.
+TrainConfig tiny_config_with_demonstrations() {
+  TrainConfig c = tiny_config();
+  c.curriculum = true;
+  c.curriculum_max = 4;
+  c.curriculum_window = 4;
+  c.imitation_coef = 1;
+  return c;
+}
+
 std::string fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("cubeswarm_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -39,6 +52,12 @@ std::vector<torch::Tensor> parameters_of(const std::string& dir) {
   std::vector<torch::Tensor> out;
   for (const auto& p : gnn::load_model(trained_model_dir(dir))->parameters()) out.push_back(p.detach().clone());
   return out;
+}
+
+// metrics.csv keeps 10 significant digits.
+void expect_near_shares(const std::array<double, kLoggedLevels>& a, const std::array<double, kLoggedLevels>& b,
+                        int update) {
+  for (int k = 0; k < kLoggedLevels; ++k) EXPECT_NEAR(a[k], b[k], 1e-9) << "update " << update << " level " << k;
 }
 
 void expect_same_parameters(const std::string& a, const std::string& b) {
@@ -68,17 +87,25 @@ TEST(Train, FirstMinibatchRatioIsOneAndStatisticsAreLogged) {
   fs::remove_all(dir);
 }
 
-TEST(Train, SameSeedSameResult) {
+class TrainPaths : public ::testing::TestWithParam<bool> {
+ protected:
+  TrainConfig config() const { return GetParam() ? tiny_config_with_demonstrations() : tiny_config(); }
+};
+INSTANTIATE_TEST_SUITE_P(PlainAndDemonstrations, TrainPaths, ::testing::Bool());
+
+TEST_P(TrainPaths, SameSeedSameResult) {
   const std::string a = fresh_dir("seed_a"), b = fresh_dir("seed_b");
-  const TrainSummary sa = train(tiny_config(), {a, false, false, {}});
-  const TrainSummary sb = train(tiny_config(), {b, false, false, {}});
+  const TrainSummary sa = train(config(), {a, false, false, {}});
+  const TrainSummary sb = train(config(), {b, false, false, {}});
   for (std::size_t i = 0; i < sa.log.size(); ++i) {
     EXPECT_EQ(sa.log[i].policy_loss, sb.log[i].policy_loss);
     EXPECT_EQ(sa.log[i].value_loss, sb.log[i].value_loss);
     EXPECT_EQ(sa.log[i].episode_return, sb.log[i].episode_return);
+    EXPECT_EQ(sa.log[i].imitation_loss, sb.log[i].imitation_loss);
+    EXPECT_EQ(sa.log[i].start_share, sb.log[i].start_share);
   }
   expect_same_parameters(a, b);
-  TrainConfig other = tiny_config();
+  TrainConfig other = config();
   other.seed = 4;
   const std::string c = fresh_dir("seed_c");
   const TrainSummary sc = train(other, {c, false, false, {}});
@@ -86,50 +113,76 @@ TEST(Train, SameSeedSameResult) {
   for (const auto& d : {a, b, c}) fs::remove_all(d);
 }
 
-TEST(Train, ResumeFromCheckpointContinuesExactly) {
+TEST_P(TrainPaths, ResumeFromCheckpointContinuesExactly) {
   const std::string straight = fresh_dir("straight"), interrupted = fresh_dir("interrupted");
-  const TrainSummary full = train(tiny_config(), {straight, false, false, {}});
+  const TrainSummary full = train(config(), {straight, false, false, {}});
   // Stop after update 3: the last checkpoint is update 2, so update 3 is redone after resuming.
   TrainOptions crash{interrupted, false, false, [](const UpdateLog& row) {
                        if (row.update == 3) throw std::runtime_error("simulated crash");
                      }};
-  EXPECT_THROW(train(tiny_config(), crash), std::runtime_error);
-  const TrainSummary resumed = train(tiny_config(), {interrupted, true, false, {}});
+  EXPECT_THROW(train(config(), crash), std::runtime_error);
+  const TrainSummary resumed = train(config(), {interrupted, true, false, {}});
   ASSERT_EQ(resumed.log.size(), full.log.size());
   for (std::size_t i = 0; i < full.log.size(); ++i) {
     EXPECT_EQ(resumed.log[i].update, full.log[i].update);
     EXPECT_FLOAT_EQ(float(resumed.log[i].policy_loss), float(full.log[i].policy_loss)) << "update " << i + 1;
     EXPECT_FLOAT_EQ(float(resumed.log[i].value_loss), float(full.log[i].value_loss)) << "update " << i + 1;
+    expect_near_shares(resumed.log[i].start_share, full.log[i].start_share, int(i) + 1);
+    EXPECT_EQ(resumed.log[i].labelled_states, full.log[i].labelled_states) << "update " << i + 1;
   }
   expect_same_parameters(straight, interrupted);
   for (const auto& d : {straight, interrupted}) fs::remove_all(d);
 }
 
-TEST(Train, CurriculumRaisesThePerturbationWithSuccessThenSwitchesToRandomStarts) {
-  TrainConfig c = tiny_config();
-  c.curriculum = true;
-  c.curriculum_start = 1;
-  c.curriculum_max = 2;
-  c.curriculum_success = 0.3;
+TEST(Train, CurriculumStartsAtOneMoveAndImitationLabelsEveryState) {
+  TrainConfig c = tiny_config_with_demonstrations();
   c.total_steps = 6 * 64 * 2;
-  std::vector<int> moves;
-  std::vector<double> success;
+  std::vector<UpdateLog> rows;
   const std::string dir = fresh_dir("curriculum");
-  train(c, {dir, false, false, [&](const UpdateLog& row) {
-              moves.push_back(row.curriculum_moves);
-              success.push_back(row.success_rate);
-            }});
-  ASSERT_EQ(moves.size(), 6u);
-  EXPECT_EQ(moves[0], 1);
-  for (std::size_t i = 1; i < moves.size(); ++i) {
-    // Doubles after an update at or above the threshold, past curriculum_max random growth (0).
-    const int expected = success[i - 1] >= c.curriculum_success && moves[i - 1] > 0
-                             ? (moves[i - 1] * 2 > c.curriculum_max ? 0 : moves[i - 1] * 2)
-                             : moves[i - 1];
-    EXPECT_EQ(moves[i], expected) << "update " << i + 1;
+  train(c, {dir, false, false, [&](const UpdateLog& row) { rows.push_back(row); }});
+  ASSERT_EQ(rows.size(), 6u);
+  // Before any episode: no random growth, the first level weighted 1 + ε against ε for m = 2 and 4.
+  EXPECT_EQ(rows[0].start_random_share, 0);
+  const double eps = c.curriculum_floor;
+  EXPECT_NEAR(rows[0].start_share[0], (1 + eps) / (1 + 3 * eps), 1e-12);
+  EXPECT_NEAR(rows[0].start_share[2], eps / (1 + 3 * eps), 1e-12);
+  EXPECT_EQ(rows[0].start_share[3], 0);  // m = 8 is beyond curriculum_max
+  for (const UpdateLog& row : rows) {
+    double total = row.start_random_share;
+    for (double share : row.start_share) total += share;
+    EXPECT_NEAR(total, 1, 1e-12) << "update " << row.update;
+    EXPECT_TRUE(std::isfinite(row.level_success[0]));
+    EXPECT_TRUE(std::isnan(row.level_success[3]));
+    EXPECT_GT(row.imitation_loss, 0);
+    EXPECT_GE(row.optimal_action_share, 0);
+    EXPECT_LE(row.optimal_action_share, 1);
+    EXPECT_EQ(row.labelled_states, row.steps);
   }
-  EXPECT_EQ(moves.back(), 0) << "the curriculum never reached random starts";
+  // The distribution follows success: once a level succeeded, random growth joins the mix.
+  const auto learned = std::find_if(rows.begin(), rows.end(), [](const UpdateLog& r) { return r.level_success[0] > 0; });
+  ASSERT_NE(learned, rows.end()) << "no perturbed start was ever solved";
+  if (learned + 1 != rows.end()) EXPECT_GE((learned + 1)->start_random_share, c.curriculum_random_min);
+  const std::vector<UpdateLog> csv = read_metrics_csv(dir + "/metrics.csv", 100);
+  ASSERT_EQ(csv.size(), rows.size());
+  expect_near_shares(csv.back().start_share, rows.back().start_share, rows.back().update);
+  EXPECT_EQ(csv.back().labelled_states, rows.back().labelled_states);
   fs::remove_all(dir);
+}
+
+TEST(Train, ImitationBeyondTheSolverSaysWhy) {
+  TrainConfig c = tiny_config();
+  const std::string dir = fresh_dir("imitation12"), shape = dir + "-line12.txt";
+  std::ofstream(shape) << "############\n";
+  c.target = shape;
+  c.imitation_coef = 1;
+  try {
+    train(c, {dir, false, false, {}});
+    ADD_FAILURE() << "trained with imitation on 12 cubes";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("imitation_coef"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+  fs::remove(shape);
 }
 
 TEST(Train, ResumeWithoutCheckpointSaysSo) {

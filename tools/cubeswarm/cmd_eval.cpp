@@ -32,7 +32,7 @@ int run_eval(int argc, char** argv) {
 
   ppo::EvalConfig config = cli::eval_config_from_args(args, model.receptive_radius());
   config.episodes = int(args.get_int("episodes"));
-  if (args.has("perturb")) config.start = env::InitialDistribution::perturbed(int(args.get_int("perturb")));
+  if (args.has("perturb")) config.start = env::StartDistribution::perturbed(int(args.get_int("perturb")));
   if (config.episodes <= 0) throw cli::UsageError("--episodes must be positive");
 
   const ppo::EvalSummary summary = model.evaluate(config);

@@ -27,7 +27,10 @@ int run_train(int argc, char** argv) {
        {"envs", "N", "environments stepped together"},
        {"seed", "S", "random seed"},
        {"threads", "N", "intra-op threads"},
-       {"curriculum", "", "start from perturbed targets, then random starts"},
+       {"n-steps", "N", "rollout length per environment (steps per update = n-steps × envs)"},
+       {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
+       {"imitation", "COEF", "weight of the imitation loss on solver-labelled states (0 = off; N <= 11)"},
+       {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
        {"resume", "", "continue from the latest checkpoint in --out"},
        {"quiet", "", "no progress lines"},
        {"out", "DIR", "output directory"}})
@@ -52,7 +55,16 @@ int run_train(int argc, char** argv) {
   if (args.has("envs")) config.num_envs = int(args.get_int("envs"));
   if (args.has("seed")) config.seed = std::uint64_t(args.get_int("seed"));
   if (args.has("threads")) config.threads = int(args.get_int("threads"));
-  if (args.has("curriculum")) config.curriculum = true;
+  if (args.has("n-steps")) config.n_steps = int(args.get_int("n-steps"));
+  auto on_off = [&](const std::string& name, bool& field) {
+    if (!args.has(name)) return;
+    const std::string v = args.get(name);
+    if (v != "on" && v != "off") throw cli::UsageError("--" + name + " must be on or off, got '" + v + "'");
+    field = v == "on";
+  };
+  on_off("curriculum", config.curriculum);
+  on_off("imitation-decay", config.imitation_decay);
+  if (args.has("imitation")) config.imitation_coef = args.get_double("imitation");
   try {
     ppo::validate(config);
   } catch (const std::invalid_argument& e) {
