@@ -44,6 +44,7 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
   torch::save(generator.get_state(), (dir / "generator.pt").string());
   write_file_atomically((dir / "environments.txt").string(), envs.save_state());
   write_file_atomically((dir / "curriculum.txt").string(), state.curriculum);
+  write_file_atomically((dir / "greedy-environments.txt").string(), state.greedy_environments);
   write_json_file((dir / "state.json").string(), {{"update", state.update}, {"episode_start", state.episode_start}});
   // Written last: a checkpoint counts only once everything above is in place.
   write_file_atomically((fs::path(out_dir) / "checkpoints" / "latest").string(), std::string(name) + "\n");
@@ -57,7 +58,7 @@ TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetI
   const fs::path dir = root / name;
   const nlohmann::json j = nlohmann::json::parse(read_text(dir / "state.json"));
   TrainingState state{j.at("update").get<int>(), j.at("episode_start").get<std::vector<std::uint8_t>>(),
-                      read_text(dir / "curriculum.txt")};
+                      read_text(dir / "curriculum.txt"), read_text(dir / "greedy-environments.txt")};
   if (int(state.episode_start.size()) != envs.num_envs())
     throw std::runtime_error("checkpoint " + dir.string() + " holds " + std::to_string(state.episode_start.size()) +
                              " environments, the config asks for " + std::to_string(envs.num_envs()));

@@ -28,6 +28,7 @@ struct TrainingState {
   int update = 0;                          ///< updates completed
   std::vector<std::uint8_t> episode_start; ///< per environment: its current observation starts an episode
   std::string curriculum;                  ///< StartCurriculum::save_state()
+  std::string greedy_environments;         ///< the greedy shadow environment (VecEnv::save_state())
 };
 
 /// Writes out_dir/checkpoints/update-NNNNN/ and then points out_dir/checkpoints/latest at it.

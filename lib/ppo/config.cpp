@@ -17,7 +17,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, target, episode_ste
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
-                                                imitation_decay, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -43,6 +43,8 @@ void validate(const TrainConfig& c) {
           "need 0 <= curriculum_random_min <= curriculum_random_max <= 1");
   require(c.curriculum_steps_per_move >= 0, "curriculum_steps_per_move must be non-negative");
   require(c.imitation_coef >= 0, "imitation_coef must be non-negative");
+  require(c.imitation_greedy_rows >= 0, "imitation_greedy_rows must be non-negative");
+  require(c.imitation_greedy_rows == 0 || c.imitation_coef > 0, "imitation_greedy_rows needs imitation_coef > 0");
   require(c.threads > 0, "threads must be positive");
   require(c.checkpoint_every >= 0, "checkpoint_every must be non-negative");
 }

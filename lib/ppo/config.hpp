@@ -55,6 +55,10 @@ struct TrainConfig {
   /// true: the weight falls linearly from imitation_coef at the first update to 0 at the last (demonstrations
   /// guide the start, PPO's own objective has the last word); false: constant.
   bool imitation_decay = false;
+  /// > 0: one more environment steps alongside the rollout with the policy's arg-max actions (the
+  /// deployed policy); each minibatch gets this many of its labelled states as imitation-only rows
+  /// (DAgger on the states greedy evaluation visits; needs imitation_coef > 0). 0 = off.
+  int imitation_greedy_rows = 0;
 
   // --- run ---
   std::uint64_t seed = 0;

@@ -37,6 +37,7 @@ const std::vector<Column>& columns() {
       CUBESWARM_COLUMN(backward_seconds), CUBESWARM_COLUMN(optimizer_seconds),
       CUBESWARM_COLUMN(flops),          CUBESWARM_COLUMN(imitation_loss),
       CUBESWARM_COLUMN(optimal_action_share), CUBESWARM_COLUMN(labelled_states),
+      CUBESWARM_COLUMN(greedy_success_rate),
       CUBESWARM_COLUMN(start_random_share), CUBESWARM_COLUMN(random_growth_success),
   };
   static const std::vector<Column> with_levels = [] {

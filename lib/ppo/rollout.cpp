@@ -11,12 +11,16 @@
 namespace cubeswarm::ppo {
 RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuffer& buffer,
                               std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma,
-                              const env::OptimalSolver* labeller) {
+                              const Demonstrations& demonstrations) {
   torch::NoGradGuard no_grad;
   policy.net->eval();
-  const int num_envs = envs.num_envs(), width = envs.num_actions();
+  const env::OptimalSolver* labeller = demonstrations.labeller;
+  env::VecEnv* greedy = labeller ? demonstrations.greedy_envs : nullptr;
+  const int num_envs = envs.num_envs(), width = envs.num_actions(), num_greedy = greedy ? greedy->num_envs() : 0;
   RolloutResult result;
-  std::vector<const graph::Ensemble*> current(num_envs), finals;
+  std::vector<const graph::Ensemble*> current(num_envs + num_greedy), finals;
+  std::vector<std::uint8_t> masks(std::size_t(num_envs + num_greedy) * width);
+  std::vector<std::int64_t> greedy_actions(num_greedy);
   std::vector<int> truncated_envs;
   gnn::GraphBatch batch;
   auto values_of = [&](const std::vector<const graph::Ensemble*>& ensembles) {
@@ -37,18 +41,32 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
 
     if (labeller) {
       t = Clock::now();
-      for (int e = 0; e < num_envs; ++e) {
-        std::uint8_t* optimal = buffer.optimal(buffer.index(step, e));
-        labeller->optimal_actions(envs.ensemble(e), envs.mask(e), optimal);
+      auto label = [&](const env::VecEnv& from, int e, std::uint8_t* optimal) {
+        labeller->optimal_actions(from.ensemble(e), from.mask(e), optimal);
         if (std::find(optimal, optimal + width, std::uint8_t(1)) == optimal + width)
-          std::copy(envs.mask(e), envs.mask(e) + width, optimal);
+          std::copy(from.mask(e), from.mask(e) + width, optimal);
+      };
+      for (int e = 0; e < num_envs; ++e) label(envs, e, buffer.optimal(buffer.index(step, e)));
+      for (int g = 0; g < num_greedy; ++g) {
+        RolloutBuffer& shadow = *demonstrations.greedy_buffer;
+        const int i = shadow.index(step, g);
+        shadow.store_observation(i, greedy->ensemble(g), greedy->mask(g), false);
+        label(*greedy, g, shadow.optimal(i));
+        current[num_envs + g] = &greedy->ensemble(g);
       }
       result.label_seconds += seconds_since(t);
     }
 
     t = Clock::now();
     const gnn::PolicyOutput out = policy.evaluate(current, batch);
-    const gnn::MaskedCategorical dist(out.logits, mask_tensor(envs.masks(), num_envs, width), batch);
+    const std::uint8_t* all_masks = envs.masks();
+    if (num_greedy > 0) {  // one forward for both kinds of environment: their masks side by side
+      std::copy(envs.masks(), envs.masks() + std::size_t(num_envs) * width, masks.begin());
+      std::copy(greedy->masks(), greedy->masks() + std::size_t(num_greedy) * width,
+                masks.begin() + std::size_t(num_envs) * width);
+      all_masks = masks.data();
+    }
+    const gnn::MaskedCategorical dist(out.logits, mask_tensor(all_masks, num_envs + num_greedy, width), batch);
     const torch::Tensor actions = dist.sample(generator).contiguous();
     const torch::Tensor log_prob = dist.log_prob(actions).to(torch::kFloat).contiguous();
     const torch::Tensor value = out.value.to(torch::kFloat).contiguous();
@@ -59,11 +77,23 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       buffer.values[i] = value.data_ptr<float>()[e];
       if (labeller) result.optimal_actions += buffer.optimal(i)[buffer.actions[i]];
     }
+    if (num_greedy > 0) {
+      const torch::Tensor modes = dist.mode().contiguous();
+      std::copy(modes.data_ptr<std::int64_t>() + num_envs, modes.data_ptr<std::int64_t>() + num_envs + num_greedy,
+                greedy_actions.begin());
+    }
     result.forward_seconds += seconds_since(t);
-    result.forward_nodes += std::int64_t(num_envs) * envs.num_cubes();
+    result.forward_nodes += std::int64_t(num_envs + num_greedy) * envs.num_cubes();
 
     t = Clock::now();
     envs.step(&buffer.actions[buffer.index(step, 0)]);
+    if (num_greedy > 0) {
+      greedy->step(greedy_actions.data());
+      for (const env::EpisodeStats& episode : greedy->finished_episodes()) {
+        ++result.greedy_episodes;
+        result.greedy_successes += episode.success;
+      }
+    }
     finals.clear();
     truncated_envs.clear();
     for (int e = 0; e < num_envs; ++e) {
@@ -91,6 +121,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     }
   }
 
+  current.resize(num_envs);
   for (int e = 0; e < num_envs; ++e) current[e] = &envs.ensemble(e);
   const torch::Tensor v = values_of(current);
   result.last_values.assign(v.data_ptr<float>(), v.data_ptr<float>() + num_envs);

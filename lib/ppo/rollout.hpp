@@ -20,6 +20,8 @@ struct RolloutResult {
   int episodes = 0;                ///< finished.size()
   double return_sum = 0, length_sum = 0, successes = 0;
   long long optimal_actions = 0;   ///< sampled actions that were optimal (with `labeller`)
+  int greedy_episodes = 0;         ///< episodes of the greedy environments finished during the rollout
+  double greedy_successes = 0;
   double env_seconds = 0, forward_seconds = 0, label_seconds = 0;
   long long forward_nodes = 0;     ///< cubes passed through the network (for flop counts)
 };
@@ -27,11 +29,21 @@ struct RolloutResult {
 /// Fills every sample of `buffer` (observation, mask, action, reward, value, log-probability, episode
 /// start). A truncated (not terminated) step gets reward r + γ · V(final state) (SPEC §6).
 /// `episode_start[e]`: whether env e's current observation starts an episode; updated for the next
-/// rollout. With a `labeller`, every observation also gets the solver's optimal actions
+/// rollout. Runs without gradients.
+///
+/// Demonstrations: with a `labeller`, every observation also gets the solver's optimal actions
 /// (buffer.optimal; a state without any, which training never visits, gets its legal mask, so that its
-/// imitation loss is 0). Runs without gradients.
+/// imitation loss is 0). With `greedy_envs` too, those environments step alongside with the policy's
+/// arg-max actions (the deployed policy, SPEC §7) in the same forward passes, and their labelled states
+/// fill `greedy_buffer` [n_steps][greedy envs]: states for the imitation loss only, where greedy
+/// evaluation would go (DAgger on the deployed policy). They are not PPO samples.
+struct Demonstrations {
+  const env::OptimalSolver* labeller = nullptr;
+  env::VecEnv* greedy_envs = nullptr;
+  RolloutBuffer* greedy_buffer = nullptr;
+};
 RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuffer& buffer,
                               std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma,
-                              const env::OptimalSolver* labeller = nullptr);
+                              const Demonstrations& demonstrations = {});
 
 }  // namespace cubeswarm::ppo

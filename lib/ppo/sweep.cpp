@@ -70,7 +70,7 @@ Json read_json_file(const std::string& path) {
 // What result.json records besides the training config, so that changing the evaluation settings
 // of a grid re-evaluates its runs.
 json evaluation_settings(const SweepGrid& grid) {
-  constexpr int kRowFormat = 2;  // bump when the row's columns change, so that finished runs are re-tabled
+  constexpr int kRowFormat = 3;  // bump when the row's columns change, so that finished runs are re-tabled
   json modes = json::array();
   for (ActionMode m : grid.eval_modes) modes.push_back(to_string(m));
   return {{"row_format", kRowFormat},
@@ -323,12 +323,13 @@ void execute_run(const SweepRun& run, bool progress) {
               {"seed", run.config.seed},
               {"steps", run.config.total_steps},
               {"threads", run.config.threads},
-              {"train_seconds", log.empty() ? json(nullptr) : json(log.back().seconds)}};
+              {"train_seconds", log.empty() ? json(nullptr) : json(log.back().seconds)},
+              {"labelled_states", log.empty() ? json(nullptr) : json(log.back().labelled_states)}};
   for (std::size_t k = 0; k < grid.eval_modes.size(); ++k) {
     const json e = evaluation(policy, run, grid, grid.eval_modes[k]);
     if (k == 0) {
       for (const char* key : {"success_rate", "moves_per_cube", "optimal_moves_per_cube", "optimal_ratio",
-                              "globally_illegal_moves", "stuck_episodes"})
+                              "optimal_move_share", "globally_illegal_moves", "stuck_episodes"})
         row[key] = e.at(key);
     } else {
       const std::string suffix = "_" + to_string(grid.eval_modes[k]);

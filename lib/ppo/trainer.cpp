@@ -105,6 +105,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   torch::optim::Adam optimizer(policy.net->parameters(),
                                torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps));
   RolloutBuffer buffer(n_steps, num_envs, N);
+  // Greedy shadow environment: the deployed (arg-max) policy's states, labelled for the imitation loss.
+  const int greedy_rows = labeller ? config.imitation_greedy_rows : 0;
+  env::VecEnv greedy_envs(target, 1, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
+                          envs.start_distribution());
+  RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, N);
+  const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
   std::vector<std::uint8_t> episode_start(num_envs, 1);
 
   std::filesystem::create_directories(options.out_dir);
@@ -115,11 +121,13 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator);
     first_update = state.update + 1;
     if (config.curriculum) curriculum.load_state(state.curriculum);
+    if (greedy_rows > 0) greedy_envs.load_state(state.greedy_environments);
     episode_start = state.episode_start;
     summary.log = read_metrics_csv(options.out_dir + "/metrics.csv", state.update);
     if (!summary.log.empty()) summary.steps = summary.log.back().steps, summary.seconds = summary.log.back().seconds;
   } else {
     envs.reset();
+    greedy_envs.reset();
   }
   const double forward_flops_per_node = forward_flops(*policy.net, 1);
   const auto run_start = Clock::now();
@@ -133,7 +141,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
 
     // ---- rollout: n_steps steps of every environment (labelled by the solver), then advantages by GAE ----
     const RolloutResult rollout =
-        collect_rollout(policy, envs, buffer, episode_start, generator, float(config.gamma), labeller.get());
+        collect_rollout(policy, envs, buffer, episode_start, generator, float(config.gamma), demonstrations);
     log.env_seconds = rollout.env_seconds;
     log.label_seconds = rollout.label_seconds;
     log.rollout_forward_seconds = rollout.forward_seconds;
@@ -157,12 +165,16 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     for (int epoch = 0; epoch < config.n_epochs; ++epoch) {
       const torch::Tensor order = torch::randperm(buffer.size(), generator, torch::kInt64);
       const std::int64_t* perm = order.data_ptr<std::int64_t>();
+      // Greedy states for the imitation rows: a permutation per epoch, read cyclically.
+      const torch::Tensor greedy_order =
+          greedy_rows > 0 ? torch::randperm(greedy_buffer.size(), generator, torch::kInt64) : torch::Tensor();
+      int greedy_cursor = 0;
       for (int start = 0; start < buffer.size(); start += config.batch_size) {
-        const int B = std::min(config.batch_size, buffer.size() - start);
+        const int B = std::min(config.batch_size, buffer.size() - start), rows = B + greedy_rows;
         auto t = Clock::now();
         observations.clear();
         observation_ptrs.clear();
-        masks.resize(std::size_t(B) * 2 * N);
+        masks.resize(std::size_t(rows) * 2 * N);
         optimal.resize(labeller ? masks.size() : 0);
         torch::Tensor actions = torch::empty({B}, torch::kInt64), old_log_prob = torch::empty({B}),
                       advantages = torch::empty({B}), returns = torch::empty({B});
@@ -176,23 +188,30 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           advantages.data_ptr<float>()[b] = buffer.advantages[i];
           returns.data_ptr<float>()[b] = buffer.returns[i];
         }
+        for (int b = B; b < rows; ++b) {
+          const int i = int(greedy_order.data_ptr<std::int64_t>()[greedy_cursor++ % greedy_buffer.size()]);
+          observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + N));
+          std::copy(greedy_buffer.mask(i), greedy_buffer.mask(i) + 2 * N, masks.begin() + std::size_t(b) * 2 * N);
+          std::copy(greedy_buffer.optimal(i), greedy_buffer.optimal(i) + 2 * N, optimal.begin() + std::size_t(b) * 2 * N);
+        }
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
         if (B > 1) advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
 
+        // PPO's terms on the first B rows (the rollout's samples); imitation on every row.
         const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch);
-        const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), B, 2 * N), batch);
-        const torch::Tensor log_prob = dist.log_prob(actions);
+        const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), rows, 2 * N), batch);
+        const torch::Tensor log_prob = dist.log_probs().narrow(0, 0, B).gather(1, actions.view({-1, 1})).squeeze(1);
         const torch::Tensor ratio = torch::exp(log_prob - old_log_prob);
         const torch::Tensor policy_loss =
             -torch::min(advantages * ratio, advantages * torch::clamp(ratio, 1 - config.clip_range, 1 + config.clip_range))
                  .mean();
-        const torch::Tensor value_loss = torch::mse_loss(out.value, returns);
-        const torch::Tensor entropy_loss = -dist.entropy().mean();
+        const torch::Tensor value_loss = torch::mse_loss(out.value.narrow(0, 0, B), returns);
+        const torch::Tensor entropy_loss = -dist.entropy().narrow(0, 0, B).mean();
         torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
         // Imitation: raise the probability of the set of optimal moves (any shortest path will do).
         torch::Tensor imitation_loss;
         if (labeller) {
-          const torch::Tensor not_optimal = mask_tensor(optimal.data(), B, 2 * N).logical_not();
+          const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, 2 * N).logical_not();
           imitation_loss = -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean();
           loss = loss + imitation_coef * imitation_loss;
         }
@@ -219,7 +238,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           log.entropy_loss += entropy_loss.item<double>();
           if (labeller) log.imitation_loss += imitation_loss.item<double>();
         }
-        log.flops += 3 * forward_flops_per_node * double(B) * N;
+        log.flops += 3 * forward_flops_per_node * double(rows) * N;
         ++minibatches;
       }
     }
@@ -236,7 +255,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.steps = summary.steps;
     log.optimal_action_share = labeller ? double(rollout.optimal_actions) / double(steps_per_update) : nan;
     log.labelled_states = (summary.log.empty() ? 0 : summary.log.back().labelled_states) +
-                          (labeller ? steps_per_update : 0);
+                          (labeller ? steps_per_update + (greedy_rows > 0 ? n_steps : 0) : 0);
+    log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
     log.seconds = seconds_before + seconds_since(run_start);
     log.steps_per_second = double(steps_per_update) / seconds_since(update_start);
     summary.flops += log.flops;
@@ -244,6 +264,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     if (config.curriculum) {
       for (const env::EpisodeStats& episode : rollout.finished) curriculum.record(episode.start_moves, episode.success);
       envs.set_start_distribution(curriculum.distribution());
+      greedy_envs.set_start_distribution(curriculum.distribution());
     }
     log_curriculum_estimates(curriculum, log);
 
@@ -263,8 +284,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       std::fputc('\n', stderr);
     }
     if ((config.checkpoint_every > 0 && update % config.checkpoint_every == 0) || update == num_updates)
-      save_checkpoint(options.out_dir, TrainingState{update, episode_start, curriculum.save_state()}, *policy.net,
-                      optimizer, envs, generator);
+      save_checkpoint(options.out_dir,
+                      TrainingState{update, episode_start, curriculum.save_state(), greedy_envs.save_state()},
+                      *policy.net, optimizer, envs, generator);
     if (options.on_update) options.on_update(log);
   }
 

@@ -37,6 +37,7 @@ struct UpdateLog {
   double imitation_loss = 0;           ///< mean −log Σ_{a optimal} π(a|s) over the minibatches
   double optimal_action_share = 0;     ///< share of the rollout's sampled actions that were optimal (NaN: off)
   long long labelled_states = 0;       ///< solver-labelled states so far (training cost beside the steps)
+  double greedy_success_rate = 0;      ///< episodes of the greedy shadow environment that succeeded (NaN: none)
   // Where the time went (seconds, this update).
   double env_seconds = 0, label_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0,
          backward_seconds = 0, optimizer_seconds = 0;

@@ -7,6 +7,7 @@
 #include "env/environment.hpp"
 #include "env/moves.hpp"
 #include "env/overlap.hpp"
+#include "env/solver.hpp"
 #include "gnn/orthogonal_init.hpp"
 #include "gnn/policy_net.hpp"
 
@@ -37,8 +38,15 @@ TEST(Evaluate, PathsAreLegalMoveChainsAndMetricsFollowFromThem) {
     EXPECT_EQ(s.globally_illegal_moves, 0);  // the local check is never looser than the global one
     int successes = 0;
     double moves_per_cube = 0;
+    long long moves = 0, optimal_moves = 0;
+    const auto solver = env::cached_solver(target);
     for (const EpisodeResult& r : s.results) {
       ASSERT_EQ(int(r.path.size()), r.moves + 1);
+      int optimal_here = 0;  // moves of this path one closer to the target, recounted from distances
+      for (int k = 0; k < r.moves; ++k) optimal_here += *solver->distance(r.path[k + 1]) == *solver->distance(r.path[k]) - 1;
+      EXPECT_EQ(r.optimal_moves, optimal_here);
+      moves += r.moves;
+      optimal_moves += optimal_here;
       for (int k = 0; k < r.moves; ++k) {
         env::Environment replay(target, config.max_steps);
         replay.reset(r.path[k]);
@@ -66,6 +74,7 @@ TEST(Evaluate, PathsAreLegalMoveChainsAndMetricsFollowFromThem) {
       }
     }
     EXPECT_DOUBLE_EQ(s.success_rate, successes / 12.0);
+    EXPECT_DOUBLE_EQ(s.optimal_move_share, double(optimal_moves) / double(moves));
     if (successes) EXPECT_NEAR(s.moves_per_cube, moves_per_cube / successes, 1e-12);
     else EXPECT_TRUE(std::isnan(s.moves_per_cube));
   }

@@ -6,6 +6,7 @@
 #include "env/environment.hpp"
 #include "env/moves.hpp"
 #include "env/solver.hpp"
+#include "gnn/masked_categorical.hpp"
 #include "gnn/orthogonal_init.hpp"
 
 namespace cubeswarm::ppo {
@@ -75,10 +76,14 @@ TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
   RolloutBuffer buffer(n_steps, n_envs, target.size());
   std::vector<std::uint8_t> episode_start(n_envs, 1);
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(9);
-  const RolloutResult result = collect_rollout(policy, envs, buffer, episode_start, generator, 0.99f, solver.get());
+  env::VecEnv greedy(target, 1, 77, 40);
+  greedy.reset();
+  RolloutBuffer greedy_buffer(n_steps, 1, target.size());
+  const RolloutResult result = collect_rollout(policy, envs, buffer, episode_start, generator, 0.99f,
+                                               Demonstrations{solver.get(), &greedy, &greedy_buffer});
 
   long long optimal_sampled = 0;
-  for (int i = 0; i < buffer.size(); ++i) {
+  auto expect_labels = [&](const RolloutBuffer& buffer, int i) {
     const std::vector<graph::Cell> cells(buffer.positions(i), buffer.positions(i) + target.size());
     const int d = *solver->distance(cells);
     ASSERT_GT(d, 0) << "a stored observation is already on the target";
@@ -95,9 +100,29 @@ TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
       optimal += expected;
     }
     ASSERT_GT(optimal, 0);
+  };
+  for (int i = 0; i < buffer.size(); ++i) {
+    expect_labels(buffer, i);
     optimal_sampled += buffer.optimal(i)[buffer.actions[i]];
   }
   EXPECT_EQ(result.optimal_actions, optimal_sampled);
+  // The greedy environment's states: labelled likewise, and a chain of arg-max moves of the policy.
+  for (int i = 0; i < greedy_buffer.size(); ++i) expect_labels(greedy_buffer, i);
+  gnn::GraphBatch batch;
+  torch::NoGradGuard no_grad;
+  int breaks = 0;  // steps whose successor is not the arg-max move: only where a greedy episode ended
+  for (int t = 0; t + 1 < n_steps; ++t) {
+    const std::vector<graph::Cell> cells(greedy_buffer.positions(t), greedy_buffer.positions(t) + target.size());
+    const graph::Ensemble ensemble(cells);
+    const gnn::PolicyOutput out = policy.evaluate({&ensemble}, batch);
+    const gnn::MaskedCategorical dist(out.logits, mask_tensor(greedy_buffer.mask(t), 1, buffer.num_actions()), batch);
+    graph::Ensemble next(cells);
+    env::apply(next, env::move_of_legal_action(next, int(dist.mode().item<std::int64_t>())));
+    const std::vector<graph::Cell> stored(greedy_buffer.positions(t + 1), greedy_buffer.positions(t + 1) + target.size());
+    breaks += stored != next.positions();
+  }
+  EXPECT_LE(breaks, result.greedy_episodes);
+  EXPECT_LE(breaks, n_steps / 40 + 1);
   EXPECT_GT(result.episodes, 0);
   for (const env::EpisodeStats& episode : result.finished)
     EXPECT_TRUE(episode.start_moves == 0 || episode.start_moves == 1 || episode.start_moves == 4);

@@ -39,6 +39,7 @@ TrainConfig tiny_config_with_demonstrations() {
   c.curriculum_max = 4;
   c.curriculum_window = 4;
   c.imitation_coef = 1;
+  c.imitation_greedy_rows = 4;
   return c;
 }
 
@@ -156,7 +157,7 @@ TEST(Train, CurriculumStartsAtOneMoveAndImitationLabelsEveryState) {
     EXPECT_GT(row.imitation_loss, 0);
     EXPECT_GE(row.optimal_action_share, 0);
     EXPECT_LE(row.optimal_action_share, 1);
-    EXPECT_EQ(row.labelled_states, row.steps);
+    EXPECT_EQ(row.labelled_states, row.steps + row.update * c.n_steps) << "rollout states plus the greedy environment's";
   }
   // The distribution follows success: once a level succeeded, random growth joins the mix.
   const auto learned = std::find_if(rows.begin(), rows.end(), [](const UpdateLog& r) { return r.level_success[0] > 0; });

@@ -56,7 +56,39 @@ TEST(CliTrain, BadOptionsAreUsageErrors) {
   EXPECT_EQ(run("train --target nowhere.txt --out /tmp/never").status, 1);
   EXPECT_NE(stderr_text().find("nowhere.txt"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --bogus 1").status, 2);
+  EXPECT_EQ(run("train --curriculum maybe --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("on or off"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --imitation -1 --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("imitation_coef"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --help").status, 0);
+  EXPECT_NE(run("train --help").out.find("--imitation"), std::string::npos);
+}
+
+TEST(CliTrain, CurriculumAndDemonstrationsAreLoggedAndEvaluated) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_demo_" + std::to_string(::getpid());
+  fs::remove_all(root);
+  fs::create_directories(root);
+  std::ofstream(root + "/square.txt") << "##\n##\n";
+  const Result r = run("train --target " + root + "/square.txt --family rot --kernel 3 --channels 1,8,8 --steps 256"
+                       " --n-steps 64 --episode 20 --threads 1 --curriculum on --imitation 0.5 --quiet --out " + root + "/run");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  std::ifstream config(root + "/run/config.json");
+  const nlohmann::json resolved = nlohmann::json::parse(config);
+  EXPECT_EQ(resolved["curriculum"], true);
+  EXPECT_EQ(resolved["imitation_coef"], 0.5);
+  EXPECT_EQ(resolved["n_steps"], 64);
+  std::ifstream metrics(root + "/run/metrics.csv");
+  std::string header;
+  std::getline(metrics, header);
+  for (const char* column : {"start_random_share", "start_share_m1", "success_m32", "imitation_loss", "labelled_states"})
+    EXPECT_NE(header.find(column), std::string::npos) << column;
+  const Result e = run("eval --model " + root + "/run --episodes 10");
+  ASSERT_EQ(e.status, 0) << stderr_text();
+  const nlohmann::json summary = nlohmann::json::parse(e.out);
+  ASSERT_TRUE(summary["optimal_move_share"].is_number());
+  EXPECT_GE(summary["optimal_move_share"].get<double>(), 0);
+  EXPECT_LE(summary["optimal_move_share"].get<double>(), 1);
+  fs::remove_all(root);
 }
 
 TEST(CliEval, ReportsTheProtocolsFields) {
