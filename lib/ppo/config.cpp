@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "env/solver.hpp"
 #include "env/target.hpp"
 
 namespace cubeswarm::gnn {
@@ -13,7 +14,7 @@ inline void from_json(const nlohmann::json& j, ModelConfig& m) { m = ModelConfig
 namespace cubeswarm::ppo {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, target, episode_steps, total_steps, num_envs, model, path, n_steps, batch_size, n_epochs,
-                                                learning_rate, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
+                                                learning_rate, anneal_lr, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
@@ -52,6 +53,7 @@ void validate(const TrainConfig& c) {
 TrainConfig with_target_budget(TrainConfig config, const env::Target& target) {
   if (config.episode_steps == 0) config.episode_steps = target.max_steps;
   if (config.total_steps == 0) config.total_steps = target.train_steps;
+  if (target.size() > env::kMaxSolverCubes) config.imitation_coef = 0, config.imitation_greedy_rows = 0;
   return config;
 }
 

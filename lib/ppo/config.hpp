@@ -30,7 +30,8 @@ struct TrainConfig {
   int n_steps = 2048;           ///< rollout length per environment
   int batch_size = 64;          ///< minibatch size
   int n_epochs = 10;            ///< passes over each rollout
-  double learning_rate = 3e-4;  ///< Adam, constant
+  double learning_rate = 3e-4;  ///< Adam
+  bool anneal_lr = false;       ///< true: falls linearly to 0 over the updates (CleanRL's default); false: constant (sb3's)
   double adam_eps = 1e-5;
   double gamma = 0.99;
   double gae_lambda = 0.95;
@@ -40,7 +41,7 @@ struct TrainConfig {
   double max_grad_norm = 0.5;
 
   // --- start distribution: the adaptive reverse curriculum (ppo/start_curriculum.hpp) ---
-  bool curriculum = false;              ///< false: every episode starts from random growth (SPEC §3)
+  bool curriculum = true;               ///< false: every episode starts from random growth (SPEC §3)
   int curriculum_max = 32;              ///< largest perturbation level m (levels 1, 2, 4, …)
   int curriculum_window = 20;           ///< episodes per level in its success estimate
   double curriculum_floor = 0.05;       ///< weight every level keeps
@@ -50,8 +51,9 @@ struct TrainConfig {
 
   // --- demonstrations from the exact optimum (SPEC §4, N <= 11) ---
   /// Weight of the imitation loss −log Σ_{a optimal} π(a|s) over the rollout's own states, labelled
-  /// by the solver (DAgger-style relabelling as an auxiliary loss beside PPO's); 0 = off.
-  double imitation_coef = 0.0;
+  /// by the solver (DAgger-style relabelling as an auxiliary loss beside PPO's); 0 = off. Targets of
+  /// more than 11 cubes (beyond the solver) train without it.
+  double imitation_coef = 0.1;
   /// true: the weight falls linearly from imitation_coef at the first update to 0 at the last (demonstrations
   /// guide the start, PPO's own objective has the last word); false: constant.
   bool imitation_decay = false;
@@ -69,8 +71,9 @@ struct TrainConfig {
 /// Checks ranges and names (and the model config); throws std::invalid_argument naming the field.
 void validate(const TrainConfig& config);
 
-/// `config` with the budgets left at 0 (episode_steps, total_steps) taken from `target`, as train()
-/// runs it and writes it to config.json.
+/// `config` with the budgets left at 0 (episode_steps, total_steps) taken from `target`, and without
+/// demonstrations for targets beyond the exact solver (more than 11 cubes: imitation_coef and
+/// imitation_greedy_rows become 0), as train() runs it and writes it to config.json.
 TrainConfig with_target_budget(TrainConfig config, const env::Target& target);
 
 /// JSON with every field ("model" nested); from_json accepts a subset and rejects unknown keys.

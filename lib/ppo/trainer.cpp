@@ -64,14 +64,6 @@ void log_curriculum_estimates(const StartCurriculum& curriculum, UpdateLog& log)
   log.random_growth_success = curriculum.random_growth_success();
 }
 
-std::shared_ptr<const env::OptimalSolver> cached_solver_for_imitation(const env::Target& target) {
-  try {
-    return env::cached_solver(target);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("imitation_coef > 0 needs the exact solver's labels: ") + e.what());
-  }
-}
-
 std::string format_duration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
@@ -99,7 +91,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                    config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth());
   // Demonstrations: the exact solver labels every rollout state with its optimal moves.
   const std::shared_ptr<const env::OptimalSolver> labeller =
-      config.imitation_coef > 0 ? cached_solver_for_imitation(target) : nullptr;
+      config.imitation_coef > 0 ? env::cached_solver(target) : nullptr;
   ActorCritic policy{gnn::PolicyNet(config.model), config.path == "dense"};
   gnn::orthogonal_init(*policy.net, config.seed);
   torch::optim::Adam optimizer(policy.net->parameters(),
@@ -137,6 +129,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     UpdateLog log;
     log.update = update;
     log_start_distribution(envs.start_distribution(), log);
+    if (config.anneal_lr) {  // CleanRL: lr · (1 − (update − 1) / updates), set before the update
+      const double lr = config.learning_rate * (1.0 - double(update - 1) / double(num_updates));
+      for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
     const auto update_start = Clock::now();
 
     // ---- rollout: n_steps steps of every environment (labelled by the solver), then advantages by GAE ----

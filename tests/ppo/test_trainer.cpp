@@ -40,6 +40,7 @@ TrainConfig tiny_config_with_demonstrations() {
   c.curriculum_window = 4;
   c.imitation_coef = 1;
   c.imitation_greedy_rows = 4;
+  c.anneal_lr = true;
   return c;
 }
 
@@ -170,18 +171,19 @@ TEST(Train, CurriculumStartsAtOneMoveAndImitationLabelsEveryState) {
   fs::remove_all(dir);
 }
 
-TEST(Train, ImitationBeyondTheSolverSaysWhy) {
-  TrainConfig c = tiny_config();
+TEST(Train, ImitationIsOffBeyondTheSolver) {
+  TrainConfig c = tiny_config_with_demonstrations();
+  c.total_steps = 64 * 2;
   const std::string dir = fresh_dir("imitation12"), shape = dir + "-line12.txt";
   std::ofstream(shape) << "############\n";
   c.target = shape;
-  c.imitation_coef = 1;
-  try {
-    train(c, {dir, false, false, {}});
-    ADD_FAILURE() << "trained with imitation on 12 cubes";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("imitation_coef"), std::string::npos) << e.what();
-  }
+  const TrainSummary summary = train(c, {dir, false, false, {}});
+  EXPECT_EQ(summary.log.back().labelled_states, 0);
+  EXPECT_TRUE(std::isnan(summary.log.back().optimal_action_share));
+  const TrainConfig resolved = load_train_config(dir);
+  EXPECT_EQ(resolved.imitation_coef, 0);
+  EXPECT_EQ(resolved.imitation_greedy_rows, 0);
+  EXPECT_TRUE(resolved.curriculum);
   fs::remove_all(dir);
   fs::remove(shape);
 }

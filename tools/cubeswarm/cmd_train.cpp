@@ -31,6 +31,7 @@ int run_train(int argc, char** argv) {
        {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
        {"imitation", "COEF", "weight of the imitation loss on solver-labelled states (0 = off; N <= 11)"},
        {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
+       {"anneal-lr", "on|off", "learning rate falls linearly to 0 over the run"},
        {"greedy-rows", "N", "imitation rows per minibatch from a greedy shadow environment (0 = off)"},
        {"resume", "", "continue from the latest checkpoint in --out"},
        {"quiet", "", "no progress lines"},
@@ -65,6 +66,7 @@ int run_train(int argc, char** argv) {
   };
   on_off("curriculum", config.curriculum);
   on_off("imitation-decay", config.imitation_decay);
+  on_off("anneal-lr", config.anneal_lr);
   if (args.has("imitation")) config.imitation_coef = args.get_double("imitation");
   if (args.has("greedy-rows")) config.imitation_greedy_rows = int(args.get_int("greedy-rows"));
   try {
