@@ -20,18 +20,19 @@ struct TrainConfig {
   std::string target = "line";  ///< built-in target name or a shape file (ASCII art or JSON)
   int episode_steps = 0;        ///< S_max; 0 = the target's (line 300, table/chair 800, sunshield 2000)
   long long total_steps = 0;    ///< environment steps; 0 = the target's (40 000 / 100 000 / 120 000)
-  int num_envs = 1;             ///< environments stepped together (the paper's stack used one)
+  int num_envs = 16;            ///< environments stepped together (the paper's stack used one; measured in docs/ppo.md)
 
   // --- policy (SPEC §5) ---
   gnn::ModelConfig model{"cnn", 3, {1, 64, 512, 32}, "exact"};  ///< family, kernel, channels, variant
   std::string path = "graph";  ///< graph (message passing) | dense (bounding-box conv2d reference)
 
-  // --- masked PPO (MaskablePPO defaults) ---
-  int n_steps = 2048;           ///< rollout length per environment
+  // --- masked PPO (MaskablePPO's defaults, but for the rollout split over 16 environments and the
+  //     learning rate annealed, both measured in docs/ppo.md) ---
+  int n_steps = 128;            ///< rollout length per environment (16 × 128 = MaskablePPO's 2048 per update)
   int batch_size = 64;          ///< minibatch size
   int n_epochs = 10;            ///< passes over each rollout
   double learning_rate = 3e-4;  ///< Adam
-  bool anneal_lr = false;       ///< true: falls linearly to 0 over the updates (CleanRL's default); false: constant (sb3's)
+  bool anneal_lr = true;        ///< true: falls linearly to 0 over the updates (CleanRL's default); false: constant (sb3's)
   double adam_eps = 1e-5;
   double gamma = 0.99;
   double gae_lambda = 0.95;

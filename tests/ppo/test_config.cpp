@@ -5,9 +5,17 @@
 namespace cubeswarm::ppo {
 namespace {
 
-TEST(TrainConfig, DefaultsAreMaskablePpos) {
+// MaskablePPO's defaults, but for the measured changes of docs/ppo.md ("Choosing the defaults"): the
+// 2048-step rollout split over 16 environments, the learning rate annealed, the adaptive curriculum and
+// the imitation loss on.
+TEST(TrainConfig, DefaultsAreMaskablePposButForTheMeasuredChanges) {
   const TrainConfig c;
-  EXPECT_EQ(c.n_steps, 2048);
+  EXPECT_EQ(c.n_steps * c.num_envs, 2048);
+  EXPECT_EQ(c.num_envs, 16);
+  EXPECT_TRUE(c.anneal_lr);
+  EXPECT_TRUE(c.curriculum);
+  EXPECT_DOUBLE_EQ(c.imitation_coef, 0.1);
+  EXPECT_EQ(c.imitation_greedy_rows, 0);
   EXPECT_EQ(c.batch_size, 64);
   EXPECT_EQ(c.n_epochs, 10);
   EXPECT_DOUBLE_EQ(c.learning_rate, 3e-4);

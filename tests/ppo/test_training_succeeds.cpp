@@ -29,6 +29,7 @@ TEST(TinyTraining, LearnsTheSquareReliably) {
   config.episode_steps = 40;
   config.total_steps = 12288;  // two updates of 4 environments × 2048 steps
   config.num_envs = 4;
+  config.n_steps = 2048;
   config.threads = 2;
   config.seed = 1;
   config.checkpoint_every = 0;
