@@ -329,10 +329,10 @@ std::string cell(double v, const char* format) {
 std::string summary_table(const std::vector<json>& rows, const StudyFigureOptions& options) {
   const std::vector<int> ms = repair_perturbations(rows);
   std::ostringstream md;
-  md << "| target | model | radius | seeds | success (median, min–max) | moves/cube | optimum/cube | moves / optimum |"
-     << " sample success | unstuck success |";
+  md << "| target | model | radius | seeds | success (median, min–max) | moves/cube | optimum/cube |"
+     << " moves / optimum (median, min–max) | sample success | unstuck success | optimal moves | labelled states |";
   for (int m : ms) md << " repair m=" << m << " |";
-  md << " train time |\n|---|---|---|---|---|---|---|---|---|---|";
+  md << " train time |\n|---|---|---|---|---|---|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < ms.size(); ++i) md << "---|";
   md << "---|\n";
   const std::vector<std::string> labels = model_labels(rows);
@@ -350,19 +350,23 @@ std::string summary_table(const std::vector<json>& rows, const StudyFigureOption
       if (seeds == 0) continue;
       auto median = [&](const std::string& key) { return columns.count(key) ? quantile(columns[key], 0.5) : kNaN; };
       const std::vector<double>& success = columns["success_rate"];
+      const std::vector<double>& ratio = columns["optimal_ratio"];
       md << "| " << target << " | " << label << " | " << radius << " | " << seeds << " | "
          << cell(100 * median("success_rate"), "%.1f%%") << " (" << cell(100 * quantile(success, 0), "%.1f") << "–"
          << cell(100 * quantile(success, 1), "%.1f") << ") | " << cell(median("moves_per_cube"), "%.2f") << " | "
-         << cell(median("optimal_moves_per_cube"), "%.2f") << " | " << cell(median("optimal_ratio"), "%.2f") << " | "
+         << cell(median("optimal_moves_per_cube"), "%.2f") << " | " << cell(median("optimal_ratio"), "%.2f") << " ("
+         << cell(quantile(ratio, 0), "%.2f") << "–" << cell(quantile(ratio, 1), "%.2f") << ") | "
          << cell(100 * median("success_rate_sample"), "%.1f%%") << " | "
-         << cell(100 * median("success_rate_unstuck"), "%.1f%%") << " |";
+         << cell(100 * median("success_rate_unstuck"), "%.1f%%") << " | "
+         << cell(100 * median("optimal_move_share"), "%.1f%%") << " | " << cell(median("labelled_states"), "%.0f") << " |";
       for (int m : ms)
         md << " " << cell(median("repair_moves_m" + std::to_string(m)), "%.2f") << " ("
            << cell(100 * median("repair_success_m" + std::to_string(m)), "%.0f%%") << ") |";
       md << " " << cell(median("train_seconds"), "%.0f s") << " |\n";
     }
   md << "\nMedians over seeds. Moves per cube and moves / optimum over successful episodes (500 per run, greedy,\n"
-        "masks from the local check at the model's radius); repair columns: moves to restore the target after m\n"
+        "masks from the local check at the model's radius); optimal moves: share of all executed greedy moves that\n"
+        "were optimal; labelled states: states the exact solver labelled for the imitation loss; repair columns: moves to restore the target after m\n"
         "random moves (greedy, medians over seeds of each run's mean over its successes) and, in brackets, the\n"
         "median share of the perturbed starts repaired.\n";
   const std::string path = options.out_dir + "/summary.md";

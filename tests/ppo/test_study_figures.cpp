@@ -35,7 +35,8 @@ struct StudyFixture : ::testing::Test {
                       {"success_rate", success[seed]}, {"moves_per_cube", moves[seed]},
                       {"optimal_moves_per_cube", 1.5}, {"optimal_ratio", moves[seed] / 1.5},
                       {"success_rate_sample", 1.0}, {"repair_success_m1", 1.0}, {"repair_moves_m1", 1.0 + seed},
-                      {"repair_optimal_moves_m1", 1.0}, {"repair_ratio_m1", 1.0 + seed}, {"train_seconds", 60}});
+                      {"repair_optimal_moves_m1", 1.0}, {"repair_ratio_m1", 1.0 + seed}, {"train_seconds", 60},
+                      {"optimal_move_share", 0.4 + 0.1 * seed}, {"labelled_states", 1000}});
       const std::string dir = root + "/runs/" + run_subdir("line", model, std::uint64_t(seed));
       fs::create_directories(dir);
       std::vector<UpdateLog> log(4);
@@ -62,8 +63,10 @@ TEST_F(StudyFixture, WritesEveryFigureAndSkipsTheMorphWithoutModels) {
 TEST_F(StudyFixture, SummaryHoldsMediansOverSeeds) {
   write_study_figures(rows, options);
   const std::string summary = file_text(options.out_dir + "/summary.md");
-  // success 0.5, 0.7, 0.9: median 70%, range 50–90; moves 2, 3, 4: median 3; repair 1, 2, 3: median 2.
-  EXPECT_NE(summary.find("| line | cnn3-1-8-32 | 1 | 3 | 70.0% (50.0–90.0) | 3.00 | 1.50 | 2.00 | 100.0% | – | 2.00 (100%) | 60 s |"),
+  // success 0.5, 0.7, 0.9: median 70%, range 50–90; moves 2, 3, 4: median 3 (ratio 2, range 1.33–2.67);
+  // optimal moves 40, 50, 60%: median 50%; repair 1, 2, 3: median 2.
+  EXPECT_NE(summary.find("| line | cnn3-1-8-32 | 1 | 3 | 70.0% (50.0–90.0) | 3.00 | 1.50 | 2.00 (1.33–2.67) | 100.0% | – |"
+                         " 50.0% | 1000 | 2.00 (100%) | 60 s |"),
             std::string::npos)
       << summary;
 }
@@ -74,7 +77,8 @@ TEST_F(StudyFixture, AnExtensionsModelsJoinTheirFamilyInRadiusOrder) {
   for (const auto& [channels, radius] : {std::pair<std::string, int>{"1-8-8-8-32", 3}, {"1-8-8-32", 2}}) {
     json row = rows[0];
     row["channels"] = channels, row["radius"] = radius, row["layers"] = radius;
-    for (const char* key : {"success_rate_sample", "repair_success_m1", "repair_moves_m1", "repair_optimal_moves_m1", "repair_ratio_m1"})
+    for (const char* key : {"success_rate_sample", "repair_success_m1", "repair_moves_m1", "repair_optimal_moves_m1",
+                            "repair_ratio_m1", "optimal_move_share", "labelled_states"})
       row.erase(key);
     rows.push_back(row);
     const std::string dir = options.runs_dir + "/line/cnn3-" + channels + "/seed-0";
@@ -89,7 +93,7 @@ TEST_F(StudyFixture, AnExtensionsModelsJoinTheirFamilyInRadiusOrder) {
   EXPECT_LT(r1, r2);
   EXPECT_LT(r2, r3);
   // Without the repair columns: dashes in the summary (and no points in the repair figure).
-  EXPECT_NE(summary.find("| line | cnn3-1-8-8-32 | 2 | 1 | 50.0% (50.0–50.0) | 2.00 | 1.50 | 1.33 | – | – | – (–) |"),
+  EXPECT_NE(summary.find("| line | cnn3-1-8-8-32 | 2 | 1 | 50.0% (50.0–50.0) | 2.00 | 1.50 | 1.33 (1.33–1.33) | – | – | – | – | – (–) |"),
             std::string::npos)
       << summary;
 }
