@@ -10,6 +10,8 @@ add_library(cubeswarm_env
   start_distribution.cpp
   vec_env.cpp
   solver.cpp
+  assignment.cpp
+  lower_bound.cpp
   svg.cpp
   render.cpp
 )

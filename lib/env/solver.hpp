@@ -44,6 +44,12 @@ class OptimalSolver {
   /// unreachable. `legal` holds the ensemble's global mask, `out` 2N bytes. O(number of legal moves).
   void optimal_actions(const graph::Ensemble& ensemble, const std::uint8_t* legal, std::uint8_t* out) const;
 
+  /// Calls f(key, distance) for every configuration that reaches the target (keys as canonical_key).
+  template <class F>
+  void for_each_state(F&& f) const {
+    for (const auto& [key, distance] : distance_) f(key, int(distance));
+  }
+
   const Target& target() const { return target_; }
   std::size_t num_states() const { return distance_.size(); }  // configurations reached, up to translation
   int max_distance() const { return max_distance_; }
