@@ -30,8 +30,9 @@ std::vector<graph::Cell> ensemble_cells(int n) {
 env::Target target_of_size(int n) {
   if (n == 9) return env::builtin_target("chair");
   env::Rng rng(kTargetSeed);
-  return {"random", env::normalised(env::random_growth_cells(n, rng)), env::default_max_steps(n),
-          env::kDefaultTrainSteps};
+  std::vector<graph::Cell> cells = env::normalised(env::random_growth_cells(n, rng));
+  const int max_steps = env::default_max_steps(cells);
+  return {"random", std::move(cells), max_steps, env::kDefaultTrainSteps};
 }
 
 void report_per_cube(benchmark::State& state, int n) {

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -46,7 +48,7 @@ Target with_default_budget(std::string name, std::vector<graph::Cell> cells) {
   Target t;
   t.name = std::move(name);
   t.cells = normalised(std::move(cells));
-  t.max_steps = default_max_steps(t.size());
+  t.max_steps = default_max_steps(t.cells);
   t.train_steps = kDefaultTrainSteps;
   return t;
 }
@@ -77,7 +79,41 @@ Target builtin_target(const std::string& name) {
   return t;
 }
 
-int default_max_steps(int n) { return 100 * n; }
+int default_max_steps(const std::vector<graph::Cell>& cells) {
+  const graph::Bounds b = graph::bounds_of(cells);
+  const long long n = (long long)cells.size(), side = std::max(b.width(), b.height());
+  return int(std::min<long long>(std::max(100 * n, 4 * n * side), std::numeric_limits<int>::max()));
+}
+
+Target line_target(int n) {
+  if (n < 3 || n > kMaxGeneratedCubes)
+    throw std::invalid_argument("line:N needs 3 <= N <= " + std::to_string(kMaxGeneratedCubes) + ", got " +
+                                std::to_string(n));
+  std::vector<graph::Cell> cells;
+  for (int x = 0; x < n; ++x) cells.push_back({x, 0});
+  return with_default_budget("line:" + std::to_string(n), std::move(cells));
+}
+
+Target rect_target(int w, int h) {
+  const std::string name = "rect:" + std::to_string(w) + "x" + std::to_string(h);
+  if (w < 1 || h < 1 || (long long)w * h < 3 || (long long)w * h > kMaxGeneratedCubes)
+    throw std::invalid_argument(name + ": needs W, H >= 1 and 3 <= W·H <= " + std::to_string(kMaxGeneratedCubes));
+  std::vector<graph::Cell> cells;  // reading order, as an ASCII file of the block would give
+  for (int y = h - 1; y >= 0; --y)
+    for (int x = 0; x < w; ++x) cells.push_back({x, y});
+  return with_default_budget(name, std::move(cells));
+}
+
+Target scaled_target(const Target& shape, int k) {
+  const std::string name = shape.name + "*" + std::to_string(k);
+  if (k < 1 || (long long)shape.size() * k * k > kMaxGeneratedCubes)
+    throw std::invalid_argument(name + ": needs k >= 1 and at most " + std::to_string(kMaxGeneratedCubes) + " cubes");
+  std::vector<graph::Cell> cells;
+  for (graph::Cell c : shape.cells)
+    for (int dy = k - 1; dy >= 0; --dy)
+      for (int dx = 0; dx < k; ++dx) cells.push_back({c.x * k + dx, c.y * k + dy});
+  return with_default_budget(name, std::move(cells));
+}
 
 Target parse_ascii_target(const std::string& text, const std::string& name, const std::string& source) {
   std::vector<std::string> rows;
@@ -139,14 +175,49 @@ Target parse_json_target(const std::string& text, const std::string& name, const
   return with_default_budget(name, std::move(cells));
 }
 
+namespace {
+
+// The decimal number `text` in [0, limit], else nullopt (no sign, no spaces, no overflow).
+std::optional<int> whole_number(const std::string& text, int limit = kMaxGeneratedCubes) {
+  if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  const long long value = std::stoll(text);
+  if (value > limit) return std::nullopt;
+  return int(value);
+}
+
+}  // namespace
+
 Target resolve_target(const std::string& name_or_file) {
   if (builtins().count(name_or_file)) return builtin_target(name_or_file);
   std::ifstream file(name_or_file, std::ios::binary);
+  if (const std::size_t star = name_or_file.find_last_of('*'); !file && star != std::string::npos) {
+    const std::optional<int> k = whole_number(name_or_file.substr(star + 1));
+    if (!k || star == 0)
+      throw std::invalid_argument("'" + name_or_file + "': expected SHAPE*k, e.g. table*2, with k a whole number");
+    return scaled_target(resolve_target(name_or_file.substr(0, star)), *k);
+  }
+  if (!file && name_or_file.rfind("line:", 0) == 0) {
+    const std::string size = name_or_file.substr(5);
+    if (size.find('-') != std::string::npos)
+      throw std::invalid_argument("'" + name_or_file + "' is a range of sizes; only `train --target` takes one");
+    const std::optional<int> n = whole_number(size);
+    if (!n) throw std::invalid_argument("'" + name_or_file + "': expected line:N with N a whole number");
+    return line_target(*n);
+  }
+  if (!file && name_or_file.rfind("rect:", 0) == 0) {
+    const std::string sides = name_or_file.substr(5);
+    const std::size_t x = sides.find('x');
+    const std::optional<int> w = x == std::string::npos ? std::nullopt : whole_number(sides.substr(0, x));
+    const std::optional<int> h = x == std::string::npos ? std::nullopt : whole_number(sides.substr(x + 1));
+    if (!w || !h) throw std::invalid_argument("'" + name_or_file + "': expected rect:WxH, e.g. rect:5x4");
+    return rect_target(*w, *h);
+  }
   if (!file) {
     std::string names;
     for (const std::string& n : builtin_target_names()) names += (names.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown target '" + name_or_file + "': neither a built-in (" + names +
-                                ") nor a readable file");
+                                "), line:N, rect:WxH, SHAPE*k nor a readable file");
   }
   std::ostringstream text;
   text << file.rdbuf();

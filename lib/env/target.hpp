@@ -26,10 +26,23 @@ const std::string& builtin_target_ascii(const std::string& name);
 /// sunshield 2000 / 120 000). Throws std::invalid_argument for an unknown name.
 Target builtin_target(const std::string& name);
 
-/// Budgets for a user shape of n cubes: S_max = 100·n, training steps 100 000 (our choice; the paper
-/// only has the built-ins).
-int default_max_steps(int n);
+/// S_max for a shape that is not a built-in: max(100·N, 4·N·D), D the larger side of its bounding box.
+/// Why: from random-growth starts the moves grow with how far cubes must travel, about N·D/4 for a line
+/// (the admissible lower bound of env/lower_bound.hpp averages 0.22·N² for line:N, N = 50…200) and far
+/// less for compact shapes (85 for rect:10x10), so the limit stays at least ~18× the bound and never
+/// decides success for a policy that converges; 100·N keeps small shapes at the built-ins' scale.
+/// Training steps stay 100 000 (our choice; the paper only has the built-ins): set them per run.
+int default_max_steps(const std::vector<graph::Cell>& cells);
 inline constexpr long long kDefaultTrainSteps = 100000;
+/// Largest generated target (line:N, rect:WxH, SHAPE*k).
+inline constexpr int kMaxGeneratedCubes = 1000000;
+
+/// A row of n cubes (n >= 3: fewer cubes have only one shape, so no start differs from the target).
+Target line_target(int n);
+/// A w×h block of cubes (w·h >= 3).
+Target rect_target(int w, int h);
+/// Every cube of `shape` as a k×k block (k >= 1), named NAME*k, with budgets for the new shape.
+Target scaled_target(const Target& shape, int k);
 
 /// Parses ASCII art: '#' a cube, '.' or ' ' empty, row 0 at the top; trailing blank lines are ignored.
 /// `source` names the text in error messages (a file name). Throws std::invalid_argument naming the
@@ -40,7 +53,8 @@ Target parse_ascii_target(const std::string& text, const std::string& name, cons
 /// and the offending element.
 Target parse_json_target(const std::string& text, const std::string& name, const std::string& source);
 
-/// "NAME|FILE": a built-in name, else a file (*.json as JSON, anything else as ASCII art) whose stem
+/// A target by name, the name it gets: a built-in name; "line:N"; "rect:WxH"; "SPEC*k" (SPEC any of
+/// these or a file, scaled by k); else a file (*.json as JSON, anything else as ASCII art) whose stem
 /// becomes the name. Throws std::invalid_argument with a message saying which and why.
 Target resolve_target(const std::string& name_or_file);
 

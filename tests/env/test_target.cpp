@@ -60,7 +60,7 @@ TEST(Target, DataFilesEqualTheEmbeddedBuiltins) {
 TEST(Target, AsciiArtWithSpacesDotsAndCarriageReturns) {
   const Target t = parse_ascii_target("## \r\n.#\n\n", "hook", "test");
   EXPECT_EQ(t.cells, (std::vector<Cell>{{0, 1}, {1, 1}, {1, 0}}));
-  EXPECT_EQ(t.max_steps, default_max_steps(3));
+  EXPECT_EQ(t.max_steps, 300) << "100·N for small shapes";
   EXPECT_EQ(to_ascii(t.cells), "##\n.#\n");
 }
 
@@ -94,6 +94,44 @@ TEST(Target, ResolvesNamesAndFiles) {
   EXPECT_EQ(json.size(), 2);
   EXPECT_NE(message_of([] { resolve_target("no-such-target"); }).find("neither a built-in (line, table, chair, sunshield)"),
             std::string::npos);
+}
+
+TEST(Target, GeneratedShapesOfAnySize) {
+  const Target line = resolve_target("line:100");
+  EXPECT_EQ(line.name, "line:100");
+  ASSERT_EQ(line.size(), 100);
+  EXPECT_EQ(line.cells[99], (Cell{99, 0}));
+  EXPECT_EQ(line.max_steps, 4 * 100 * 100) << "4·N·D for long shapes";
+  EXPECT_EQ(resolve_target("line:9").cells, builtin_target("line").cells);
+  const Target rect = resolve_target("rect:3x2");
+  EXPECT_EQ(rect.cells, (std::vector<Cell>{{0, 1}, {1, 1}, {2, 1}, {0, 0}, {1, 0}, {2, 0}}));
+  EXPECT_EQ(rect.max_steps, 600);
+  EXPECT_EQ(resolve_target("rect:10x10").max_steps, 10000);
+}
+
+TEST(Target, ScaledShapesAreBlocksOfTheOriginal) {
+  const Target table2 = resolve_target("table*2");
+  EXPECT_EQ(table2.name, "table*2");
+  EXPECT_EQ(table2.size(), 36);
+  EXPECT_EQ(to_ascii(table2.cells), "##########\n##########\n##......##\n##......##\n##......##\n##......##\n");
+  EXPECT_EQ(resolve_target("sunshield*3").size(), 99);
+  std::vector<Cell> scaled = resolve_target("rect:3x1*2").cells, block = resolve_target("rect:6x2").cells;
+  std::sort(scaled.begin(), scaled.end());
+  std::sort(block.begin(), block.end());
+  EXPECT_EQ(scaled, block) << "any spec scales";
+  EXPECT_EQ(resolve_target("line*1").cells, builtin_target("line").cells);
+}
+
+TEST(Target, GeneratedSpecErrorsSayWhatIsExpected) {
+  EXPECT_NE(message_of([] { resolve_target("line:2"); }).find("3 <= N"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("line:x"); }).find("expected line:N"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("line:9-25"); }).find("range of sizes"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("line:99999999999"); }).find("expected line:N"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("rect:3"); }).find("expected rect:WxH"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("rect:1x2"); }).find("3 <= W·H"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("table*0"); }).find("k >= 1"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("table*"); }).find("expected SHAPE*k"), std::string::npos);
+  EXPECT_NE(message_of([] { resolve_target("nothing*2"); }).find("unknown target 'nothing'"), std::string::npos);
 }
 
 }  // namespace
