@@ -12,6 +12,7 @@ add_library(cubeswarm_env
   solver.cpp
   assignment.cpp
   lower_bound.cpp
+  planner.cpp
   svg.cpp
   render.cpp
 )

@@ -60,13 +60,17 @@ void check_action(const graph::Ensemble& ensemble, int action) {
 const std::array<Manoeuvre, 8>& manoeuvres(int direction) { return kManoeuvres[direction]; }
 
 std::uint32_t surrounding_word(const graph::Ensemble& ensemble, int cube) {
-  const graph::Cell c = ensemble.position(cube);
+  return surrounding_word_at(ensemble, ensemble.position(cube), cube);
+}
+
+std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent) {
   std::uint32_t word = 0;
   int bit = 0;
   for (int dy = 2; dy >= -2; --dy)
     for (int dx = -2; dx <= 2; ++dx) {
       if (dx == 0 && dy == 0) continue;
-      word |= std::uint32_t(ensemble.cube_at({c.x + dx, c.y + dy}) != graph::kNoCube) << bit;
+      const int there = ensemble.cube_at({at.x + dx, at.y + dy});
+      word |= std::uint32_t(there != graph::kNoCube && there != absent) << bit;
       ++bit;
     }
   return word;

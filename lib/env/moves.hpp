@@ -47,6 +47,9 @@ const std::array<Manoeuvre, 8>& manoeuvres(int direction);
 
 /// The 24-bit occupancy word of the 5×5 surrounding of `cube`.
 std::uint32_t surrounding_word(const graph::Ensemble& ensemble, int cube);
+/// The word of the surrounding of cell `at` with cube `absent` taken out (where that cube would see the
+/// others from `at`: a walk of one cube over the fixed rest).
+std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent);
 
 /// The first manoeuvre of `direction` that fits `word`, or nullptr.
 const Manoeuvre* first_fitting_manoeuvre(std::uint32_t word, int direction);
