@@ -84,7 +84,7 @@ std::int64_t MoveLowerBound::assignment_cost(const std::vector<Cell>& cells, con
   return total;
 }
 
-MoveBound MoveLowerBound::operator()(const std::vector<Cell>& cells) {
+MoveBound MoveLowerBound::search(const std::vector<Cell>& cells, int only_symmetry) {
   const int n = int(cells.size());
   if (n != int(target_.size()))
     throw std::invalid_argument("lower bound: " + std::to_string(n) + " cubes, but the target has " +
@@ -99,13 +99,13 @@ MoveBound MoveLowerBound::operator()(const std::vector<Cell>& cells) {
   }
 
   // A first placement: the symmetry whose separable bound is smallest, at the median translations.
-  int first = 0;
-  for (int s = 1; s < graph::kNumSymmetries; ++s) {
-    auto separable = [&](int k) {
-      return std::max(along_x[k].at(along_x[k].median()), along_y[k].at(along_y[k].median()));
-    };
-    if (separable(s) < separable(first)) first = s;
-  }
+  auto allowed = [&](int s) { return only_symmetry < 0 || s == only_symmetry; };
+  auto separable = [&](int k) {
+    return std::max(along_x[k].at(along_x[k].median()), along_y[k].at(along_y[k].median()));
+  };
+  int first = only_symmetry < 0 ? 0 : only_symmetry;
+  for (int s = 0; s < graph::kNumSymmetries; ++s)
+    if (allowed(s) && separable(s) < separable(first)) first = s;
   MoveBound result;
   result.exact_assignment = exact;
   result.placement = {first, {int(along_x[first].median()), int(along_y[first].median())}};
@@ -126,6 +126,7 @@ MoveBound MoveLowerBound::operator()(const std::vector<Cell>& cells) {
   std::vector<Candidate> candidates;
   std::vector<std::int32_t> count;
   for (int s = 0; s < graph::kNumSymmetries; ++s) {
+    if (!allowed(s)) continue;
     const auto [x0, x1] = along_x[s].below(best);
     const auto [y0, y1] = along_y[s].below(best);
     if (x0 > x1 || y0 > y1) continue;

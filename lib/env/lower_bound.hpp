@@ -40,7 +40,11 @@ class MoveLowerBound {
                           int max_assignment_cubes = kDefaultMaxAssignmentCubes);
 
   /// The bound for `cells` (as many cubes as the target). Throws std::invalid_argument otherwise.
-  MoveBound operator()(const std::vector<graph::Cell>& cells);
+  MoveBound operator()(const std::vector<graph::Cell>& cells) { return search(cells, -1); }
+  /// The same search over the placements of one symmetry only (the best translation for it).
+  MoveBound best_with_symmetry(const std::vector<graph::Cell>& cells, int symmetry) {
+    return search(cells, symmetry);
+  }
   /// A(P) for one placement; `cube_to_cell`, when given, receives σ (indices into target_cells()).
   std::int64_t assignment_cost(const std::vector<graph::Cell>& cells, const Placement& placement,
                                std::vector<int>* cube_to_cell = nullptr);
@@ -49,6 +53,8 @@ class MoveLowerBound {
   const std::vector<graph::Cell>& target_cells() const { return target_; }
 
  private:
+  MoveBound search(const std::vector<graph::Cell>& cells, int only_symmetry);
+
   std::vector<graph::Cell> target_;
   int max_assignment_cubes_;
   AssignmentSolver assignment_;

@@ -36,7 +36,7 @@ struct PlannerOptions {
   // constructive plans up to `search_cubes` cubes, at most `search_expansions` configurations expanded.
   int search_cubes = 16;
   double search_weight = 1.5;
-  int search_expansions = 20000;
+  int search_expansions = 4000;
 };
 
 struct Plan {

@@ -1,4 +1,5 @@
 // The environment subcommands run as a user runs them: build/bin/cubeswarm through popen.
+#include <algorithm>
 #include <fstream>
 #include <string>
 
@@ -144,6 +145,43 @@ TEST(CliDemo, SolvesARandomEnsembleAndWritesTheAnimation) {
   EXPECT_EQ(run("demo --seed 3 --out " + svg).out, a.out);  // seeded: identical
   EXPECT_EQ(run("demo --target sunshield --seed 1 --out " + svg).status, 0);
   EXPECT_EQ(run("demo --seed nope").status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliBound, LowerBoundsPerLineAndErrors) {
+  const Result r = run("bound --target line", kLine + "\n" + kBentLine + "\n" + R"({"cells": [[0,0],[1,0]]})" "\n");
+  EXPECT_EQ(r.status, 2);
+  const auto lines = r.lines();
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], nlohmann::json::parse(R"({"lower_bound": 0, "method": "assignment"})"));
+  EXPECT_EQ(lines[1], nlohmann::json::parse(R"({"lower_bound": 1, "method": "assignment"})"));
+  EXPECT_NE(error_of(lines[2]).find("line 3: wrong shape"), std::string::npos);
+  const Result separable = run("bound --target line:9 --assignment-cubes 0", kBentLine + "\n");
+  EXPECT_EQ(separable.status, 0);
+  EXPECT_EQ(separable.lines()[0], nlohmann::json::parse(R"({"lower_bound": 1, "method": "separable"})"));
+  EXPECT_EQ(run("bound --target rect:1x1", "").status, 2);
+  EXPECT_EQ(run("bound --target line --assignment-cubes -1", "").status, 2);
+}
+
+TEST(CliPlan, MovesThatReachTheTargetOrAnError) {
+  const Result r = run("plan --target line", kBentLine + "\n" + kLine + "\n" + "[1]\n");
+  EXPECT_EQ(r.status, 2);
+  const auto lines = r.lines();
+  ASSERT_EQ(lines.size(), 3u);
+  ASSERT_EQ(lines[0]["length"], 1);
+  const auto move = lines[0]["moves"][0];
+  EXPECT_EQ(move[0], 8) << "the bent cube moves back into the row";
+  const auto legal = run("legal", kBentLine + "\n").lines()[0]["moves"];
+  EXPECT_NE(std::find(legal.begin(), legal.end(), nlohmann::json({8, move[1], 8, 0})), legal.end());
+  EXPECT_EQ(lines[1], nlohmann::json::parse(R"({"moves": [], "length": 0})"));
+  EXPECT_NE(error_of(lines[2]).find("line 3"), std::string::npos);
+  const Result stuck = run("plan --target line --max-moves 1 --search-cubes 0",
+                           R"({"cells": [[0,0],[0,1],[0,2],[0,3],[0,4],[1,4],[1,5],[1,6],[1,7]]})" "\n");
+  EXPECT_EQ(stuck.status, 2);
+  EXPECT_NE(error_of(stuck.lines()[0]).find("no plan"), std::string::npos);
 }
 
 }  // namespace
