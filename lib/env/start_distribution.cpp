@@ -1,5 +1,6 @@
 #include "env/start_distribution.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <numeric>
 #include <sstream>
@@ -71,17 +72,21 @@ StartDistribution StartDistribution::from_text(const std::string& text) {
   return d;
 }
 
-int start_episode(Environment& episode, const StartDistribution& start, Rng& rng) {
+int start_episode(Environment& episode, const StartDistribution& start, Rng& rng, bool redraw_frozen) {
   constexpr int kMaxRedraws = 1000;
   for (int attempt = 0; attempt < kMaxRedraws; ++attempt) {
     const int m = start.draw(rng);
     if (m == 0) episode.reset_random_growth(rng);
     else episode.reset_perturbed(m, rng);
     if (episode.terminated()) continue;
+    if (redraw_frozen) {
+      const std::vector<std::uint8_t>& legal = episode.legal_mask(Connectivity::global());
+      if (std::find(legal.begin(), legal.end(), 1) == legal.end()) continue;
+    }
     if (m > 0 && start.steps_per_move > 0) episode.limit_episode(start.steps_per_move * m);
     return m;
   }
-  throw std::runtime_error("starts drawn for target '" + episode.target().name + "' land on the target in " +
+  throw std::runtime_error("starts drawn for target '" + episode.target().name + "' land on the target (or have no legal move) in " +
                            std::to_string(kMaxRedraws) + " draws");
 }
 

@@ -40,7 +40,10 @@ struct StartDistribution {
 
 /// Starts an episode of `episode` drawn from `start`; a perturbation that leads back onto the target
 /// has no step to take and is redrawn (std::runtime_error after 1000 such draws). Applies the start's
-/// step limit (steps_per_move). Returns m (0 = random growth).
-int start_episode(Environment& episode, const StartDistribution& start, Rng& rng);
+/// step limit (steps_per_move). With `redraw_frozen` (training, where SPEC §6 makes a state without a
+/// legal action an error), a start without any legal move (global check) is drawn again too; evaluation
+/// keeps such starts and counts them. Above 11 cubes only: every 9- and 11-cube state has a legal move.
+/// Returns m (0 = random growth).
+int start_episode(Environment& episode, const StartDistribution& start, Rng& rng, bool redraw_frozen);
 
 }  // namespace cubeswarm::env

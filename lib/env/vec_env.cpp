@@ -33,7 +33,7 @@ void VecEnv::set_start_distribution(StartDistribution start) {
 }
 
 void VecEnv::start_episode(int e) {
-  start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e]);
+  start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e], true);
   returns_[e] = 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -9,6 +10,8 @@
 
 #include "env/environment.hpp"
 #include "env/random.hpp"
+#include "env/lower_bound.hpp"
+#include "env/planner.hpp"
 #include "env/solver.hpp"
 #include "gnn/masked_categorical.hpp"
 #include "gnn/policy_net.hpp"
@@ -22,39 +25,48 @@ namespace {
 // episodes.) A hash collision would count as a revisit: one sampled step, nothing worse.
 class VisitedConfigurations {
  public:
-  explicit VisitedConfigurations(int max_entries) {
-    std::size_t capacity = 16;
-    while (capacity < 2 * std::size_t(max_entries)) capacity *= 2;  // load factor at most 1/2
-    slots_.assign(capacity, 0);
-  }
+  VisitedConfigurations() : slots_(64, 0) {}
   /// Records the configuration; false when it was already recorded.
   bool insert(const graph::Ensemble& ensemble) {
     std::uint64_t h = 0x9e3779b97f4a7c15ULL;
     for (const graph::Cell& c : ensemble.positions())
       h = mix(h ^ (std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)));
     if (h == 0) h = 1;  // 0 marks an empty slot
+    if (2 * (size_ + 1) > slots_.size()) grow();  // load factor at most 1/2; doubling, so rarely
+    return place(h);
+  }
+
+ private:
+  bool place(std::uint64_t h) {
     const std::size_t mask = slots_.size() - 1;
     for (std::size_t i = h & mask;; i = (i + 1) & mask) {
       if (slots_[i] == h) return false;
       if (slots_[i] == 0) {
         slots_[i] = h;
+        ++size_;
         return true;
       }
     }
   }
-
- private:
+  void grow() {
+    std::vector<std::uint64_t> old(2 * slots_.size(), 0);
+    old.swap(slots_);
+    size_ = 0;
+    for (std::uint64_t h : old)
+      if (h) place(h);
+  }
   static std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
   }
   std::vector<std::uint64_t> slots_;
+  std::size_t size_ = 0;
 };
 
 void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng& rng) {
   if (!config.start_cells.empty()) return episode.reset(config.start_cells);
-  env::start_episode(episode, config.start, rng);
+  env::start_episode(episode, config.start, rng, false);
 }
 
 }  // namespace
@@ -89,7 +101,12 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 
   std::vector<env::Environment> episodes;
   std::vector<env::Rng> rngs;
-  std::vector<VisitedConfigurations> visited;  // unstuck mode only
+  // Configurations seen, per episode: unstuck mode, and greedy with end_loops.
+  const bool track_visits = config.mode == ActionMode::kUnstuck || (config.mode == ActionMode::kGreedy && config.end_loops);
+  std::vector<VisitedConfigurations> visited;
+  std::optional<env::MoveLowerBound> bound;
+  std::optional<env::Planner> planner;
+  if (!solver) bound.emplace(target.cells), planner.emplace(target);
   std::vector<std::uint8_t> revisiting(config.episodes, 0);  // the current configuration came before
   std::vector<int> running;
   episodes.reserve(config.episodes);
@@ -97,14 +114,24 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     episodes.emplace_back(target, config.max_steps);
     rngs.emplace_back(env::derive_seed(config.seed, std::uint64_t(i)));
     start_episode(episodes[i], config, rngs[i]);
-    if (solver) summary.results[i].optimal = solver->distance(episodes[i].ensemble().positions()).value_or(-1);
-    if (config.record_paths) summary.results[i].path.push_back(episodes[i].ensemble().positions());
-    if (config.mode == ActionMode::kUnstuck) {
-      visited.emplace_back(episodes[i].max_steps() + 1);
+    EpisodeResult& result = summary.results[i];
+    const std::vector<graph::Cell>& start = episodes[i].ensemble().positions();
+    if (solver) result.optimal = solver->distance(start).value_or(-1);
+    if (bound) result.lower_bound = (*bound)(start).moves;
+    if (planner && i < config.planner_episodes && !episodes[i].terminated()) {
+      const env::Plan plan = planner->plan(start);
+      result.planner = plan.reached ? int(plan.moves.size()) : -1;
+      result.planner_failed = !plan.reached;
+    }
+    if (config.record_paths) result.path.push_back(start);
+    if (track_visits) {
+      visited.emplace_back();
       visited[i].insert(episodes[i].ensemble());
     }
-    if (episodes[i].terminated()) summary.results[i].success = true;  // a fixed start already on the target
-    else running.push_back(i);
+    const std::vector<std::uint8_t>& global = episodes[i].legal_mask(env::Connectivity::global());
+    result.frozen = std::find(global.begin(), global.end(), 1) == global.end();
+    if (episodes[i].terminated()) result.success = true;  // a fixed start already on the target
+    else if (!result.frozen) running.push_back(i);
   }
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
   torch::NoGradGuard no_grad;
@@ -155,20 +182,31 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       if (config.record_paths) result.path.push_back(episode.ensemble().positions());
       if (step.terminated) result.success = true;
       if (step.terminated || step.truncated) continue;
-      if (config.mode == ActionMode::kUnstuck) revisiting[i] = !visited[i].insert(episode.ensemble());
+      if (track_visits) revisiting[i] = !visited[i].insert(episode.ensemble());
+      if (revisiting[i] && config.mode == ActionMode::kGreedy) {
+        result.looped = true;
+        continue;
+      }
       running.push_back(i);
     }
   }
 
-  int successes = 0, with_optimum = 0;
-  double moves = 0, optimal_moves = 0, ratio = 0;
+  int successes = 0, with_optimum = 0, with_bound = 0, with_plan = 0;
+  double moves = 0, optimal_moves = 0, ratio = 0, bound_ratio = 0, plan_ratio = 0, plan_moves = 0;
   long long executed = 0, executed_optimal = 0;
   for (const EpisodeResult& r : summary.results) {
     summary.globally_illegal_moves += r.globally_illegal;
     executed += r.moves;
     executed_optimal += r.optimal_moves;
     summary.stuck_episodes += r.stuck;
+    summary.looped_episodes += r.looped;
+    summary.frozen_starts += r.frozen;
+    summary.planner_starts += r.planner >= 0 || r.planner_failed;
+    summary.planner_failures += r.planner_failed;
+    if (r.planner >= 0) plan_moves += double(r.planner) / N;
     if (!r.success) continue;
+    if (r.lower_bound > 0) ++with_bound, bound_ratio += double(r.moves) / r.lower_bound;
+    if (r.planner > 0) ++with_plan, plan_ratio += double(r.moves) / r.planner;
     ++successes;
     moves += double(r.moves) / N;
     if (r.optimal > 0) {  // (a start on the target has optimum 0 and no ratio)
@@ -178,7 +216,12 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     }
   }
   const double nan = std::nan("");
-  summary.success_rate = double(successes) / config.episodes;
+  const int planned = summary.planner_starts - summary.planner_failures;
+  summary.success_rate = summary.frozen_starts < config.episodes
+                             ? double(successes) / (config.episodes - summary.frozen_starts) : nan;
+  summary.lower_bound_ratio = with_bound ? bound_ratio / with_bound : nan;
+  summary.planner_ratio = with_plan ? plan_ratio / with_plan : nan;
+  summary.planner_moves_per_cube = planned ? plan_moves / planned : nan;
   summary.moves_per_cube = successes ? moves / successes : nan;
   summary.optimal_ratio = with_optimum ? ratio / with_optimum : nan;
   summary.optimal_moves_per_cube = with_optimum ? optimal_moves / with_optimum : nan;
@@ -203,6 +246,15 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"seed", s.config.seed},
   };
   if (const int m = s.config.start.single_perturbation()) j["perturbation"] = m;
+  if (std::isnan(s.optimal_ratio) && !s.results.empty() && s.results[0].lower_bound >= 0) {
+    j["lower_bound_ratio"] = number_or_null(s.lower_bound_ratio);
+    j["planner_ratio"] = number_or_null(s.planner_ratio);
+    j["planner_moves_per_cube"] = number_or_null(s.planner_moves_per_cube);
+    j["planner_starts"] = s.planner_starts;
+    j["planner_failures"] = s.planner_failures;
+  }
+  if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;
+  if (s.looped_episodes) j["looped_episodes"] = s.looped_episodes;
   return j;
 }
 

@@ -34,6 +34,13 @@ struct EvalConfig {
   std::vector<graph::Cell> start_cells;  ///< when not empty: every episode starts here (morphing)
   bool optimal = true;   ///< compute the exact optimum of each start (N <= 11 only)
   bool record_paths = false;
+  /// Without the optimum (N > 11): the admissible lower bound of every start (env/lower_bound.hpp), and
+  /// the planner's moves (env/planner.hpp) for the first `planner_episodes` starts (seconds each at N ~ 100).
+  int planner_episodes = 50;
+  /// Greedy only: end an episode as failed when it returns to a configuration it had (cube for cube):
+  /// arg-max on the same input repeats the same cycle until S_max. Off by default, because batch
+  /// composition can round a near-tie differently; for large N, where S_max grows as N·D.
+  bool end_loops = false;
 };
 
 struct EpisodeResult {
@@ -43,6 +50,11 @@ struct EpisodeResult {
   int globally_illegal = 0;      ///< executed moves the global check would have refused
   int optimal_moves = 0;         ///< executed moves that were optimal (one closer to the target); with the optimum
   bool stuck = false;            ///< ended early: no locally legal action
+  bool looped = false;           ///< ended early: greedy returned to a configuration (end_loops)
+  bool frozen = false;           ///< the start has no legal move at all (global check): not run
+  int lower_bound = -1;          ///< admissible bound from the start; -1 when not computed
+  int planner = -1;              ///< the planner's moves from the start; -1 when not computed or it failed
+  bool planner_failed = false;
   std::vector<std::vector<graph::Cell>> path;  ///< configurations visited (record_paths)
 };
 
@@ -57,6 +69,15 @@ struct EvalSummary {
   long long globally_illegal_moves = 0;
   double optimal_move_share = 0;       ///< executed moves (all episodes) that were optimal (NaN without optimum)
   int stuck_episodes = 0;
+  int looped_episodes = 0;
+  /// Starts without any legal move (possible above 11 cubes: pivot reconfiguration graphs are not
+  /// connected in general). They are counted here and left out of success_rate's denominator.
+  int frozen_starts = 0;
+  double lower_bound_ratio = 0;        ///< mean of moves / lower bound over successes (NaN without bounds)
+  double planner_ratio = 0;            ///< mean of moves / planner's moves over successes it planned (NaN: none)
+  double planner_moves_per_cube = 0;   ///< the planner's moves per cube over the starts it planned
+  int planner_starts = 0;              ///< starts given to the planner
+  int planner_failures = 0;            ///< of those, the ones it found no plan for
   std::vector<EpisodeResult> results;
 };
 
@@ -65,7 +86,8 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
 /// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
-/// radius, seed.
+/// radius, seed; without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
+/// planner_starts, planner_failures; frozen_starts and looped_episodes when not zero.
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace cubeswarm::ppo

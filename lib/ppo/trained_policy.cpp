@@ -26,7 +26,11 @@ int TrainedPolicy::receptive_radius() const { return impl_->net->receptive_radiu
 
 EvalSummary TrainedPolicy::evaluate(EvalConfig config) const {
   if (config.max_steps == 0) config.max_steps = impl_->config.episode_steps;
-  return ppo::evaluate(*impl_->net, impl_->target, config);
+  return evaluate_on(impl_->target, config);
+}
+
+EvalSummary TrainedPolicy::evaluate_on(const env::Target& target, const EvalConfig& config) const {
+  return ppo::evaluate(*impl_->net, target, config);
 }
 
 nlohmann::json TrainedPolicy::repair(EvalConfig config, const std::vector<int>& perturbations) const {

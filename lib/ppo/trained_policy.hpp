@@ -25,6 +25,9 @@ class TrainedPolicy {
   int receptive_radius() const;
   /// evaluate() on the model's own target; config.max_steps = 0 takes the training episode length.
   EvalSummary evaluate(EvalConfig config) const;
+  /// evaluate() on any target (the network takes any number of cubes with the same weights);
+  /// config.max_steps = 0 takes that target's S_max.
+  EvalSummary evaluate_on(const env::Target& target, const EvalConfig& config) const;
   /// The repair test (SPEC §7, the paper's Fig. 6): for each m, `config` from the target perturbed by m
   /// random moves. One to_json(summary) row per m, plus "moves" (mean over successes, null if none).
   nlohmann::json repair(EvalConfig config, const std::vector<int>& perturbations) const;

@@ -52,7 +52,7 @@ TEST(StartDistribution, EpisodesStartWhereTheDrawSays) {
   const StartDistribution d{0.5, {1}, {1}, 3};
   int perturbed = 0;
   for (int i = 0; i < 200; ++i) {
-    const int m = start_episode(episode, d, rng);
+    const int m = start_episode(episode, d, rng, true);
     ASSERT_FALSE(episode.terminated());
     if (m == 1) {
       ++perturbed;
@@ -70,7 +70,7 @@ TEST(StartDistribution, ShortEpisodesTruncateAtTheirLimitAndResumeWithIt) {
   const Target line = builtin_target("line");
   Environment episode(line);
   Rng rng(2);
-  start_episode(episode, StartDistribution{0, {2}, {1}, 2}, rng);  // ends after 2 · 2 steps
+  start_episode(episode, StartDistribution{0, {2}, {1}, 2}, rng, true);  // ends after 2 · 2 steps
   const std::vector<graph::Cell> start = episode.ensemble().positions();
   Environment resumed(line);
   resumed.resume(start, 1, episode.max_steps());

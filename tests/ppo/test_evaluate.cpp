@@ -101,5 +101,43 @@ TEST(Evaluate, SeededAndModeMatters) {
   EXPECT_THROW(parse_action_mode("best"), std::invalid_argument);
 }
 
+// Above 11 cubes: every start gets its lower bound, the first starts the planner's moves, and the ratios
+// follow from them; greedy loops end early when asked, with the same successes.
+TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::PolicyNet net = untrained(2);
+  EvalConfig config;
+  config.episodes = 6;
+  config.radius = 2;
+  config.planner_episodes = 2;
+  config.start = env::StartDistribution::perturbed(3);
+  config.max_steps = 300;
+  const EvalSummary full = evaluate(*net, target, config);
+  config.end_loops = true;
+  const EvalSummary cut = evaluate(*net, target, config);
+  EXPECT_EQ(full.planner_starts, 2);
+  EXPECT_EQ(full.planner_failures, 0);
+  EXPECT_EQ(full.frozen_starts, 0);
+  EXPECT_TRUE(std::isnan(full.optimal_ratio));
+  double bound_ratio = 0;
+  int successes = 0;
+  for (int i = 0; i < config.episodes; ++i) {
+    const EpisodeResult &r = full.results[i], &c = cut.results[i];
+    EXPECT_GE(r.lower_bound, 1);
+    EXPECT_LE(r.lower_bound, 3) << "three moves from the target";
+    EXPECT_EQ(r.planner >= 0, i < 2);
+    if (i < 2) EXPECT_GE(r.planner, r.lower_bound);
+    EXPECT_EQ(c.success, r.success) << "a greedy loop never ends in success";
+    if (c.looped) EXPECT_LT(c.moves, r.moves);
+    if (r.success) ++successes, bound_ratio += double(r.moves) / r.lower_bound;
+  }
+  EXPECT_GT(cut.looped_episodes, 0) << "an untrained greedy policy loops";
+  EXPECT_EQ(full.looped_episodes, 0);
+  if (successes) EXPECT_DOUBLE_EQ(full.lower_bound_ratio, bound_ratio / successes);
+  const nlohmann::json j = to_json(cut);
+  EXPECT_EQ(j["planner_starts"], 2);
+  EXPECT_EQ(j["looped_episodes"], cut.looped_episodes);
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo

@@ -106,6 +106,19 @@ TEST(CliEval, ReportsTheProtocolsFields) {
   EXPECT_EQ(nlohmann::json::parse(global.out)["radius"], "global");
 }
 
+TEST(CliEval, AnyModelOnAnyTargetWithBoundsAndPlanner) {
+  const Result r = run("eval --model " + trained_dir() + " --target line:20 --episodes 4 --planner-episodes 2 --end-loops");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["target"], "line:20");
+  EXPECT_EQ(j["cubes"], 20);
+  EXPECT_EQ(j["planner_starts"], 2);
+  EXPECT_TRUE(j["optimal_ratio"].is_null());
+  EXPECT_TRUE(j.contains("lower_bound_ratio"));
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --target line:x").status, 2);
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --planner-episodes -1").status, 2);
+}
+
 TEST(CliEval, BadInputSaysWhat) {
   EXPECT_NE(run("eval --model /nonexistent/run").status, 0);
   EXPECT_NE(stderr_text().find("/nonexistent/run"), std::string::npos) << stderr_text();

@@ -1,8 +1,10 @@
 // cubeswarm eval: the evaluation protocol of SPEC §7 for a trained model.
+#include <algorithm>
 #include <iostream>
 
 #include "cubeswarm/cli.hpp"
 #include "cubeswarm/eval_options.hpp"
+#include "cubeswarm/target_option.hpp"
 #include "env/target.hpp"
 #include "ppo/trained_policy.hpp"
 #include "ppo/evaluate.hpp"
@@ -16,10 +18,16 @@ int run_eval(int argc, char** argv) {
       "Runs a trained model (a directory written by `cubeswarm train`) on seeded random initial\n"
       "configurations of its target and prints one JSON object: success_rate, moves_per_cube (successes),\n"
       "optimal_ratio (mean moves / exact optimum over successes, N <= 11), globally_illegal_moves, ...\n"
-      "Masks come from the local connectivity check at the model's receptive-field radius unless --radius.",
+      "Masks come from the local connectivity check at the model's receptive-field radius unless --radius.\n"
+      "--target runs the model unchanged on another target of any size; above 11 cubes (no optimum) it\n"
+      "reports lower_bound_ratio (moves / admissible bound, every success) and planner_ratio (moves / the\n"
+      "planner's, the first --planner-episodes starts), and counts frozen_starts (no legal move at all).",
       [] {
         std::vector<cli::Option> options = {
             {"model", "DIR", "trained model directory"},
+            {"target", "NAME|FILE", "evaluate on this target instead of the model's (line:N, rect:WxH, SHAPE*k, ...)"},
+            {"planner-episodes", "K", "starts also solved by the planner, above 11 cubes", "50"},
+            {"end-loops", "", "greedy: end an episode as failed when it returns to a configuration it had"},
             {"episodes", "N", "episodes", "500"},
             {"perturb", "M", "start from the target perturbed by M random moves instead of random growth"},
             {"out", "FILE.json", "also write the result (with per-episode results) to this file"}};
@@ -28,14 +36,18 @@ int run_eval(int argc, char** argv) {
       }());
   if (!args.parse(argc, argv)) return 0;
   const ppo::TrainedPolicy model(args.get("model"));
-  const env::Target& target = model.target();
+  const env::Target target = args.has("target") ? cli::target_from_option(args.get("target")) : model.target();
 
   ppo::EvalConfig config = cli::eval_config_from_args(args, model.receptive_radius());
   config.episodes = int(args.get_int("episodes"));
   if (args.has("perturb")) config.start = env::StartDistribution::perturbed(int(args.get_int("perturb")));
   if (config.episodes <= 0) throw cli::UsageError("--episodes must be positive");
+  config.planner_episodes = int(std::min<long long>(args.get_int("planner-episodes"), config.episodes));
+  if (config.planner_episodes < 0) throw cli::UsageError("--planner-episodes must be >= 0");
+  config.end_loops = args.has("end-loops");
 
-  const ppo::EvalSummary summary = model.evaluate(config);
+  const ppo::EvalSummary summary =
+      args.has("target") ? model.evaluate_on(target, config) : model.evaluate(config);
   nlohmann::json result = ppo::to_json(summary);
   result["model"] = args.get("model");
   result["target"] = target.name;
@@ -43,7 +55,8 @@ int run_eval(int argc, char** argv) {
     nlohmann::json full = result;
     for (const ppo::EpisodeResult& r : summary.results)
       full["results"].push_back({{"success", r.success}, {"moves", r.moves}, {"optimal", r.optimal},
-                                 {"stuck", r.stuck}, {"globally_illegal", r.globally_illegal}});
+                                 {"lower_bound", r.lower_bound}, {"planner", r.planner}, {"stuck", r.stuck},
+                                 {"looped", r.looped}, {"frozen", r.frozen}, {"globally_illegal", r.globally_illegal}});
     write_file_atomically(*out, full.dump(1) + "\n");
   }
   std::cout << result.dump() << "\n";
