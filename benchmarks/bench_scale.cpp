@@ -1,0 +1,125 @@
+// Cost against the number of cubes N (issue 11): the greedy step of a policy (graph batch, forward,
+// local mask, arg-max, the move with its global check and overlap update), a rollout step of 16
+// environments, and a minibatch update (forward + backward of 64 samples), for the study's networks.
+// Prints a markdown table (docs/SCALING.md). One torch thread unless --threads T.
+//
+//   build/bin/bench_scale [--threads 1] [--max-cubes 10000]   (run on an otherwise idle machine)
+#include <ATen/Parallel.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "env/environment.hpp"
+#include "env/initial.hpp"
+#include "gnn/graph_batch.hpp"
+#include "gnn/masked_categorical.hpp"
+#include "gnn/orthogonal_init.hpp"
+#include "gnn/policy_net.hpp"
+#include "graph/allocator.hpp"
+
+namespace {
+
+using namespace cubeswarm;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct StepCost {
+  double batch = 0, forward = 0, mask = 0, choose = 0, move = 0;
+  double total() const { return batch + forward + mask + choose + move; }
+};
+
+// Mean cost of one greedy step over `steps` steps of an episode from a random-growth start.
+StepCost greedy_step(gnn::PolicyNetImpl& net, const env::Target& target, int steps) {
+  env::Rng rng(3);
+  env::Environment episode(target, 1 << 30);
+  episode.reset_random_growth(rng);
+  const env::Connectivity local = env::Connectivity::local(net.receptive_radius());
+  StepCost cost;
+  torch::NoGradGuard no_grad;
+  for (int k = 0; k < steps + 2; ++k) {
+    const bool timed = k >= 2;  // two warm-up steps
+    auto t = Clock::now();
+    const gnn::GraphBatch batch = gnn::make_batch({&episode.ensemble()}, net.config().kernel);
+    if (timed) cost.batch += seconds_since(t);
+    t = Clock::now();
+    const gnn::PolicyOutput out = net.forward(batch);
+    if (timed) cost.forward += seconds_since(t);
+    t = Clock::now();
+    std::vector<std::uint8_t> mask = episode.legal_mask(local);
+    if (timed) cost.mask += seconds_since(t);
+    t = Clock::now();
+    const at::Tensor mask_tensor = torch::from_blob(mask.data(), {std::int64_t(mask.size())}, torch::kUInt8);
+    const int action = int(gnn::MaskedCategorical(out.logits, mask_tensor, batch).mode().item<std::int64_t>());
+    if (timed) cost.choose += seconds_since(t);
+    t = Clock::now();
+    episode.step(action);  // the global check (cut vertices) and the overlap update
+    if (timed) cost.move += seconds_since(t);
+  }
+  for (double* c : {&cost.batch, &cost.forward, &cost.mask, &cost.choose, &cost.move}) *c /= steps;
+  return cost;
+}
+
+// Mean cost of one rollout step of 16 environments (batch of 16 graphs) and of one update minibatch.
+std::pair<double, double> rollout_and_update(gnn::PolicyNetImpl& net, const env::Target& target, int reps) {
+  env::Rng rng(4);
+  std::vector<graph::Ensemble> ensembles;
+  for (int e = 0; e < 16; ++e) ensembles.emplace_back(env::random_growth_cells(target.size(), rng));
+  std::vector<const graph::Ensemble*> views;
+  for (const auto& e : ensembles) views.push_back(&e);
+  double rollout = 0, update = 0;
+  {
+    torch::NoGradGuard no_grad;
+    for (int k = 0; k < reps + 1; ++k) {
+      const auto t = Clock::now();
+      net.forward(gnn::make_batch(views, net.config().kernel));
+      if (k) rollout += seconds_since(t);
+    }
+  }
+  std::vector<const graph::Ensemble*> minibatch;
+  for (int s = 0; s < 64; ++s) minibatch.push_back(views[s % 16]);
+  for (int k = 0; k < reps + 1; ++k) {
+    const auto t = Clock::now();
+    const gnn::PolicyOutput out = net.forward(gnn::make_batch(minibatch, net.config().kernel));
+    (out.logits.logsumexp(1).sum() + out.value.sum()).backward();
+    net.zero_grad();
+    if (k) update += seconds_since(t);
+  }
+  return {rollout / reps, update / reps};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  keep_freed_memory_for_reuse();
+  int threads = 1, max_cubes = 10000;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--max-cubes")) max_cubes = std::atoi(argv[i + 1]);
+  }
+  at::set_num_threads(threads);
+  std::printf("torch threads: %d\n\n", threads);
+  std::printf("| network | N | greedy step ms | graph batch | forward | local mask | arg-max | move (global check, overlap) | rollout step, 16 envs, ms | update minibatch, 64 samples, ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const gnn::ModelConfig& model : {gnn::ModelConfig{"cnn", 3, {1, 64, 512, 32}, "exact"},
+                                        gnn::ModelConfig{"mr", 5, {1, 64, 512, 32}, "exact"}}) {
+    gnn::PolicyNet net(model);
+    gnn::orthogonal_init(*net, 1);
+    for (int side : {3, 10, 32, 100}) {
+      const env::Target target = env::rect_target(side, side);
+      if (target.size() > max_cubes) break;
+      const int reps = target.size() >= 10000 ? 5 : 20;
+      const StepCost g = greedy_step(*net, target, reps);
+      const auto [rollout, update] = rollout_and_update(*net, target, std::max(2, reps / 4));
+      std::printf("| %s %d×%d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f |\n", model.family.c_str(),
+                  model.kernel, model.kernel, target.size(), 1e3 * g.total(), 1e3 * g.batch, 1e3 * g.forward,
+                  1e3 * g.mask, 1e3 * g.choose, 1e3 * g.move, 1e3 * rollout, 1e3 * update);
+      std::fflush(stdout);
+    }
+  }
+}
