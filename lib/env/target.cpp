@@ -230,6 +230,17 @@ Target resolve_target(const std::string& name_or_file) {
   return parse_ascii_target(text.str(), stem, name_or_file);
 }
 
+std::vector<Target> resolve_targets(const std::string& spec) {
+  const std::size_t dash = spec.find('-');
+  if (spec.rfind("line:", 0) != 0 || dash == std::string::npos) return {resolve_target(spec)};
+  const std::optional<int> low = whole_number(spec.substr(5, dash - 5)), high = whole_number(spec.substr(dash + 1));
+  if (!low || !high || *low > *high || *high - *low >= 1000)
+    throw std::invalid_argument("'" + spec + "': expected line:A-B with whole numbers A <= B, at most 1000 sizes");
+  std::vector<Target> targets;
+  for (int n = *low; n <= *high; ++n) targets.push_back(line_target(n));
+  return targets;
+}
+
 std::string to_ascii(const std::vector<graph::Cell>& cells) {
   const graph::Bounds b = graph::bounds_of(cells);
   std::vector<std::string> rows(b.height(), std::string(b.width(), '.'));

@@ -58,6 +58,10 @@ Target parse_json_target(const std::string& text, const std::string& name, const
 /// becomes the name. Throws std::invalid_argument with a message saying which and why.
 Target resolve_target(const std::string& name_or_file);
 
+/// What `train --target` takes: resolve_target's specs (one target) or a range of line sizes "line:A-B"
+/// (3 <= A <= B, at most 1000 sizes): line:A, …, line:B. Throws std::invalid_argument.
+std::vector<Target> resolve_targets(const std::string& spec);
+
 /// The ASCII art of a set of cells (row 0 = largest y), as parse_ascii_target reads it.
 std::string to_ascii(const std::vector<graph::Cell>& cells);
 

@@ -11,17 +11,22 @@
 namespace cubeswarm::env {
 
 VecEnv::VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps, StartDistribution start)
-    : target_(std::move(target)), start_(std::move(start)) {
+    : VecEnv(std::vector<Target>{std::move(target)}, num_envs, seed, max_steps, std::move(start)) {}
+
+VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, int max_steps, StartDistribution start)
+    : start_(std::move(start)), targets_(std::move(targets)), max_steps_(max_steps) {
   if (num_envs < 1) throw std::invalid_argument("VecEnv needs at least one environment");
+  if (targets_.empty()) throw std::invalid_argument("VecEnv needs at least one target");
   start_.validate();
   for (int e = 0; e < num_envs; ++e) {
-    envs_.emplace_back(target_, max_steps);
+    envs_.emplace_back(targets_[0], max_steps);
     rngs_.emplace_back(derive_seed(seed, std::uint64_t(e)));
-    finals_.emplace_back(target_.cells);
+    finals_.emplace_back(targets_[0].cells);
   }
+  target_of_.assign(num_envs, 0);
   returns_.assign(num_envs, 0);
   start_moves_.assign(num_envs, 0);
-  masks_.assign(std::size_t(num_envs) * num_actions(), 0);
+  mask_offset_.assign(num_envs + 1, 0);
   terminated_.assign(num_envs, 0);
   truncated_.assign(num_envs, 0);
   rewards_.assign(num_envs, 0);
@@ -32,17 +37,34 @@ void VecEnv::set_start_distribution(StartDistribution start) {
   start_ = std::move(start);
 }
 
+int VecEnv::max_cubes() const {
+  int largest = 0;
+  for (const Target& t : targets_) largest = std::max(largest, t.size());
+  return largest;
+}
+
 void VecEnv::start_episode(int e) {
+  if (targets_.size() > 1) {
+    const int k = int(uniform_below(rngs_[e], targets_.size()));
+    if (k != target_of_[e]) {
+      envs_[e] = Environment(targets_[k], max_steps_);
+      target_of_[e] = k;
+    }
+  }
   start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e], true);
   returns_[e] = 0;
 }
 
-void VecEnv::write_mask(int e) {
-  const std::vector<std::uint8_t>& m = envs_[e].legal_mask(Connectivity::global());
-  if (std::find(m.begin(), m.end(), std::uint8_t(1)) == m.end())
-    throw std::runtime_error("environment " + std::to_string(e) + ": no legal action in configuration " +
-                             describe_cells(envs_[e].ensemble().positions()));
-  std::copy(m.begin(), m.end(), masks_.begin() + std::size_t(e) * num_actions());
+void VecEnv::write_masks() {
+  for (int e = 0; e < num_envs(); ++e) mask_offset_[e + 1] = mask_offset_[e] + std::size_t(num_actions(e));
+  masks_.resize(mask_offset_.back());  // the same size every step with one target: no reallocation
+  for (int e = 0; e < num_envs(); ++e) {
+    const std::vector<std::uint8_t>& m = envs_[e].legal_mask(Connectivity::global());
+    if (std::find(m.begin(), m.end(), std::uint8_t(1)) == m.end())
+      throw std::runtime_error("environment " + std::to_string(e) + ": no legal action in configuration " +
+                               describe_cells(envs_[e].ensemble().positions()));
+    std::copy(m.begin(), m.end(), masks_.begin() + std::ptrdiff_t(mask_offset_[e]));
+  }
 }
 
 void VecEnv::reset() {
@@ -51,8 +73,8 @@ void VecEnv::reset() {
     start_episode(e);
     rewards_[e] = 0;
     terminated_[e] = truncated_[e] = 0;
-    write_mask(e);
   }
+  write_masks();
 }
 
 void VecEnv::step(const std::int64_t* actions) {
@@ -69,15 +91,16 @@ void VecEnv::step(const std::int64_t* actions) {
       finished_.push_back({e, returns_[e], env.steps(), r.terminated, r.overlap, start_moves_[e]});
       start_episode(e);
     }
-    write_mask(e);
   }
+  write_masks();
 }
 
 std::string VecEnv::save_state() const {
   std::ostringstream os;
-  os << "cubeswarm-vecenv-v2 " << num_envs() << ' ' << num_cubes() << '\n' << start_.to_text() << '\n';
+  os << "cubeswarm-vecenv-v3 " << num_envs() << ' ' << targets_.size() << ' ' << max_cubes() << '\n'
+     << start_.to_text() << '\n';
   for (int e = 0; e < num_envs(); ++e) {
-    os << envs_[e].steps() << ' ' << envs_[e].max_steps() << ' ' << start_moves_[e] << ' ' << std::hexfloat
+    os << target_of_[e] << ' ' << envs_[e].steps() << ' ' << envs_[e].max_steps() << ' ' << start_moves_[e] << ' ' << std::hexfloat
        << returns_[e] << std::defaultfloat;
     for (graph::Cell c : envs_[e].ensemble().positions()) os << ' ' << c.x << ' ' << c.y;
     os << '\n' << rngs_[e] << '\n';
@@ -89,28 +112,38 @@ void VecEnv::load_state(const std::string& text) {
   std::istringstream is(text);
   std::string tag;
   int envs = 0, cubes = 0;
+  std::size_t num_targets = 1;
   std::string start_line;
-  is >> tag >> envs >> cubes;
+  is >> tag >> envs;
+  const bool v2 = tag == "cubeswarm-vecenv-v2";  // one target, no target per environment
+  if (!v2) is >> num_targets;
+  is >> cubes;
   is.ignore(1);
   std::getline(is, start_line);
-  if (!is || tag != "cubeswarm-vecenv-v2" || envs != num_envs() || cubes != num_cubes())
+  if (!is || !(v2 || tag == "cubeswarm-vecenv-v3") || envs != num_envs() || num_targets != targets_.size() ||
+      cubes != max_cubes())
     throw std::invalid_argument("environment state does not match " + std::to_string(num_envs()) +
-                                " environments of " + std::to_string(num_cubes()) + " cubes");
+                                " environments of " + std::to_string(targets_.size()) + " target(s) of up to " +
+                                std::to_string(max_cubes()) + " cubes");
   start_ = StartDistribution::from_text(start_line);
-  std::vector<graph::Cell> cells(cubes);
   for (int e = 0; e < envs; ++e) {
-    int steps = 0, limit = 0;
+    int k = 0, steps = 0, limit = 0;
     std::string return_text;
+    if (!v2) is >> k;
+    if (!is || k < 0 || k >= int(targets_.size()))
+      throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e));
     is >> steps >> limit >> start_moves_[e] >> return_text;
+    std::vector<graph::Cell> cells(targets_[k].size());
     for (graph::Cell& c : cells) is >> c.x >> c.y;
     is >> rngs_[e];
     if (!is) throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e));
     returns_[e] = std::strtod(return_text.c_str(), nullptr);
+    if (k != target_of_[e]) envs_[e] = Environment(targets_[k], max_steps_), target_of_[e] = k;
     envs_[e].resume(cells, steps, limit);
     rewards_[e] = 0;
     terminated_[e] = truncated_[e] = 0;
-    write_mask(e);
   }
+  write_masks();
   finished_.clear();
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// A batch of E environments of one target stepped together (EnvPool style) for PPO. After reset() and
-// every step() the preallocated buffers hold, per environment: the current ensemble, the global-check
-// legal mask (uint8 [E][2N]), reward (float [E]), terminated / truncated (uint8 [E]). Finished
+// A batch of E environments stepped together (EnvPool style) for PPO, of one target or of several sizes
+// (each episode draws one of the targets). After reset() and every step() the buffers hold, per
+// environment: the current ensemble, the global-check legal mask (uint8, environment e's 2·N_e entries
+// at mask_offset(e), all environments back to back), reward (float [E]), terminated / truncated (uint8 [E]). Finished
 // environments are reset automatically; the ensemble they ended in stays readable (final_ensemble) so
 // PPO can bootstrap truncated episodes with V(final), and each finished episode leaves its statistics.
 #include <cstdint>
@@ -30,6 +31,10 @@ class VecEnv {
   /// Environment e draws from its own stream Rng(derive_seed(seed, e)). `max_steps` <= 0: target's S_max.
   VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps = 0,
          StartDistribution start = StartDistribution::random_growth());
+  /// Several targets (e.g. one shape at several sizes): every episode first draws one uniformly from its
+  /// environment's stream (with one target nothing is drawn, so the streams equal the constructor above).
+  VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, int max_steps = 0,
+         StartDistribution start = StartDistribution::random_growth());
 
   /// Takes effect at each environment's next (auto-)reset; the curriculum hook.
   void set_start_distribution(StartDistribution start);
@@ -37,15 +42,18 @@ class VecEnv {
 
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();
-  /// actions[e] in [0, 2N) for every e. Steps all environments, auto-resets the finished ones and fills
+  /// actions[e] in [0, 2·N_e) for every e. Steps all environments, auto-resets the finished ones and fills
   /// the buffers. Throws std::runtime_error naming the configuration if some state has no legal action.
   void step(const std::int64_t* actions);
   void step(const std::vector<std::int64_t>& actions);
 
   int num_envs() const { return int(envs_.size()); }
-  int num_cubes() const { return target_.size(); }
-  int num_actions() const { return 2 * target_.size(); }
-  const Target& target() const { return target_; }
+  int num_cubes(int e) const { return envs_[e].num_cubes(); }
+  int num_actions(int e) const { return envs_[e].num_actions(); }
+  int max_cubes() const;                 ///< the largest target's N
+  std::size_t total_actions() const { return mask_offset_.back(); }  ///< Σ_e 2·N_e
+  const std::vector<Target>& targets() const { return targets_; }
+  const Target& target() const { return targets_.front(); }  ///< the first (with one target: the target)
 
   /// The current ensemble (after an auto-reset: the new episode's first state).
   const graph::Ensemble& ensemble(int e) const { return envs_[e].ensemble(); }
@@ -53,14 +61,16 @@ class VecEnv {
   const graph::Ensemble& final_ensemble(int e) const { return finals_[e]; }
   const Environment& environment(int e) const { return envs_[e]; }
 
-  const std::uint8_t* masks() const { return masks_.data(); }  // [E][2N]
-  const std::uint8_t* mask(int e) const { return masks_.data() + std::size_t(e) * num_actions(); }
+  const std::uint8_t* masks() const { return masks_.data(); }  // all environments' masks, in order
+  const std::uint8_t* mask(int e) const { return masks_.data() + mask_offset_[e]; }
+  std::size_t mask_offset(int e) const { return mask_offset_[e]; }
   const float* rewards() const { return rewards_.data(); }
   const std::uint8_t* terminated() const { return terminated_.data(); }
   const std::uint8_t* truncated() const { return truncated_.data(); }
   /// Everything the next step depends on (configurations mid-episode, step counters, returns, random
-  /// streams, start distribution, each episode's start perturbation) as text, and its inverse for a VecEnv of the same target and
-  /// size; load_state throws std::invalid_argument on a mismatch or malformed text.
+  /// streams, start distribution, each episode's start perturbation and target) as text, and its inverse
+  /// for a VecEnv of the same targets and size; load_state throws std::invalid_argument on a mismatch or
+  /// malformed text (it reads the one-target format v2 of earlier checkpoints too).
   std::string save_state() const;
   void load_state(const std::string& text);
 
@@ -69,9 +79,12 @@ class VecEnv {
 
  private:
   void start_episode(int e);
-  void write_mask(int e);
+  void write_masks();  // lays the masks out again when a size changed, then copies every environment's
 
-  Target target_;
+  std::vector<Target> targets_;
+  int max_steps_;
+  std::vector<int> target_of_;  // which target each environment's episode is on
+  std::vector<std::size_t> mask_offset_;
   StartDistribution start_;
   std::vector<Environment> envs_;
   std::vector<Rng> rngs_;

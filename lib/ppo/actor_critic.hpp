@@ -23,7 +23,8 @@ struct ActorCritic {
   }
 };
 
-/// Legal masks stored as uint8 [rows][width] as the bool tensor MaskedCategorical takes (a copy).
+/// Legal masks stored as uint8 [rows][width] (or graphs of different sizes back to back: rows = 1) as the
+/// bool tensor MaskedCategorical takes (a copy).
 inline torch::Tensor mask_tensor(const std::uint8_t* masks, std::int64_t rows, std::int64_t width) {
   return torch::from_blob(const_cast<std::uint8_t*>(masks), {rows, width}, torch::kUInt8).to(torch::kBool);
 }

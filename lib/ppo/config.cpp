@@ -1,5 +1,7 @@
 #include "ppo/config.hpp"
 
+#include <algorithm>
+
 #include <stdexcept>
 
 #include "env/solver.hpp"
@@ -54,6 +56,15 @@ TrainConfig with_target_budget(TrainConfig config, const env::Target& target) {
   if (config.episode_steps == 0) config.episode_steps = target.max_steps;
   if (config.total_steps == 0) config.total_steps = target.train_steps;
   if (target.size() > env::kMaxSolverCubes) config.imitation_coef = 0, config.imitation_greedy_rows = 0;
+  return config;
+}
+
+TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target>& targets) {
+  if (targets.size() == 1) return with_target_budget(std::move(config), targets.front());
+  const env::Target& largest = *std::max_element(
+      targets.begin(), targets.end(), [](const env::Target& a, const env::Target& b) { return a.size() < b.size(); });
+  if (config.total_steps == 0) config.total_steps = largest.train_steps;
+  config.imitation_coef = 0, config.imitation_greedy_rows = 0;
   return config;
 }
 

@@ -76,6 +76,9 @@ void validate(const TrainConfig& config);
 /// demonstrations for targets beyond the exact solver (more than 11 cubes: imitation_coef and
 /// imitation_greedy_rows become 0), as train() runs it and writes it to config.json.
 TrainConfig with_target_budget(TrainConfig config, const env::Target& target);
+/// The same for training on several sizes at once: steps from the largest target; episode_steps stays
+/// 0 so that every size keeps its own S_max; no imitation (the labels come from one target's solver).
+TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target>& targets);
 
 /// JSON with every field ("model" nested); from_json accepts a subset and rejects unknown keys.
 nlohmann::json to_json(const TrainConfig& config);

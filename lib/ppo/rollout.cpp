@@ -16,10 +16,10 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   policy.net->eval();
   const env::OptimalSolver* labeller = demonstrations.labeller;
   env::VecEnv* greedy = labeller ? demonstrations.greedy_envs : nullptr;
-  const int num_envs = envs.num_envs(), width = envs.num_actions(), num_greedy = greedy ? greedy->num_envs() : 0;
+  const int num_envs = envs.num_envs(), num_greedy = greedy ? greedy->num_envs() : 0;
   RolloutResult result;
   std::vector<const graph::Ensemble*> current(num_envs + num_greedy), finals;
-  std::vector<std::uint8_t> masks(std::size_t(num_envs + num_greedy) * width);
+  std::vector<std::uint8_t> masks;  // both kinds of environment's masks side by side (with greedy rows)
   std::vector<std::int64_t> greedy_actions(num_greedy);
   std::vector<int> truncated_envs;
   gnn::GraphBatch batch;
@@ -27,7 +27,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     const auto t = Clock::now();
     const torch::Tensor v = policy.evaluate(ensembles, batch).value.to(torch::kFloat).contiguous();
     result.forward_seconds += seconds_since(t);
-    result.forward_nodes += std::int64_t(ensembles.size()) * envs.num_cubes();
+    for (const graph::Ensemble* e : ensembles) result.forward_nodes += e->size();
     return v;
   };
 
@@ -42,6 +42,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     if (labeller) {
       t = Clock::now();
       auto label = [&](const env::VecEnv& from, int e, std::uint8_t* optimal) {
+        const int width = from.num_actions(e);
         labeller->optimal_actions(from.ensemble(e), from.mask(e), optimal);
         if (std::find(optimal, optimal + width, std::uint8_t(1)) == optimal + width)
           std::copy(from.mask(e), from.mask(e) + width, optimal);
@@ -60,13 +61,14 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     t = Clock::now();
     const gnn::PolicyOutput out = policy.evaluate(current, batch);
     const std::uint8_t* all_masks = envs.masks();
+    std::size_t total = envs.total_actions();
     if (num_greedy > 0) {  // one forward for both kinds of environment: their masks side by side
-      std::copy(envs.masks(), envs.masks() + std::size_t(num_envs) * width, masks.begin());
-      std::copy(greedy->masks(), greedy->masks() + std::size_t(num_greedy) * width,
-                masks.begin() + std::size_t(num_envs) * width);
+      masks.assign(envs.masks(), envs.masks() + total);
+      masks.insert(masks.end(), greedy->masks(), greedy->masks() + greedy->total_actions());
       all_masks = masks.data();
+      total = masks.size();
     }
-    const gnn::MaskedCategorical dist(out.logits, mask_tensor(all_masks, num_envs + num_greedy, width), batch);
+    const gnn::MaskedCategorical dist(out.logits, mask_tensor(all_masks, 1, std::int64_t(total)), batch);
     const torch::Tensor actions = dist.sample(generator).contiguous();
     const torch::Tensor log_prob = dist.log_prob(actions).to(torch::kFloat).contiguous();
     const torch::Tensor value = out.value.to(torch::kFloat).contiguous();
@@ -83,7 +85,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
                 greedy_actions.begin());
     }
     result.forward_seconds += seconds_since(t);
-    result.forward_nodes += std::int64_t(num_envs + num_greedy) * envs.num_cubes();
+    for (const graph::Ensemble* e : current) result.forward_nodes += e->size();
 
     t = Clock::now();
     envs.step(&buffer.actions[buffer.index(step, 0)]);

@@ -1,10 +1,12 @@
 #include "ppo/rollout_buffer.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace cubeswarm::ppo {
 
-RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int num_cubes)
+RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int max_cubes)
     : actions(std::size_t(n_steps) * n_envs),
       rewards(actions.size()),
       values(actions.size()),
@@ -14,15 +16,22 @@ RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int num_cubes)
       returns(actions.size()),
       n_steps_(n_steps),
       n_envs_(n_envs),
-      num_cubes_(num_cubes),
-      positions_(actions.size() * num_cubes),
-      masks_(actions.size() * 2 * num_cubes),
+      first_(actions.size() + 1, 0),
+      cubes_(actions.size(), 0),
+      positions_(actions.size() * max_cubes),
+      masks_(actions.size() * 2 * max_cubes),
       optimal_(masks_.size()) {}
 
 void RolloutBuffer::store_observation(int sample, const graph::Ensemble& ensemble, const std::uint8_t* mask,
                                       bool episode_start) {
-  std::copy(ensemble.positions().begin(), ensemble.positions().end(), positions_.begin() + std::size_t(sample) * num_cubes_);
-  std::copy(mask, mask + num_actions(), masks_.begin() + std::size_t(sample) * num_actions());
+  const int n = ensemble.size();
+  if (std::size_t(sample) >= cubes_.size() || first_[sample] + n > positions_.size())
+    throw std::out_of_range("RolloutBuffer: sample " + std::to_string(sample) + " of " + std::to_string(n) +
+                            " cubes does not fit");
+  cubes_[sample] = n;
+  first_[sample + 1] = first_[sample] + n;  // where the next sample goes
+  std::copy(ensemble.positions().begin(), ensemble.positions().end(), positions_.begin() + std::ptrdiff_t(first_[sample]));
+  std::copy(mask, mask + 2 * n, masks_.begin() + std::ptrdiff_t(2 * first_[sample]));
   episode_starts[sample] = episode_start ? 1.f : 0.f;
 }
 

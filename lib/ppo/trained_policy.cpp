@@ -1,5 +1,7 @@
 #include "ppo/trained_policy.hpp"
 
+#include <algorithm>
+
 #include "gnn/model_io.hpp"
 #include "gnn/policy_net.hpp"
 #include "ppo/checkpoint.hpp"
@@ -14,7 +16,10 @@ struct TrainedPolicy::Impl {
 
 TrainedPolicy::TrainedPolicy(const std::string& dir) {
   TrainConfig config = load_train_config(dir);
-  env::Target target = env::resolve_target(config.target);
+  // A model trained on a range of sizes opens with its largest (eval --target picks any other).
+  std::vector<env::Target> sizes = env::resolve_targets(config.target);
+  env::Target target = std::move(*std::max_element(
+      sizes.begin(), sizes.end(), [](const env::Target& a, const env::Target& b) { return a.size() < b.size(); }));
   impl_ = std::make_unique<Impl>(Impl{std::move(config), std::move(target), gnn::load_model(trained_model_dir(dir))});
 }
 

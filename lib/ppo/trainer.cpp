@@ -76,9 +76,10 @@ std::string format_duration(double seconds) {
 TrainSummary train(TrainConfig config, const TrainOptions& options) {
   // ---- set-up: target, budget, environments, network, optimiser, storage ----
   validate(config);
-  const env::Target target = env::resolve_target(config.target);
-  config = with_target_budget(std::move(config), target);
-  const int num_envs = config.num_envs, n_steps = config.n_steps, N = target.size();
+  const std::vector<env::Target> targets = env::resolve_targets(config.target);
+  const env::Target& target = targets.front();
+  config = with_target_budget(std::move(config), targets);
+  const int num_envs = config.num_envs, n_steps = config.n_steps;
   const long long steps_per_update = 1LL * n_steps * num_envs;
   const int num_updates = int((config.total_steps + steps_per_update - 1) / steps_per_update);
 
@@ -87,7 +88,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
 
   StartCurriculum curriculum(curriculum_settings(config));
-  env::VecEnv envs(target, num_envs, config.seed, config.episode_steps,
+  env::VecEnv envs(targets, num_envs, config.seed, config.episode_steps,
                    config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth());
   // Demonstrations: the exact solver labels every rollout state with its optimal moves.
   const std::shared_ptr<const env::OptimalSolver> labeller =
@@ -96,12 +97,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   gnn::orthogonal_init(*policy.net, config.seed);
   torch::optim::Adam optimizer(policy.net->parameters(),
                                torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps));
-  RolloutBuffer buffer(n_steps, num_envs, N);
+  RolloutBuffer buffer(n_steps, num_envs, envs.max_cubes());
   // Greedy shadow environment: the deployed (arg-max) policy's states, labelled for the imitation loss.
   const int greedy_rows = labeller ? config.imitation_greedy_rows : 0;
   env::VecEnv greedy_envs(target, 1, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
                           envs.start_distribution());
-  RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, N);
+  RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, target.size());
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
   std::vector<std::uint8_t> episode_start(num_envs, 1);
 
@@ -170,15 +171,18 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         auto t = Clock::now();
         observations.clear();
         observation_ptrs.clear();
-        masks.resize(std::size_t(rows) * 2 * N);
-        optimal.resize(labeller ? masks.size() : 0);
+        masks.clear();  // the rows' masks back to back (sizes may differ)
+        optimal.clear();
+        std::int64_t nodes = 0;
         torch::Tensor actions = torch::empty({B}, torch::kInt64), old_log_prob = torch::empty({B}),
                       advantages = torch::empty({B}), returns = torch::empty({B});
         for (int b = 0; b < B; ++b) {
           const int i = int(perm[start + b]);
-          observations.emplace_back(std::vector<graph::Cell>(buffer.positions(i), buffer.positions(i) + N));
-          std::copy(buffer.mask(i), buffer.mask(i) + 2 * N, masks.begin() + std::size_t(b) * 2 * N);
-          if (labeller) std::copy(buffer.optimal(i), buffer.optimal(i) + 2 * N, optimal.begin() + std::size_t(b) * 2 * N);
+          const int n = buffer.num_cubes(i);
+          nodes += n;
+          observations.emplace_back(std::vector<graph::Cell>(buffer.positions(i), buffer.positions(i) + n));
+          masks.insert(masks.end(), buffer.mask(i), buffer.mask(i) + 2 * n);
+          if (labeller) optimal.insert(optimal.end(), buffer.optimal(i), buffer.optimal(i) + 2 * n);
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
           old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
           advantages.data_ptr<float>()[b] = buffer.advantages[i];
@@ -186,16 +190,18 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         }
         for (int b = B; b < rows; ++b) {
           const int i = int(greedy_order.data_ptr<std::int64_t>()[greedy_cursor++ % greedy_buffer.size()]);
-          observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + N));
-          std::copy(greedy_buffer.mask(i), greedy_buffer.mask(i) + 2 * N, masks.begin() + std::size_t(b) * 2 * N);
-          std::copy(greedy_buffer.optimal(i), greedy_buffer.optimal(i) + 2 * N, optimal.begin() + std::size_t(b) * 2 * N);
+          const int n = greedy_buffer.num_cubes(i);
+          nodes += n;
+          observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + n));
+          masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + 2 * n);
+          optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + 2 * n);
         }
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
         if (B > 1) advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
 
         // PPO's terms on the first B rows (the rollout's samples); imitation on every row.
         const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch);
-        const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), rows, 2 * N), batch);
+        const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), 1, std::int64_t(masks.size())), batch);
         const torch::Tensor log_prob = dist.log_probs().narrow(0, 0, B).gather(1, actions.view({-1, 1})).squeeze(1);
         const torch::Tensor ratio = torch::exp(log_prob - old_log_prob);
         const torch::Tensor policy_loss =
@@ -207,7 +213,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         // Imitation: raise the probability of the set of optimal moves (any shortest path will do).
         torch::Tensor imitation_loss;
         if (labeller) {
-          const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, 2 * N).logical_not();
+          // One target when labelled (with_target_budget): rows of equal width, as dist.log_probs().
+          const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, 2 * target.size()).logical_not();
           imitation_loss = -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean();
           loss = loss + imitation_coef * imitation_loss;
         }
@@ -234,7 +241,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           log.entropy_loss += entropy_loss.item<double>();
           if (labeller) log.imitation_loss += imitation_loss.item<double>();
         }
-        log.flops += 3 * forward_flops_per_node * double(rows) * N;
+        log.flops += 3 * forward_flops_per_node * double(nodes);
         ++minibatches;
       }
     }

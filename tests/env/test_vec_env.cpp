@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "env/moves.hpp"
 
 namespace cubeswarm::env {
@@ -12,7 +14,7 @@ std::vector<std::int64_t> random_legal_actions(const VecEnv& v, Rng& rng) {
   std::vector<std::int64_t> actions(v.num_envs());
   for (int e = 0; e < v.num_envs(); ++e) {
     std::vector<int> legal;
-    for (int a = 0; a < v.num_actions(); ++a)
+    for (int a = 0; a < v.num_actions(e); ++a)
       if (v.mask(e)[a]) legal.push_back(a);
     actions[e] = legal[uniform_below(rng, legal.size())];
   }
@@ -27,7 +29,7 @@ TEST(VecEnv, BuffersHoldMasksOfTheCurrentEnsembles) {
   for (int t = 0; t < 50; ++t) {
     for (int e = 0; e < v.num_envs(); ++e) {
       const std::vector<std::uint8_t> expected = legal.compute(v.ensemble(e), Connectivity::global());
-      ASSERT_EQ(std::vector<std::uint8_t>(v.mask(e), v.mask(e) + v.num_actions()), expected);
+      ASSERT_EQ(std::vector<std::uint8_t>(v.mask(e), v.mask(e) + v.num_actions(e)), expected);
     }
     v.step(random_legal_actions(v, rng));
   }
@@ -84,7 +86,7 @@ TEST(VecEnv, PerturbedCurriculumTerminatesWithSuccessStats) {
   // Undo the perturbation: the legal action that returns to the line.
   std::vector<std::int64_t> actions(2);
   for (int e = 0; e < 2; ++e)
-    for (int a = 0; a < v.num_actions(); ++a) {
+    for (int a = 0; a < v.num_actions(e); ++a) {
       if (!v.mask(e)[a]) continue;
       Environment probe = v.environment(e);
       if (probe.step(a).terminated) actions[e] = a;
@@ -100,6 +102,42 @@ TEST(VecEnv, PerturbedCurriculumTerminatesWithSuccessStats) {
     EXPECT_TRUE(v.terminated()[s.env]);
     EXPECT_FALSE(v.truncated()[s.env]);
   }
+}
+
+// Several sizes: each episode draws its target; masks lie back to back at their offsets, the state
+// round trip keeps each environment's size, and one target draws nothing (its streams are unchanged).
+TEST(VecEnv, SeveralSizesDrawPerEpisodeAndRoundTrip) {
+  const std::vector<Target> sizes = resolve_targets("line:4-7");
+  ASSERT_EQ(sizes.size(), 4u);
+  VecEnv v(sizes, 5, 77, 0, StartDistribution{0.5, {1, 2}, {1, 1}, 4});
+  v.reset();
+  Rng rng(3);
+  LegalMoves legal;
+  std::set<int> seen;
+  for (int t = 0; t < 200; ++t) {
+    std::size_t offset = 0;
+    for (int e = 0; e < v.num_envs(); ++e) {
+      seen.insert(v.num_cubes(e));
+      EXPECT_EQ(v.environment(e).max_steps() <= v.environment(e).target().max_steps, true);
+      ASSERT_EQ(v.mask_offset(e), offset);
+      offset += std::size_t(v.num_actions(e));
+      ASSERT_EQ(std::vector<std::uint8_t>(v.mask(e), v.mask(e) + v.num_actions(e)),
+                legal.compute(v.ensemble(e), Connectivity::global()));
+    }
+    EXPECT_EQ(v.total_actions(), offset);
+    v.step(random_legal_actions(v, rng));
+  }
+  EXPECT_EQ(seen, (std::set<int>{4, 5, 6, 7}));
+  EXPECT_EQ(v.max_cubes(), 7);
+  VecEnv copy(sizes, 5, 1);
+  copy.load_state(v.save_state());
+  for (int e = 0; e < v.num_envs(); ++e) EXPECT_EQ(copy.ensemble(e).positions(), v.ensemble(e).positions());
+  const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+  v.step(actions);
+  copy.step(actions);
+  for (int e = 0; e < v.num_envs(); ++e) EXPECT_EQ(copy.ensemble(e).positions(), v.ensemble(e).positions());
+  VecEnv other_sizes(resolve_targets("line:4-6"), 5, 1);
+  EXPECT_THROW(other_sizes.load_state(v.save_state()), std::invalid_argument);
 }
 
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {

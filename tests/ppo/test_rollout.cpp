@@ -89,7 +89,7 @@ TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
     ASSERT_GT(d, 0) << "a stored observation is already on the target";
     const graph::Ensemble ensemble(cells);
     int optimal = 0;
-    for (int a = 0; a < buffer.num_actions(); ++a) {
+    for (int a = 0; a < 2 * buffer.num_cubes(i); ++a) {
       bool expected = false;
       if (const auto move = env::legal_move(ensemble, a, env::Connectivity::global())) {
         std::vector<graph::Cell> next = cells;
@@ -115,7 +115,7 @@ TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
     const std::vector<graph::Cell> cells(greedy_buffer.positions(t), greedy_buffer.positions(t) + target.size());
     const graph::Ensemble ensemble(cells);
     const gnn::PolicyOutput out = policy.evaluate({&ensemble}, batch);
-    const gnn::MaskedCategorical dist(out.logits, mask_tensor(greedy_buffer.mask(t), 1, buffer.num_actions()), batch);
+    const gnn::MaskedCategorical dist(out.logits, mask_tensor(greedy_buffer.mask(t), 1, 2 * greedy_buffer.num_cubes(t)), batch);
     graph::Ensemble next(cells);
     env::apply(next, env::move_of_legal_action(next, int(dist.mode().item<std::int64_t>())));
     const std::vector<graph::Cell> stored(greedy_buffer.positions(t + 1), greedy_buffer.positions(t + 1) + target.size());

@@ -89,11 +89,22 @@ TEST(Train, FirstMinibatchRatioIsOneAndStatisticsAreLogged) {
   fs::remove_all(dir);
 }
 
-class TrainPaths : public ::testing::TestWithParam<bool> {
+// The tiny run on several sizes at once: every episode draws one of line:5 … line:9.
+TrainConfig tiny_config_of_sizes() {
+  TrainConfig c = tiny_config_with_demonstrations();
+  c.target = "line:5-9";
+  c.episode_steps = 0;  // each size its own S_max
+  return c;
+}
+
+// 0: plain, 1: curriculum and demonstrations, 2: several sizes.
+class TrainPaths : public ::testing::TestWithParam<int> {
  protected:
-  TrainConfig config() const { return GetParam() ? tiny_config_with_demonstrations() : tiny_config(); }
+  TrainConfig config() const {
+    return GetParam() == 0 ? tiny_config() : GetParam() == 1 ? tiny_config_with_demonstrations() : tiny_config_of_sizes();
+  }
 };
-INSTANTIATE_TEST_SUITE_P(PlainAndDemonstrations, TrainPaths, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizes, TrainPaths, ::testing::Values(0, 1, 2));
 
 TEST_P(TrainPaths, SameSeedSameResult) {
   const std::string a = fresh_dir("seed_a"), b = fresh_dir("seed_b");
@@ -186,6 +197,19 @@ TEST(Train, ImitationIsOffBeyondTheSolver) {
   EXPECT_TRUE(resolved.curriculum);
   fs::remove_all(dir);
   fs::remove(shape);
+}
+
+TEST(Train, SeveralSizesResolveWithoutImitationAndEachSizeItsOwnLimit) {
+  const std::string dir = fresh_dir("sizes");
+  TrainConfig c = tiny_config_of_sizes();
+  c.total_steps = 64 * 2;
+  const TrainSummary summary = train(c, {dir, false, false, {}});
+  EXPECT_GT(summary.log.back().episodes, 0);
+  const TrainConfig resolved = load_train_config(dir);
+  EXPECT_EQ(resolved.imitation_coef, 0) << "labels come from one target's solver";
+  EXPECT_EQ(resolved.episode_steps, 0);
+  EXPECT_EQ(resolved.target, "line:5-9");
+  fs::remove_all(dir);
 }
 
 TEST(Train, ResumeWithoutCheckpointSaysSo) {

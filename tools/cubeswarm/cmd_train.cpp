@@ -18,7 +18,7 @@ int run_train(int argc, char** argv) {
       [] {
         std::vector<cli::Option> options = {
             {"config", "FILE.json", "training config (keys as in DIR/config.json of a previous run)"},
-            {"target", "NAME|FILE", "built-in target (line, table, chair, sunshield) or a shape file", "line"}};
+            {"target", "NAME|FILE", "built-in target, line:N, rect:WxH, SHAPE*k, a shape file, or line:A-B (every episode draws a size)", "line"}};
         for (cli::Option& o : cli::model_options(ppo::TrainConfig{}.model)) options.push_back(o);
         for (cli::Option& o : std::vector<cli::Option>{
        {"path", "graph|dense", "forward on the graph (message passing) or the dense conv2d reference"},
