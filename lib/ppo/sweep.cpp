@@ -73,11 +73,15 @@ json evaluation_settings(const SweepGrid& grid) {
   constexpr int kRowFormat = 3;  // bump when the row's columns change, so that finished runs are re-tabled
   json modes = json::array();
   for (ActionMode m : grid.eval_modes) modes.push_back(to_string(m));
-  return {{"row_format", kRowFormat},
-          {"episodes", grid.eval_episodes},
-          {"modes", modes},
-          {"repair_perturbations", grid.repair_perturbations},
-          {"repair_episodes", grid.repair_episodes}};
+  json settings = {{"row_format", kRowFormat},
+                   {"episodes", grid.eval_episodes},
+                   {"modes", modes},
+                   {"repair_perturbations", grid.repair_perturbations},
+                   {"repair_episodes", grid.repair_episodes}};
+  // Only when not the defaults, so that grids without them keep their finished runs' records.
+  if (grid.eval_end_loops) settings["end_loops"] = true;
+  if (grid.eval_planner_episodes != SweepGrid{}.eval_planner_episodes) settings["planner_episodes"] = grid.eval_planner_episodes;
+  return settings;
 }
 
 // The first key whose values differ, for the message about a directory holding another run.
@@ -95,14 +99,21 @@ json evaluation(const TrainedPolicy& policy, const SweepRun& run, const SweepGri
   const std::string path = run.dir + "/eval-" + to_string(mode) + ".json";
   if (is_file(path)) {
     const json stored = read_json_file(path);
-    if (stored.value("episodes", -1) == grid.eval_episodes && stored.value("mode", "") == to_string(mode)) return stored;
+    if (stored.value("episodes", -1) == grid.eval_episodes && stored.value("mode", "") == to_string(mode) &&
+        stored.value("end_loops", false) == grid.eval_end_loops &&
+        stored.value("planner_episodes", SweepGrid{}.eval_planner_episodes) == grid.eval_planner_episodes)
+      return stored;
   }
   EvalConfig config;
   config.episodes = grid.eval_episodes;
   config.mode = mode;
   config.radius = policy.receptive_radius();
+  config.end_loops = grid.eval_end_loops;
+  config.planner_episodes = std::min(grid.eval_planner_episodes, grid.eval_episodes);
   json result = to_json(policy.evaluate(config));
   result["target"] = run.target;
+  if (grid.eval_end_loops) result["end_loops"] = true;
+  if (grid.eval_planner_episodes != SweepGrid{}.eval_planner_episodes) result["planner_episodes"] = grid.eval_planner_episodes;
   write_json_file(path, result);
   return result;
 }
@@ -158,7 +169,8 @@ SweepGrid sweep_grid_from_json(const json& j) {
     require(t.is_string(), where + " must be a string (a built-in name or a shape file)");
     std::string name;
     try {
-      name = env::resolve_target(t.get<std::string>()).name;
+      const std::vector<env::Target> sizes = env::resolve_targets(t.get<std::string>());
+      name = sizes.size() == 1 ? sizes.front().name : t.get<std::string>();
     } catch (const std::invalid_argument& e) {
       require(false, where + ": " + e.what());
     }
@@ -209,8 +221,18 @@ SweepGrid sweep_grid_from_json(const json& j) {
   }
   if (j.contains("eval")) {
     const json& e = j["eval"];
-    require_known_keys(e, "\"eval\"", {"episodes", "modes"});
+    require_known_keys(e, "\"eval\"", {"episodes", "modes", "end_loops", "planner_episodes"});
     if (e.contains("episodes")) grid.eval_episodes = positive_int(e["episodes"], "eval.episodes");
+    if (e.contains("end_loops")) {
+      require(e["end_loops"].is_boolean(), "eval.end_loops must be true or false");
+      grid.eval_end_loops = e["end_loops"].get<bool>();
+    }
+    if (e.contains("planner_episodes")) {
+      require(e["planner_episodes"].is_number_integer() && e["planner_episodes"].get<long long>() >= 0 &&
+                  e["planner_episodes"].get<long long>() <= 1000000,
+              "eval.planner_episodes must be a whole number >= 0");
+      grid.eval_planner_episodes = e["planner_episodes"].get<int>();
+    }
     if (e.contains("modes")) {
       require(e["modes"].is_array() && !e["modes"].empty(), "eval.modes must be a non-empty array");
       grid.eval_modes.clear();
@@ -244,20 +266,21 @@ std::vector<SweepRun> plan_sweep(const std::vector<SweepGrid>& grids, const std:
     const auto grid = std::make_shared<const SweepGrid>(grids[g]);
     const TrainConfig base = train_config_from_json(grid->train);
     for (const std::string& target_spec : grid->targets) {
-      const env::Target target = env::resolve_target(target_spec);
+      const std::vector<env::Target> sizes = env::resolve_targets(target_spec);
+      const std::string target_name = sizes.size() == 1 ? sizes.front().name : target_spec;
       for (const gnn::ModelConfig& model : grid->models)
         for (std::uint64_t seed : grid->seeds) {
           SweepRun run;
           run.index = int(runs.size());
-          run.target = target.name;
-          run.dir = out_dir + "/" + run_subdir(target.name, model, seed);
+          run.target = target_name;
+          run.dir = out_dir + "/" + run_subdir(target_name, model, seed);
           run.config = base;
           run.config.target = target_spec;
           run.config.model = model;
           run.config.seed = seed;
-          const auto steps = grid->steps.find(target.name);
+          const auto steps = grid->steps.find(target_name);
           run.config.total_steps = steps == grid->steps.end() ? 0 : steps->second;
-          run.config = with_target_budget(run.config, target);
+          run.config = with_target_budget(run.config, sizes);
           run.grid = grid;
           // Two grids evaluating one directory with different settings would redo each other's work.
           // (Within a grid, sweep_grid_from_json already refuses repeated targets, models and seeds.)
@@ -331,6 +354,10 @@ void execute_run(const SweepRun& run, bool progress) {
       for (const char* key : {"success_rate", "moves_per_cube", "optimal_moves_per_cube", "optimal_ratio",
                               "optimal_move_share", "globally_illegal_moves", "stuck_episodes"})
         row[key] = e.at(key);
+      // Above 11 cubes: against the lower bound and the planner (docs/env.md).
+      for (const char* key : {"lower_bound_ratio", "planner_ratio", "planner_moves_per_cube", "planner_starts",
+                              "planner_failures", "frozen_starts", "looped_episodes"})
+        if (e.contains(key)) row[key] = e.at(key);
     } else {
       const std::string suffix = "_" + to_string(grid.eval_modes[k]);
       for (const char* key : {"success_rate", "moves_per_cube", "optimal_ratio"}) row[key + suffix] = e.at(key);

@@ -24,13 +24,15 @@ namespace cubeswarm::ppo {
 ///    "repair": {"perturbations": [1, 3, 10], "episodes": 500}}
 /// Only targets, models and seeds are required.
 struct SweepGrid {
-  std::vector<std::string> targets;          ///< built-in names or shape files
+  std::vector<std::string> targets;          ///< what `train --target` takes (names, specs, files, line:A-B)
   std::vector<gnn::ModelConfig> models;
   std::vector<std::uint64_t> seeds;
   std::map<std::string, long long> steps;    ///< per target; absent = the target's budget (SPEC §3)
   nlohmann::json train = nlohmann::json::object();  ///< TrainConfig keys shared by every run (not target, model, seed)
   int eval_episodes = 500;
   std::vector<ActionMode> eval_modes{ActionMode::kGreedy};  ///< the first gives the table's main columns
+  bool eval_end_loops = false;                ///< EvalConfig::end_loops (eval.end_loops)
+  int eval_planner_episodes = 50;             ///< EvalConfig::planner_episodes above 11 cubes (eval.planner_episodes)
   std::vector<int> repair_perturbations{1, 3, 10};  ///< m of the repair test (empty: none)
   int repair_episodes = 500;
 };

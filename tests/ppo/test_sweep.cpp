@@ -62,6 +62,9 @@ TEST(SweepGrid, ErrorsNameTheField) {
   EXPECT_NE(grid_error(with("train", {{"n_stepz", 1}})).find("n_stepz"), std::string::npos);
   EXPECT_NE(grid_error(with("eval", {{"modes", {"best"}}})).find("eval.modes"), std::string::npos);
   EXPECT_NE(grid_error(with("repair", {{"perturbations", {1, 0}}})).find("repair.perturbations"), std::string::npos);
+  EXPECT_NE(grid_error(with("eval", {{"end_loops", 1}})).find("eval.end_loops"), std::string::npos);
+  EXPECT_NE(grid_error(with("eval", {{"planner_episodes", -1}})).find("eval.planner_episodes"), std::string::npos);
+  EXPECT_NE(grid_error(with("targets", {"line:9-x"})).find("targets[0]"), std::string::npos);
   EXPECT_EQ(grid_error(minimal_grid()), "");
 }
 
@@ -83,6 +86,25 @@ TEST(SweepPlan, TargetsThenModelsThenSeedsWithTheTargetsBudgets) {
   EXPECT_EQ(runs[3].config.seed, 1u);
   EXPECT_EQ(runs[3].config.threads, 1);
   EXPECT_EQ(runs[2].config.model.family, "mr");
+}
+
+TEST(SweepPlan, TargetsOfAnySizeAndRangesOfSizes) {
+  json g = minimal_grid();
+  g["targets"] = {"line:16", "table*2", "line:9-25"};
+  g["steps"] = {{"line:9-25", 7000}};
+  g["eval"] = {{"end_loops", true}, {"planner_episodes", 20}};
+  const SweepGrid grid = sweep_grid_from_json(g);
+  EXPECT_TRUE(grid.eval_end_loops);
+  EXPECT_EQ(grid.eval_planner_episodes, 20);
+  const std::vector<SweepRun> runs = plan_sweep({grid}, "out");
+  ASSERT_EQ(runs.size(), 12u);
+  EXPECT_EQ(runs[0].dir, "out/line_16/cnn3-1-64-512-32/seed-0");
+  EXPECT_EQ(runs[0].config.episode_steps, 1600);
+  EXPECT_EQ(runs[4].target, "table*2");
+  EXPECT_EQ(runs[4].dir, "out/table_2/cnn3-1-64-512-32/seed-0");
+  EXPECT_EQ(runs[8].target, "line:9-25");
+  EXPECT_EQ(runs[8].config.total_steps, 7000);
+  EXPECT_EQ(runs[8].config.episode_steps, 0) << "each size its own S_max";
 }
 
 TEST(SweepPlan, SeveralGridsOneAfterTheOtherEachRunWithItsGrid) {
