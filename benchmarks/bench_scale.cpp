@@ -1,5 +1,6 @@
 // Cost against the number of cubes N (issue 11): the greedy step of a policy (graph batch, forward,
-// local mask, arg-max, the move with its global check and overlap update), a rollout step of 16
+// local mask, arg-max, the move with its global check and overlap update), the same step with the
+// forward replaced by LocalInference (recomputing only what the move changed), a rollout step of 16
 // environments, and a minibatch update (forward + backward of 64 samples), for the study's networks.
 // Prints a markdown table (docs/SCALING.md). One torch thread unless --threads T.
 //
@@ -8,6 +9,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +19,7 @@
 #include "env/environment.hpp"
 #include "env/initial.hpp"
 #include "gnn/graph_batch.hpp"
+#include "gnn/local_inference.hpp"
 #include "gnn/masked_categorical.hpp"
 #include "gnn/orthogonal_init.hpp"
 #include "gnn/policy_net.hpp"
@@ -26,6 +29,9 @@ namespace {
 
 using namespace cubeswarm;
 using Clock = std::chrono::steady_clock;
+// The update minibatch (64 ensembles forward and backward) is timed up to this N (it takes half a
+// minute at N = 10⁴ and grows linearly, as the rows below it show).
+constexpr int kMaxUpdateCubes = 1024;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -65,6 +71,39 @@ StepCost greedy_step(gnn::PolicyNetImpl& net, const env::Target& target, int ste
   return cost;
 }
 
+// The same greedy step with LocalInference: only what the move changed is recomputed.
+StepCost incremental_greedy_step(gnn::PolicyNetImpl& net, const env::Target& target, int steps) {
+  env::Rng rng(3);
+  env::Environment episode(target, 1 << 30);
+  episode.reset_random_growth(rng);
+  const env::Connectivity local = env::Connectivity::local(net.receptive_radius());
+  gnn::LocalInference inference(net);
+  inference.reset(episode.ensemble());
+  StepCost cost;
+  for (int k = 0; k < steps + 2; ++k) {
+    const bool timed = k >= 2;
+    auto t = Clock::now();
+    const std::vector<std::uint8_t>& mask = episode.legal_mask(local);
+    if (timed) cost.mask += seconds_since(t);
+    t = Clock::now();
+    int action = -1;
+    const std::vector<float>& logits = inference.logits();
+    for (std::size_t a = 0; a < mask.size(); ++a)
+      if (mask[a] && (action < 0 || logits[a] > logits[action])) action = int(a);
+    if (timed) cost.choose += seconds_since(t);
+    t = Clock::now();
+    const int cube = env::cube_of(action);
+    const graph::Cell from = episode.ensemble().position(cube);
+    episode.step(action);
+    if (timed) cost.move += seconds_since(t);
+    t = Clock::now();
+    inference.moved(episode.ensemble(), from, cube);
+    if (timed) cost.forward += seconds_since(t);
+  }
+  for (double* c : {&cost.forward, &cost.mask, &cost.choose, &cost.move}) *c /= steps;
+  return cost;
+}
+
 // Mean cost of one rollout step of 16 environments (batch of 16 graphs) and of one update minibatch.
 std::pair<double, double> rollout_and_update(gnn::PolicyNetImpl& net, const env::Target& target, int reps) {
   env::Rng rng(4);
@@ -83,14 +122,14 @@ std::pair<double, double> rollout_and_update(gnn::PolicyNetImpl& net, const env:
   }
   std::vector<const graph::Ensemble*> minibatch;
   for (int s = 0; s < 64; ++s) minibatch.push_back(views[s % 16]);
-  for (int k = 0; k < reps + 1; ++k) {
+  for (int k = 0; k < (target.size() <= kMaxUpdateCubes ? reps + 1 : 0); ++k) {  // NaN beyond
     const auto t = Clock::now();
     const gnn::PolicyOutput out = net.forward(gnn::make_batch(minibatch, net.config().kernel));
     (out.logits.logsumexp(1).sum() + out.value.sum()).backward();
     net.zero_grad();
     if (k) update += seconds_since(t);
   }
-  return {rollout / reps, update / reps};
+  return {rollout / reps, target.size() <= kMaxUpdateCubes ? update / reps : std::nan("")};
 }
 
 }  // namespace
@@ -104,8 +143,9 @@ int main(int argc, char** argv) {
   }
   at::set_num_threads(threads);
   std::printf("torch threads: %d\n\n", threads);
-  std::printf("| network | N | greedy step ms | graph batch | forward | local mask | arg-max | move (global check, overlap) | rollout step, 16 envs, ms | update minibatch, 64 samples, ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| network | N | greedy step ms | graph batch | forward | local mask | arg-max | move (global check, overlap) | "
+              "incremental greedy step ms | of which forward | rollout step, 16 envs, ms | update minibatch, 64 samples, ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const gnn::ModelConfig& model : {gnn::ModelConfig{"cnn", 3, {1, 64, 512, 32}, "exact"},
                                         gnn::ModelConfig{"mr", 5, {1, 64, 512, 32}, "exact"}}) {
     gnn::PolicyNet net(model);
@@ -115,10 +155,12 @@ int main(int argc, char** argv) {
       if (target.size() > max_cubes) break;
       const int reps = target.size() >= 10000 ? 5 : 20;
       const StepCost g = greedy_step(*net, target, reps);
+      const StepCost i = incremental_greedy_step(*net, target, 4 * reps);
       const auto [rollout, update] = rollout_and_update(*net, target, std::max(2, reps / 4));
-      std::printf("| %s %d×%d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f |\n", model.family.c_str(),
-                  model.kernel, model.kernel, target.size(), 1e3 * g.total(), 1e3 * g.batch, 1e3 * g.forward,
-                  1e3 * g.mask, 1e3 * g.choose, 1e3 * g.move, 1e3 * rollout, 1e3 * update);
+      std::printf("| %s %d×%d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f |\n",
+                  model.family.c_str(), model.kernel, model.kernel, target.size(), 1e3 * g.total(), 1e3 * g.batch,
+                  1e3 * g.forward, 1e3 * g.mask, 1e3 * g.choose, 1e3 * g.move, 1e3 * i.total(), 1e3 * i.forward,
+                  1e3 * rollout, 1e3 * update);
       std::fflush(stdout);
     }
   }

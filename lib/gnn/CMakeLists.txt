@@ -12,6 +12,7 @@ add_library(cubeswarm_gnn
   equivariance.cpp
   model_io.cpp
   model_files.cpp
+  local_inference.cpp
 )
 target_include_directories(cubeswarm_gnn PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(cubeswarm_gnn PUBLIC cubeswarm_graph nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})

@@ -99,26 +99,30 @@ PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::E
                        DenseGrid grid) {
   if (ensembles.empty()) throw std::invalid_argument("dense_run: no ensembles");
   const Images images = rasterise(ensembles, grid, model.value_weight.options());
+  const StackedModel stacked = stacked_model(model);
   torch::Tensor h = images.mask;
-  for (const DenseLayer& layer : model.layers) {
-    const auto [kernel, bias] = stacked_kernel(layer, model.variant);
+  for (const auto& [kernel, bias] : stacked.layers)
     h = torch::conv2d(h, kernel, bias, 1, kernel.size(2) / 2).relu_() * images.mask;
-  }
-  const bool mr = model.family == "mr";
-  const std::int64_t c = model.value_weight.size(0);
-  torch::Tensor head_weight = model.policy_weight, head_bias = model.policy_bias, value_weight = model.value_weight;
-  if (mr) {  // ccw = ½(R0·x + R1·y) + a, cw = ½(R1·x + R0·y) + a; value reads ½(x + y)
-    head_weight = 0.5 * torch::cat({model.policy_weight, model.policy_weight.flip({0})}, 1);
-    head_bias = torch::cat({model.policy_bias, model.policy_bias});
-    value_weight = 0.5 * torch::cat({value_weight, value_weight});
-  }
-  const std::int64_t rows = mr ? 2 * c : c;
+  const std::int64_t rows = stacked.value_weight.size(0);
   PolicyOutput out;
-  const torch::Tensor logit_image = torch::conv2d(h, head_weight.reshape({2, rows, 1, 1}), head_bias);
+  const torch::Tensor logit_image = torch::conv2d(h, stacked.head_weight.reshape({2, rows, 1, 1}), stacked.head_bias);
   out.logits = logit_image.permute({0, 2, 3, 1}).reshape({-1, 2}).index_select(0, images.pixels);
-  const torch::Tensor value_image = torch::conv2d(h, value_weight.reshape({1, rows, 1, 1}));
-  out.value = value_image.sum({1, 2, 3}) / images.sizes + model.value_bias;
+  const torch::Tensor value_image = torch::conv2d(h, stacked.value_weight.reshape({1, rows, 1, 1}));
+  out.value = value_image.sum({1, 2, 3}) / images.sizes + stacked.value_bias;
   return out;
+}
+
+StackedModel stacked_model(const DenseModel& model) {
+  StackedModel stacked;
+  for (const DenseLayer& layer : model.layers) stacked.layers.push_back(stacked_kernel(layer, model.variant));
+  stacked.head_weight = model.policy_weight, stacked.head_bias = model.policy_bias;
+  stacked.value_weight = model.value_weight, stacked.value_bias = model.value_bias;
+  if (model.family == "mr") {  // ccw = ½(R0·x + R1·y) + a, cw = ½(R1·x + R0·y) + a; value reads ½(x + y)
+    stacked.head_weight = 0.5 * torch::cat({model.policy_weight, model.policy_weight.flip({0})}, 1);
+    stacked.head_bias = torch::cat({model.policy_bias, model.policy_bias});
+    stacked.value_weight = 0.5 * torch::cat({model.value_weight, model.value_weight});
+  }
+  return stacked;
 }
 
 PolicyOutput dense_forward(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid) {

@@ -30,6 +30,15 @@ struct DenseModel {
   at::Tensor value_bias;     // [1]
 };
 
+/// The dense form with the mr blocks stacked as channels [x; y], as dense_run computes it: per layer
+/// one conv2d kernel [C_out, C_in, k, k] and bias; heads as one [2, C] matrix and bias [2] (mr:
+/// ½[[R0, R1]; [R1, R0]] and [a, a]) and a value row [C] (mr: ½[v, v]) with its bias [1].
+struct StackedModel {
+  std::vector<std::pair<at::Tensor, at::Tensor>> layers;
+  at::Tensor head_weight, head_bias, value_weight, value_bias;
+};
+StackedModel stacked_model(const DenseModel& model);
+
 /// The network's dense form, each kernel derived from its tied coefficients by differentiable indexing
 /// (StencilConvImpl::kernels), so gradients reach the net's parameters.
 DenseModel dense_model(const PolicyNetImpl& net);

@@ -1,0 +1,134 @@
+#include "gnn/local_inference.hpp"
+
+#include <algorithm>
+
+#include <torch/torch.h>
+
+#include "gnn/dense_reference.hpp"
+#include "gnn/policy_net.hpp"
+
+namespace cubeswarm::gnn {
+namespace {
+
+std::vector<float> to_floats(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat).contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+}  // namespace
+
+LocalInference::LocalInference(const PolicyNetImpl& net) {
+  torch::NoGradGuard no_grad;
+  const StackedModel model = stacked_model(dense_model(net));
+  for (const auto& [kernel, bias] : model.layers) {
+    Layer layer;
+    layer.outputs = int(kernel.size(0)), layer.inputs = int(kernel.size(1)), layer.kernel = int(kernel.size(2));
+    layer.weight = to_floats(kernel.permute({2, 3, 1, 0}));  // [r][c][in][out]
+    layer.bias = to_floats(bias);
+    layers_.push_back(std::move(layer));
+  }
+  head_weight_ = to_floats(model.head_weight);
+  head_bias_ = to_floats(model.head_bias);
+  value_weight_ = to_floats(model.value_weight);
+  value_bias_ = to_floats(model.value_bias)[0];
+}
+
+void LocalInference::evaluate(const graph::Ensemble& ensemble, std::size_t l, const std::vector<int>& cubes) {
+  const Layer& layer = layers_[l];
+  const int half = layer.kernel / 2, width = layer.kernel * layer.kernel * layer.inputs;
+  const std::int64_t rows = std::int64_t(cubes.size());
+  gathered_.assign(std::size_t(rows) * width, 0.0f);
+  for (std::int64_t k = 0; k < rows; ++k) {
+    const graph::Cell at = ensemble.position(cubes[k]);
+    float* row = &gathered_[std::size_t(k) * width];
+    for (int r = 0; r < layer.kernel; ++r)
+      for (int c = 0; c < layer.kernel; ++c) {
+        const int other = ensemble.cube_at({at.x + c - half, at.y + half - r});
+        if (other == graph::kNoCube) continue;
+        float* slot = row + std::size_t(r * layer.kernel + c) * layer.inputs;
+        if (l == 0) *slot = 1.0f;  // the input: one feature, 1, per cube
+        else std::copy_n(&activations_[l - 1][std::size_t(other) * layer.inputs], layer.inputs, slot);
+      }
+  }
+  const torch::Tensor in = torch::from_blob(gathered_.data(), {rows, width});
+  const torch::Tensor weight = torch::from_blob(const_cast<float*>(layer.weight.data()), {width, layer.outputs});
+  const torch::Tensor bias = torch::from_blob(const_cast<float*>(layer.bias.data()), {layer.outputs});
+  const torch::Tensor out = torch::addmm(bias, in, weight).relu_().contiguous();
+  const float* o = out.data_ptr<float>();
+  for (std::int64_t k = 0; k < rows; ++k)
+    std::copy_n(o + k * layer.outputs, layer.outputs, &activations_[l][std::size_t(cubes[k]) * layer.outputs]);
+  evaluations_ += rows;
+}
+
+void LocalInference::evaluate_heads(int cube) {
+  const int channels = layers_.back().outputs;
+  const float* h = &activations_.back()[std::size_t(cube) * channels];
+  for (int k = 0; k < 2; ++k) {
+    float sum = head_bias_[k];
+    for (int i = 0; i < channels; ++i) sum += head_weight_[std::size_t(k) * channels + i] * h[i];
+    logits_[2 * std::size_t(cube) + k] = sum;
+  }
+}
+
+void LocalInference::reset(const graph::Ensemble& ensemble) {
+  const int n = ensemble.size();
+  evaluations_ = 0;
+  activations_.resize(layers_.size());
+  all_.resize(n);
+  for (int i = 0; i < n; ++i) all_[i] = i;
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    activations_[l].assign(std::size_t(n) * layers_[l].outputs, 0);
+    evaluate(ensemble, l, all_);
+  }
+  logits_.assign(2 * std::size_t(n), 0);
+  const int channels = layers_.back().outputs;
+  feature_sum_.assign(channels, 0);
+  for (int i = 0; i < n; ++i) {
+    evaluate_heads(i);
+    for (int c = 0; c < channels; ++c) feature_sum_[c] += activations_.back()[std::size_t(i) * channels + c];
+  }
+  stamp_.assign(n, 0);
+}
+
+const std::vector<int>& LocalInference::cubes_near(const graph::Ensemble& ensemble, graph::Cell a, graph::Cell b,
+                                                   int reach) {
+  ++stamp_counter_;
+  near_.clear();
+  for (graph::Cell centre : {a, b})
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const int cube = ensemble.cube_at({centre.x + dx, centre.y + dy});
+        if (cube != graph::kNoCube && stamp_[cube] != stamp_counter_) stamp_[cube] = stamp_counter_, near_.push_back(cube);
+      }
+  return near_;
+}
+
+void LocalInference::moved(const graph::Ensemble& ensemble, graph::Cell from, int cube) {
+  evaluations_ = 0;
+  const graph::Cell to = ensemble.position(cube);
+  const int channels = layers_.back().outputs;
+  int reach = 0;
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    reach += layers_[l].kernel / 2;
+    const std::vector<int>& changed = cubes_near(ensemble, from, to, reach);
+    const bool last = l + 1 == layers_.size();
+    if (last)
+      for (int i : changed)
+        for (int c = 0; c < channels; ++c) feature_sum_[c] -= activations_.back()[std::size_t(i) * channels + c];
+    evaluate(ensemble, l, changed);
+    if (last)
+      for (int i : changed) {
+        for (int c = 0; c < channels; ++c) feature_sum_[c] += activations_.back()[std::size_t(i) * channels + c];
+        evaluate_heads(i);
+      }
+  }
+}
+
+double LocalInference::value() const {
+  const int n = int(logits_.size() / 2);
+  double sum = 0;
+  for (std::size_t c = 0; c < feature_sum_.size(); ++c) sum += double(value_weight_[c]) * feature_sum_[c];
+  return sum / n + value_bias_;
+}
+
+}  // namespace cubeswarm::gnn
