@@ -164,56 +164,57 @@ Plan Planner::plan(const std::vector<Cell>& cells) {
 }
 
 Plan Planner::via_line(const std::vector<Cell>& cells, const Placement& placement, long long max_moves) {
-  // Plan the placed target into a line (cubes in target order), then the start into that same line, then
-  // append the first plan backwards: every legal move has a legal inverse (env/solver.hpp). Two choices
-  // of line, the second only when the first fails: the line placement nearest the placed target; and a
-  // line one row below the start, centred on its leftmost lowest cube, with the target placed so that
-  // its own leftmost lowest cube sits on that cell (both touch the line, and neither overlaps it).
+  // Both the start and the placed target are planned into one and the same line, and the target's plan
+  // is appended backwards: every legal move has a legal inverse (env/solver.hpp). One side is planned
+  // freely (the whole planner, any placement of the line); the other must then end on the very line the
+  // first reached. First the target side free, then, if that fails, the start side.
   const int n = target_.size();
-  Planner liner(line_target(n), {1, max_moves, 0});
-  auto into_line = [&](const std::vector<Cell>& from, const Placement& line) {
+  PlannerOptions line_options = options_;
+  line_options.search_cubes = 0;
+  line_options.max_moves = max_moves;
+  Planner liner(line_target(n), line_options);
+  const std::vector<Cell> placed = bound_.placed_cells(placement);
+  auto end_of = [](const std::vector<Cell>& from, const Plan& p) {
+    graph::Ensemble ensemble(from);
+    for (const Move& m : p.moves) apply(ensemble, m);
+    return ensemble.positions();
+  };
+  auto onto = [&](const std::vector<Cell>& from, const Placement& line) {
     Plan p;
-    for (Strategy strategy : {Strategy{false, false}, Strategy{false, true}})
+    for (Strategy strategy : {Strategy{false, false}, Strategy{false, true}, Strategy{true, false}})
       if ((p = liner.plan_for(from, line, strategy, max_moves, true)).reached) break;
     return p;
   };
-  auto leftmost_lowest = [](const std::vector<Cell>& shape) {
-    return *std::min_element(shape.begin(), shape.end(),
-                             [](Cell a, Cell b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
-  };
-  Plan plan{false, {}, "no line tried"};
-  for (int choice = 0; choice < 2 && !plan.reached; ++choice) {
-    Placement target_placement = placement, line_placement;
-    if (choice == 0) {
-      line_placement = liner.bound_(bound_.placed_cells(placement)).placement;
-    } else {
-      const Cell contact = leftmost_lowest(cells);
-      target_placement.translation = contact - leftmost_lowest(bound_.placed_cells({placement.symmetry, {0, 0}}));
-      line_placement = {0, {contact.x - n / 2, contact.y - 1}};
-    }
-    const Plan unbuild = into_line(bound_.placed_cells(target_placement), line_placement);
-    if (!unbuild.reached) {
-      plan.failure = "the target into a line: " + unbuild.failure;
+  Plan plan{false, {}, "no order tried"}, unbuild;
+  for (int order = 0; order < 2 && !plan.reached; ++order) {
+    const std::vector<Cell>& free_side = order == 0 ? placed : cells;
+    const Plan free_plan = liner.plan(free_side);
+    if (!free_plan.reached) {
+      plan.failure = std::string(order == 0 ? "the target" : "the start") + " into a line: " + free_plan.failure;
       continue;
     }
-    plan = into_line(cells, line_placement);
-    if (!plan.reached) {
-      plan.failure = "the start into a line: " + plan.failure;
+    const Placement line = liner.bound_(end_of(free_side, free_plan)).placement;  // bound 0: exactly it
+    const Plan other = onto(order == 0 ? cells : placed, line);
+    if (!other.reached) {
+      plan.failure = std::string(order == 0 ? "the start" : "the target") + " onto that line: " + other.failure;
       continue;
     }
-    graph::Ensemble ensemble(cells);
-    for (const Move& m : plan.moves) apply(ensemble, m);
-    for (auto m = unbuild.moves.rbegin(); m != unbuild.moves.rend(); ++m) {
-      const int cube = ensemble.cube_at(m->to);
-      std::optional<Move> inverse;
-      for (int d = 0; d < 2 && !(inverse && inverse->to == m->from); ++d)
-        inverse = legal_move(ensemble, action_of(cube, d), Connectivity::global());
-      if (!inverse || inverse->to != m->from) return {false, {}, "a move without a legal inverse"};
-      apply(ensemble, *inverse);
-      plan.moves.push_back(*inverse);
-    }
-    plan.placement = target_placement;
+    plan = order == 0 ? other : free_plan;
+    unbuild = order == 0 ? free_plan : other;
   }
+  if (!plan.reached) return plan;
+  graph::Ensemble ensemble(cells);
+  for (const Move& m : plan.moves) apply(ensemble, m);
+  for (auto m = unbuild.moves.rbegin(); m != unbuild.moves.rend(); ++m) {
+    const int cube = ensemble.cube_at(m->to);
+    std::optional<Move> inverse;
+    for (int d = 0; d < 2 && !(inverse && inverse->to == m->from); ++d)
+      inverse = legal_move(ensemble, action_of(cube, d), Connectivity::global());
+    if (!inverse || inverse->to != m->from) return {false, {}, "a move without a legal inverse"};
+    apply(ensemble, *inverse);
+    plan.moves.push_back(*inverse);
+  }
+  plan.placement = placement;
   return plan;
 }
 

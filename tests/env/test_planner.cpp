@@ -72,7 +72,7 @@ TEST(Planner, SearchWithWeightOneIsOptimal) {
 }
 
 TEST(Planner, LargerTargetsAreReachedLegally) {
-  for (const char* name : {"line:20", "rect:4x3", "table*2"}) {
+  for (const char* name : {"line:20", "rect:4x3", "rect:5x5", "table*2"}) {
     const Target target = resolve_target(name);
     Planner planner(target);
     MoveLowerBound bound(target.cells);
