@@ -2,24 +2,21 @@
 // A planner for any N: a legal move sequence from a configuration to the target (an upper bound on the
 // optimum, and the comparator for learned policies where BFS cannot go).
 //
-// Method (constructive, one cube at a time). Fix a placement P of the target (from the assignment
-// bound, env/lower_bound.hpp). Repeat: among the cubes that are not on a cell of P and may be removed
-// (not cut vertices, so the others stay connected whatever this cube does), walk each one alone over the
-// fixed rest — every step a SPEC §2 manoeuvre, hence a legal move — to every cell it can reach, and send
-// the chosen cube along its shortest walk into a chosen empty cell of P. Each such walk raises |ensemble ∩
-// P| by one, so at most N walks reach P. The choice of (cube, cell) follows an ordering: `nearest` (the
-// shortest walk first) or `enclosed` (first the empty cell of P with the most occupied surrounding cells,
-// which a pivoting cube can no longer enter once it becomes a one-cell notch). When no walk reaches an
-// empty cell of P, a cube of P that can be removed walks into one instead (the count stays, the shape
-// changes), never to a configuration seen before; when neither can, any cube walks anywhere new. Several
-// placements (the best of each symmetry) and
-// both orderings are tried; the shortest plan that reaches the target is returned. Direct plans stop at
-// 4·bound + 8·N moves. When none reaches it, a detour: the placed target is planned into a line, the
-// start into that same line, and the first plan is appended backwards (moves are reversible), which is
-// robust where the direct walks meet cells no pivot can enter, at about twice a line's cost (~N²/2). It stops as soon as
-// the overlap (any placement) is N. For small N a weighted A* search over single moves (guided by the
-// lower bound, so an optimal plan when weight = 1 and the search completes) competes too. Cost per walk O(N) for cut vertices plus O(perimeter) per walking
-// cube.
+// Method (constructive, one cube at a time). Fix a placement P of the target (the best of a symmetry by
+// the assignment bound, env/lower_bound.hpp). Repeat: walk every removable cube (not a cut vertex, so the
+// others stay connected whatever it does) alone over the fixed rest — every step a SPEC §2 manoeuvre,
+// hence a legal move — to every cell it can reach, and take the best walk by a score: +1 per empty cell
+// of P it leaves, −1 per one it fills, optionally +1.5 per empty cell of P it makes "dead" (no manoeuvre
+// could end there: a one-cell slot is never enterable by these rules); then the nearest to an empty cell
+// of P, then the shortest walk, or first the most enclosed cell. Never to a configuration seen before.
+// Up to 8 placements × 3 such rules are tried and the shortest plan kept; each stops at 4·bound + 8·N
+// moves, and as soon as the overlap (any placement) is N. Below 17 cubes a weighted A* search over
+// single moves (f = g + w·bound; optimal with w = 1 when it completes) competes. When nothing reaches
+// the target, a detour: the placed target is planned into a line (this whole planner, any placement of
+// the line), the start onto that very line, and the first plan is appended backwards (every legal move
+// has a legal inverse); if that fails, the other way round. Robust where direct walks meet cells no
+// pivot can enter, at about twice a line's cost (~N²/2 moves). Cost per walk: O(N) for the cut vertices
+// plus O(perimeter) per walking cube.
 #include <string>
 #include <vector>
 
