@@ -153,7 +153,7 @@ Plan Planner::plan(const std::vector<Cell>& cells) {
     Plan p = search(cells, limit);
     if (p.reached && (!best.reached || p.moves.size() < best.moves.size())) best = std::move(p);
   }
-  if (!best.reached && target_.size() >= 3) {
+  if (!best.reached && options_.detour) {
     ++attempts;
     Plan p = via_line(cells, ranked[0].second, max_moves);
     if (p.reached) best = std::move(p);
@@ -172,6 +172,7 @@ Plan Planner::via_line(const std::vector<Cell>& cells, const Placement& placemen
   PlannerOptions line_options = options_;
   line_options.search_cubes = 0;
   line_options.max_moves = max_moves;
+  line_options.detour = false;  // one level: the line's own plans go direct
   Planner liner(line_target(n), line_options);
   const std::vector<Cell> placed = bound_.placed_cells(placement);
   auto end_of = [](const std::vector<Cell>& from, const Plan& p) {

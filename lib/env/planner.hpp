@@ -34,6 +34,7 @@ struct PlannerOptions {
   int search_cubes = 16;
   double search_weight = 1.5;
   int search_expansions = 4000;
+  bool detour = true;  // the detour over a line when direct plans fail (off inside the detour itself)
 };
 
 struct Plan {
