@@ -64,11 +64,14 @@ StepResult Environment::step(int action) {
                                 std::to_string(num_actions()) + ")");
   StepResult result;
   const int previous = overlap();
-  result.legal = legal_mask(Connectivity::global())[action] != 0;
+  // One action's check (O(1) in the usual case) unless the whole mask is at hand.
+  const std::optional<Move> move = global_mask_valid_
+                                       ? (global_mask_[action] ? std::optional(move_of_legal_action(ensemble_, action)) : std::nullopt)
+                                       : legal_move(ensemble_, action, Connectivity::global());
+  result.legal = move.has_value();
   if (result.legal) {
-    const Move move = move_of_legal_action(ensemble_, action);
-    apply(ensemble_, move);
-    overlap_.move(move.from, move.to);
+    apply(ensemble_, *move);
+    overlap_.move(move->from, move->to);
     global_mask_valid_ = false;
   }
   ++steps_;

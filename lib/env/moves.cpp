@@ -108,8 +108,11 @@ std::optional<Move> legal_move(const graph::Ensemble& ensemble, int action, Conn
   const int cube = cube_of(action), direction = direction_of(action);
   const Manoeuvre* m = first_fitting_manoeuvre(surrounding_word(ensemble, cube), direction);
   if (!m) return std::nullopt;
-  const bool connected = connectivity.is_global() ? graph::removable(ensemble, cube)
-                                                  : graph::locally_removable(ensemble, cube, connectivity.radius);
+  // Global: a cube whose face neighbours meet within radius 2 is removable (the local check is never
+  // looser than the global one, SPEC §2), so only the rest need the O(N) search.
+  const bool connected = connectivity.is_global()
+                             ? graph::locally_removable(ensemble, cube, 2) || graph::removable(ensemble, cube)
+                             : graph::locally_removable(ensemble, cube, connectivity.radius);
   if (!connected) return std::nullopt;
   const graph::Cell from = ensemble.position(cube);
   return Move{cube, direction, from, from + m->displacement};

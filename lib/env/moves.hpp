@@ -84,7 +84,8 @@ class LegalMoves {
 };
 
 /// The move that action `action` makes under `connectivity`, or nullopt when it is illegal.
-/// A single check: O(N) for the global condition, O(r²) for the local one.
+/// A single check: O(r²) for the local condition; the global one is O(1) when the cube's neighbours
+/// meet within radius 2 (then they meet globally), else an O(N) search.
 std::optional<Move> legal_move(const graph::Ensemble& ensemble, int action, Connectivity connectivity);
 
 /// The move of a legal action (the caller knows it is legal, e.g. from a mask): manoeuvre only, O(1).

@@ -13,6 +13,7 @@
 #include "env/lower_bound.hpp"
 #include "env/planner.hpp"
 #include "env/solver.hpp"
+#include "gnn/local_inference.hpp"
 #include "gnn/masked_categorical.hpp"
 #include "gnn/policy_net.hpp"
 
@@ -133,25 +134,72 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (episodes[i].terminated()) result.success = true;  // a fixed start already on the target
     else if (!result.frozen) running.push_back(i);
   }
-  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
+  const int N = target.size();
+  std::vector<std::uint8_t> optimal(2 * N);
+  // Executes `action` in episode i with its bookkeeping; true when the episode goes on.
+  auto act = [&](int i, int action) {
+    env::Environment& episode = episodes[i];
+    EpisodeResult& result = summary.results[i];
+    // The whole global mask only for the solver; one action's check otherwise (O(1) as a rule).
+    const std::vector<std::uint8_t>* global_mask = solver ? &episode.legal_mask(env::Connectivity::global()) : nullptr;
+    if (global_mask ? !(*global_mask)[action] : !env::legal_move(episode.ensemble(), action, env::Connectivity::global()))
+      ++result.globally_illegal;
+    if (solver) {
+      solver->optimal_actions(episode.ensemble(), global_mask->data(), optimal.data());
+      result.optimal_moves += optimal[action];
+    }
+    const env::StepResult step = episode.step(action);
+    ++result.moves;
+    if (config.record_paths) result.path.push_back(episode.ensemble().positions());
+    if (step.terminated) result.success = true;
+    if (step.terminated || step.truncated) return false;
+    if (track_visits) revisiting[i] = !visited[i].insert(episode.ensemble());
+    if (revisiting[i] && config.mode == ActionMode::kGreedy) {
+      result.looped = true;
+      return false;
+    }
+    return true;
+  };
+  // Test-time mask of episode i; none locally legal: the episode is stuck and ends unsuccessfully.
+  auto mask_or_stuck = [&](int i) -> const std::vector<std::uint8_t>* {
+    const std::vector<std::uint8_t>& mask = episodes[i].legal_mask(connectivity);
+    if (std::find(mask.begin(), mask.end(), 1) != mask.end()) return &mask;
+    summary.results[i].stuck = true;
+    return nullptr;
+  };
+
   torch::NoGradGuard no_grad;
   net.eval();
-  const int N = target.size();
+  if (config.incremental) {
+    if (config.mode != ActionMode::kGreedy) throw std::invalid_argument("incremental evaluation is greedy only");
+    gnn::LocalInference inference(net);
+    for (int i : running) {
+      inference.reset(episodes[i].ensemble());
+      while (const std::vector<std::uint8_t>* mask = mask_or_stuck(i)) {
+        const std::vector<float>& logits = inference.logits();
+        int action = -1;  // the first maximum, as the batched path's arg-max
+        for (std::size_t a = 0; a < mask->size(); ++a)
+          if ((*mask)[a] && (action < 0 || logits[a] > logits[action])) action = int(a);
+        const int cube = env::cube_of(action);
+        const graph::Cell from = episodes[i].ensemble().position(cube);
+        if (!act(i, action)) break;
+        inference.moved(episodes[i].ensemble(), from, cube);
+      }
+    }
+    running.clear();
+  }
 
+  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
   while (!running.empty()) {
-    // Test-time masks; an episode without a locally legal action is stuck and ends unsuccessfully.
     std::vector<int> acting;
     std::vector<const graph::Ensemble*> ensembles;
     std::vector<std::uint8_t> masks;
     for (int i : running) {
-      const std::vector<std::uint8_t>& mask = episodes[i].legal_mask(connectivity);
-      if (std::find(mask.begin(), mask.end(), 1) == mask.end()) {
-        summary.results[i].stuck = true;
-        continue;
-      }
+      const std::vector<std::uint8_t>* mask = mask_or_stuck(i);
+      if (!mask) continue;
       acting.push_back(i);
       ensembles.push_back(&episodes[i].ensemble());
-      masks.insert(masks.end(), mask.begin(), mask.end());
+      masks.insert(masks.end(), mask->begin(), mask->end());
     }
     running.clear();
     if (acting.empty()) break;
@@ -163,36 +211,15 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     const gnn::MaskedCategorical dist(out.logits, mask_tensor, batch);
     const torch::Tensor greedy = dist.mode().contiguous();
     const torch::Tensor sampled = config.mode == ActionMode::kGreedy ? greedy : dist.sample(generator).contiguous();
-    std::vector<std::uint8_t> optimal(2 * N);
-
     for (std::size_t k = 0; k < acting.size(); ++k) {
       const int i = acting[k];
-      env::Environment& episode = episodes[i];
-      EpisodeResult& result = summary.results[i];
       const bool sample = config.mode == ActionMode::kSample || (config.mode == ActionMode::kUnstuck && revisiting[i]);
-      const int action = int((sample ? sampled : greedy).data_ptr<std::int64_t>()[k]);
-      const std::vector<std::uint8_t>& global_mask = episode.legal_mask(env::Connectivity::global());
-      if (!global_mask[action]) ++result.globally_illegal;
-      if (solver) {
-        solver->optimal_actions(episode.ensemble(), global_mask.data(), optimal.data());
-        result.optimal_moves += optimal[action];
-      }
-      const env::StepResult step = episode.step(action);
-      ++result.moves;
-      if (config.record_paths) result.path.push_back(episode.ensemble().positions());
-      if (step.terminated) result.success = true;
-      if (step.terminated || step.truncated) continue;
-      if (track_visits) revisiting[i] = !visited[i].insert(episode.ensemble());
-      if (revisiting[i] && config.mode == ActionMode::kGreedy) {
-        result.looped = true;
-        continue;
-      }
-      running.push_back(i);
+      if (act(i, int((sample ? sampled : greedy).data_ptr<std::int64_t>()[k]))) running.push_back(i);
     }
   }
 
-  int successes = 0, with_optimum = 0, with_bound = 0, with_plan = 0;
-  double moves = 0, optimal_moves = 0, ratio = 0, bound_ratio = 0, plan_ratio = 0, plan_moves = 0;
+  int successes = 0, with_optimum = 0, with_bound = 0, with_plan = 0, bounded = 0;
+  double moves = 0, optimal_moves = 0, ratio = 0, bound_ratio = 0, plan_ratio = 0, plan_moves = 0, bound_moves = 0;
   long long executed = 0, executed_optimal = 0;
   for (const EpisodeResult& r : summary.results) {
     summary.globally_illegal_moves += r.globally_illegal;
@@ -204,6 +231,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     summary.planner_starts += r.planner >= 0 || r.planner_failed;
     summary.planner_failures += r.planner_failed;
     if (r.planner >= 0) plan_moves += double(r.planner) / N;
+    if (r.lower_bound >= 0 && !r.frozen) ++bounded, bound_moves += double(r.lower_bound) / N;
     if (!r.success) continue;
     if (r.lower_bound > 0) ++with_bound, bound_ratio += double(r.moves) / r.lower_bound;
     if (r.planner > 0) ++with_plan, plan_ratio += double(r.moves) / r.planner;
@@ -222,6 +250,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   summary.lower_bound_ratio = with_bound ? bound_ratio / with_bound : nan;
   summary.planner_ratio = with_plan ? plan_ratio / with_plan : nan;
   summary.planner_moves_per_cube = planned ? plan_moves / planned : nan;
+  summary.lower_bound_per_cube = bounded ? bound_moves / bounded : nan;
   summary.moves_per_cube = successes ? moves / successes : nan;
   summary.optimal_ratio = with_optimum ? ratio / with_optimum : nan;
   summary.optimal_moves_per_cube = with_optimum ? optimal_moves / with_optimum : nan;
@@ -250,6 +279,7 @@ nlohmann::json to_json(const EvalSummary& s) {
     j["lower_bound_ratio"] = number_or_null(s.lower_bound_ratio);
     j["planner_ratio"] = number_or_null(s.planner_ratio);
     j["planner_moves_per_cube"] = number_or_null(s.planner_moves_per_cube);
+    j["lower_bound_per_cube"] = number_or_null(s.lower_bound_per_cube);
     j["planner_starts"] = s.planner_starts;
     j["planner_failures"] = s.planner_failures;
   }

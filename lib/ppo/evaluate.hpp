@@ -41,6 +41,10 @@ struct EvalConfig {
   /// arg-max on the same input repeats the same cycle until S_max. Off by default, because batch
   /// composition can round a near-tie differently; for large N, where S_max grows as N·D.
   bool end_loops = false;
+  /// Greedy only: step the episodes one after another with gnn::LocalInference, recomputing after a
+  /// move only the cubes it can change (cost per step independent of N; for N in the thousands). The
+  /// same decisions as the batched forward up to float rounding of near-ties (dense float kernels).
+  bool incremental = false;
 };
 
 struct EpisodeResult {
@@ -76,6 +80,7 @@ struct EvalSummary {
   double lower_bound_ratio = 0;        ///< mean of moves / lower bound over successes (NaN without bounds)
   double planner_ratio = 0;            ///< mean of moves / planner's moves over successes it planned (NaN: none)
   double planner_moves_per_cube = 0;   ///< the planner's moves per cube over the starts it planned
+  double lower_bound_per_cube = 0;     ///< mean lower bound per cube over all starts (NaN without bounds)
   int planner_starts = 0;              ///< starts given to the planner
   int planner_failures = 0;            ///< of those, the ones it found no plan for
   std::vector<EpisodeResult> results;
@@ -87,7 +92,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
 /// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
 /// radius, seed; without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
-/// planner_starts, planner_failures; frozen_starts and looped_episodes when not zero.
+/// planner_starts, planner_failures, lower_bound_per_cube; frozen_starts and looped_episodes when not zero.
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace cubeswarm::ppo

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "env/render.hpp"
+#include "env/solver.hpp"
 #include "gnn/model_files.hpp"
 #include "graph/file_io.hpp"
 #include "ppo/metrics.hpp"
@@ -374,6 +375,115 @@ std::string summary_table(const std::vector<json>& rows, const StudyFigureOption
   return path;
 }
 
+// --- Scaling figures (issue 11): metrics against the number of cubes N. ---
+
+// "line" for line:N and line, "table" for table*k: the shape family a series follows over N.
+std::string shape_family(const std::string& target) {
+  return target.substr(0, std::min(target.find(':'), target.find('*')));
+}
+bool is_size_range(const std::string& target) { return target.find('-') != std::string::npos && target.rfind("line:", 0) == 0; }
+
+// Sweep rows trained at their own size, then zero-shot evaluations (`cubeswarm eval --out`), each as
+// one point: series label, N and the columns.
+struct ScalePoint {
+  std::string series;
+  double cubes;
+  const json* row;
+};
+std::vector<ScalePoint> scale_points(const std::vector<json>& rows, const std::vector<json>& zero_shot) {
+  std::vector<ScalePoint> points;
+  for (const json& row : rows)
+    if (!is_size_range(text(row, "target")))
+      points.push_back({shape_family(text(row, "target")) + ", own size · " + family_label(row), number(row, "cubes"), &row});
+  for (const json& e : zero_shot)
+    points.push_back({text(e, "trained_target") + ", zero-shot · " + family_label(e), number(e, "cubes"), &e});
+  // Series of the small study alone (N <= 11, e.g. rot or other radii) have nothing to scale.
+  std::set<std::string> scaled;
+  for (const ScalePoint& p : points)
+    if (p.cubes > env::kMaxSolverCubes) scaled.insert(p.series);
+  points.erase(std::remove_if(points.begin(), points.end(), [&](const ScalePoint& p) { return !scaled.count(p.series); }),
+               points.end());
+  return points;
+}
+
+// Mean of `column` per N of one series (seeds together); NaN values are left out.
+Series mean_series(const std::vector<ScalePoint>& points, const std::string& series, const std::string& column,
+                   double scale = 1) {
+  std::map<double, std::vector<double>> by_n;
+  for (const ScalePoint& p : points)
+    if (p.series == series && p.row->contains(column)) by_n[p.cubes].push_back(number(*p.row, column) * scale);
+  Series s;
+  s.label = series;
+  s.markers = true;
+  for (const auto& [n, values] : by_n) {
+    double sum = 0;
+    int finite = 0;
+    for (double v : values)
+      if (std::isfinite(v)) sum += v, ++finite;
+    s.x.push_back(n);
+    s.y.push_back(finite ? sum / finite : kNaN);
+  }
+  return s;
+}
+
+// Per-start references of the evaluations (the bound, the planner) for one shape family, mean over rows.
+Series reference_series(const std::vector<ScalePoint>& points, const std::string& family, const std::string& column,
+                        const std::string& label, bool total) {
+  std::map<double, std::vector<double>> by_n;
+  for (const ScalePoint& p : points)
+    if (p.series.rfind(family, 0) == 0 && p.row->contains(column) && p.row->at(column).is_number())
+      by_n[p.cubes].push_back(number(*p.row, column) * (total ? p.cubes : 1));
+  Series s;
+  s.label = label;
+  s.dashed = true;
+  for (const auto& [n, values] : by_n) s.x.push_back(n), s.y.push_back(quantile(values, 0.5));
+  return s;
+}
+
+std::vector<std::string> series_names(const std::vector<ScalePoint>& points) {
+  std::vector<std::string> names;
+  for (const ScalePoint& p : points)
+    if (std::find(names.begin(), names.end(), p.series) == names.end()) names.push_back(p.series);
+  return names;
+}
+
+Panel scale_panel(const std::vector<ScalePoint>& points, const std::string& title, const std::string& column,
+                  const std::string& y_label, double scale = 1) {
+  Panel panel{title, "cubes N", y_label, {}, true};
+  const std::vector<std::string> names = series_names(points);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    panel.series.push_back(mean_series(points, names[k], column, scale));
+    panel.series.back().colour = palette_colour(k);
+  }
+  return panel;
+}
+
+std::string scaling_table(const std::vector<ScalePoint>& points, const std::string& out_dir) {
+  std::ostringstream md;
+  md << "| series | target | N | success | moves/cube | lower bound/cube | moves / lower bound | planner/cube |"
+        " moves / planner | looped | frozen | train steps | train time |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& name : series_names(points))
+    for (const ScalePoint& p : points) {
+      if (p.series != name) continue;
+      const json& r = *p.row;
+      auto value = [&](const char* key) { return r.contains(key) ? number(r, key) : kNaN; };
+      md << "| " << name << " | " << text(r, "target") << " | " << p.cubes << " | " << cell(100 * value("success_rate"), "%.1f%%")
+         << " | " << cell(value("moves_per_cube"), "%.2f") << " | " << cell(value("lower_bound_per_cube"), "%.2f") << " | "
+         << cell(value("lower_bound_ratio"), "%.2f") << " | " << cell(value("planner_moves_per_cube"), "%.2f") << " | "
+         << cell(value("planner_ratio"), "%.2f") << " | " << cell(value("looped_episodes"), "%.0f") << " | "
+         << cell(value("frozen_starts"), "%.0f") << " | " << cell(value("steps"), "%.0f") << " | "
+         << cell(value("train_seconds"), "%.0f s") << " |\n";
+    }
+  md << "\nGreedy evaluation; moves per cube and the ratios over successful episodes (moves / planner on the starts\n"
+        "the planner was also given); lower bound and planner per cube over all starts (env/lower_bound.hpp,\n"
+        "env/planner.hpp); looped: greedy episodes ended on a repeated configuration; frozen: starts without a\n"
+        "legal move, left out of the success rate. Zero-shot rows: the model of the named training target run\n"
+        "unchanged on a target of another size (no train steps of their own).\n";
+  const std::string path = out_dir + "/scaling.md";
+  write_file_atomically(path, md.str());
+  return path;
+}
+
 }  // namespace
 
 double paper_moves_per_cube(const std::string& target) {
@@ -397,6 +507,60 @@ std::vector<std::string> write_study_figures(const std::vector<json>& rows, cons
       model_size_table(options),
       summary_table(rows, options)};
   if (const std::string morph = morph_figure(rows, options); !morph.empty()) written.push_back(morph);
+  return written;
+}
+
+std::vector<std::string> write_scaling_figures(const std::vector<json>& rows, const std::vector<json>& zero_shot,
+                                               const std::string& out_dir) {
+  const std::vector<ScalePoint> points = scale_points(rows, zero_shot);
+  if (points.empty()) throw std::invalid_argument("no rows to draw against N (only size-range runs and no zero-shot results)");
+  fs::create_directories(out_dir);
+  auto svg = [&](const std::string& name, const std::vector<Panel>& panels, const std::string& title) {
+    write_file_atomically(out_dir + "/" + name, line_charts_svg(panels, title));
+    return out_dir + "/" + name;
+  };
+  Panel success = scale_panel(points, "greedy success", "success_rate", "success rate");
+  success.y_top_at_least = 1;
+  Panel per_cube = scale_panel(points, "moves per cube", "moves_per_cube", "moves per cube (successes)");
+  Panel total = scale_panel(points, "moves per episode", "moves_per_cube", "moves (successes)");
+  // Totals: moves per cube times N, point by point.
+  for (Series& s : total.series)
+    for (std::size_t i = 0; i < s.x.size(); ++i) s.y[i] *= s.x[i];
+  double n_max = 0;
+  for (const ScalePoint& p : points) n_max = std::max(n_max, p.cubes);
+  Series sung{"Sung et al. 2015 (line, measured): 0.68·n²"}, worst{"worst case O(n²), drawn as n²"};
+  for (double n = 9; n <= n_max + 1e-9; n += std::max(1.0, (n_max - 9) / 40)) {
+    sung.x.push_back(n), sung.y.push_back(0.68 * n * n);
+    worst.x.push_back(n), worst.y.push_back(n * n);
+  }
+  sung.dashed = worst.dashed = true;
+  sung.colour = "#555555", worst.colour = "#999999";
+  total.series.push_back(sung);
+  total.series.push_back(worst);
+  for (const std::string& family : {std::string("line")}) {
+    for (auto [panel, is_total] : {std::pair<Panel*, bool>{&per_cube, false}, {&total, true}}) {
+      panel->series.push_back(reference_series(points, family, "lower_bound_per_cube", family + ": lower bound", is_total));
+      panel->series.back().colour = "#000000";
+      panel->series.push_back(reference_series(points, family, "planner_moves_per_cube", family + ": planner", is_total));
+      panel->series.back().colour = "#8c564b";
+    }
+  }
+  std::vector<ScalePoint> trained;
+  for (const ScalePoint& p : points)
+    if (p.row->contains("steps")) trained.push_back(p);
+  std::vector<std::string> written = {
+      svg("scale-success.svg", {success}, "Greedy success against N"),
+      svg("scale-moves.svg", {per_cube, total}, "Moves against N (dashed: references)"),
+      svg("scale-ratios.svg",
+          {scale_panel(points, "moves / lower bound", "lower_bound_ratio", "moves / lower bound"),
+           scale_panel(points, "moves / planner", "planner_ratio", "moves / planner (same starts)")},
+          "Moves against the lower bound and the planner"),
+      scaling_table(points, out_dir)};
+  if (!trained.empty())
+    written.insert(written.end() - 1, svg("scale-cost.svg",
+                                          {scale_panel(trained, "training steps", "steps", "environment steps"),
+                                           scale_panel(trained, "training wall time", "train_seconds", "seconds (one thread)")},
+                                          "Training cost against N"));
   return written;
 }
 

@@ -34,4 +34,16 @@ struct StudyFigureOptions {
 /// std::invalid_argument for rows that lack the sweep's columns, std::runtime_error on I/O failure.
 std::vector<std::string> write_study_figures(const std::vector<nlohmann::json>& rows, const StudyFigureOptions& options);
 
+/// The scaling study's figures against the number of cubes N (issue 11, docs/SCALING.md), into out_dir:
+///   scale-success.svg  greedy success; scale-moves.svg  moves per cube and per episode, with the line's
+///       lower bound and planner, Sung et al. 2015's measured 0.68·n² and the O(n²) worst case (as n²);
+///   scale-ratios.svg  moves / lower bound and moves / planner; scale-cost.svg  training steps and wall
+///       time (rows that trained); scaling.md  every point as a table.
+/// `rows` are sweep rows (runs on a size range are left out: their sizes are drawn by `zero_shot`);
+/// `zero_shot` are `cubeswarm eval --out` results (with trained_target and the model's columns), one
+/// series per training target and model. A series is one shape family (line:N, SHAPE*k) and one model.
+/// Throws std::invalid_argument when a row lacks a column, or nothing is left to draw.
+std::vector<std::string> write_scaling_figures(const std::vector<nlohmann::json>& rows,
+                                               const std::vector<nlohmann::json>& zero_shot, const std::string& out_dir);
+
 }  // namespace cubeswarm::ppo

@@ -137,6 +137,45 @@ TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
   const nlohmann::json j = to_json(cut);
   EXPECT_EQ(j["planner_starts"], 2);
   EXPECT_EQ(j["looped_episodes"], cut.looped_episodes);
+  double bound_per_cube = 0;
+  for (const EpisodeResult& r : full.results) bound_per_cube += double(r.lower_bound) / target.size();
+  EXPECT_DOUBLE_EQ(j["lower_bound_per_cube"].get<double>(), bound_per_cube / config.episodes);
+}
+
+// The incremental path (one episode at a time, LocalInference) takes the batched path's decisions:
+// the same moves, outcomes and paths from the same starts, for random-growth starts too (no near-ties).
+TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
+  const env::Target target = env::resolve_target("line:14");
+  // Untied weights: a rotation-tied network gives symmetric cubes exactly equal logits, whose tie the
+  // two float paths may round apart.
+  gnn::PolicyNet net(gnn::ModelConfig{"cnn", 3, {1, 8, 8, 4}, "exact"});
+  gnn::orthogonal_init(*net, 3);
+  EvalConfig config;
+  config.episodes = 8;
+  config.radius = 2;
+  config.planner_episodes = 0;
+  config.end_loops = true;
+  config.record_paths = true;
+  config.max_steps = 200;
+  for (const env::StartDistribution& start : {env::StartDistribution::perturbed(4), env::StartDistribution::random_growth()}) {
+    config.start = start;
+    config.incremental = false;
+    const EvalSummary batched = evaluate(*net, target, config);
+    config.incremental = true;
+    const EvalSummary incremental = evaluate(*net, target, config);
+    long long moves = 0;
+    for (int i = 0; i < config.episodes; ++i) {
+      const EpisodeResult &b = batched.results[i], &c = incremental.results[i];
+      EXPECT_EQ(c.path, b.path) << "episode " << i;
+      EXPECT_EQ(c.success, b.success);
+      EXPECT_EQ(c.looped, b.looped);
+      EXPECT_EQ(c.stuck, b.stuck);
+      moves += c.moves;
+    }
+    EXPECT_GT(moves, 2 * config.episodes) << "the episodes moved";
+  }
+  config.mode = ActionMode::kSample;
+  EXPECT_THROW(evaluate(*net, target, config), std::invalid_argument);
 }
 
 }  // namespace

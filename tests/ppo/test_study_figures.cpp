@@ -125,5 +125,50 @@ TEST_F(StudyFixture, RowsWithoutTheSweepsColumnsAreRejected) {
   EXPECT_THROW(write_study_figures({}, options), std::invalid_argument);
 }
 
+// Against N: own-size rows of one shape family form a series (with the 9-cube rows of the small study),
+// a range model's zero-shot evaluations another; series that never leave N <= 11 and the range run's
+// own row are left out; the table lists every point with its ratios.
+TEST_F(StudyFixture, ScalingFiguresDrawSeriesAgainstN) {
+  std::vector<json> scale_rows = rows;  // line, N = 9 (three seeds), and a second family only at N = 9
+  for (json& r : scale_rows) r["cubes"] = 9;
+  json rot = scale_rows[0];
+  rot["family"] = "rot";
+  scale_rows.push_back(rot);
+  for (int n : {16, 25}) {
+    json r = scale_rows[0];
+    r["target"] = "line:" + std::to_string(n);
+    r["cubes"] = n;
+    r["success_rate"] = 0.8;
+    r["moves_per_cube"] = 0.5 * n;
+    r["lower_bound_ratio"] = 1.25;
+    r["planner_ratio"] = 0.75;
+    r["lower_bound_per_cube"] = 0.4 * n;
+    r["steps"] = 1000 * n;
+    scale_rows.push_back(r);
+  }
+  json range = scale_rows.back();
+  range["target"] = "line:9-25";
+  scale_rows.push_back(range);
+  std::vector<json> zero_shot;
+  for (int n : {50, 100})
+    zero_shot.push_back({{"trained_target", "line:9-25"}, {"target", "line:" + std::to_string(n)}, {"cubes", n},
+                         {"family", "mr"}, {"kernel", 5}, {"variant", "exact"}, {"success_rate", 0.6},
+                         {"moves_per_cube", 0.3 * n}, {"lower_bound_ratio", 1.5}, {"planner_ratio", 0.9}});
+  const std::string out = root + "/scale";
+  const std::vector<std::string> written = write_scaling_figures(scale_rows, zero_shot, out);
+  for (const char* name : {"scale-success.svg", "scale-moves.svg", "scale-ratios.svg", "scale-cost.svg", "scaling.md"})
+    EXPECT_NE(std::find(written.begin(), written.end(), out + "/" + name), written.end()) << name;
+  const std::string md = file_text(out + "/scaling.md");
+  EXPECT_EQ(occurrences(md, "| line, own size · cnn 3×3 |"), 5) << md;  // 3 seeds at 9, then 16 and 25
+  EXPECT_EQ(occurrences(md, "| line:9-25, zero-shot · mr 5×5 |"), 2) << md;
+  EXPECT_EQ(occurrences(md, "rot 3×3"), 0) << "a series only at N <= 11";
+  EXPECT_EQ(occurrences(md, "| line:9-25 |"), 0) << "the range run's own row";
+  EXPECT_NE(md.find("| line:25 | 25 | 80.0% | 12.50 | 10.00 | 1.25 |"), std::string::npos) << md;
+  const std::string moves = file_text(out + "/scale-moves.svg");
+  EXPECT_NE(moves.find("0.68·n²"), std::string::npos);
+  EXPECT_NE(moves.find("line: lower bound"), std::string::npos);
+  EXPECT_THROW(write_scaling_figures({range}, {}, out), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo

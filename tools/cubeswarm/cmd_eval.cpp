@@ -28,6 +28,7 @@ int run_eval(int argc, char** argv) {
             {"target", "NAME|FILE", "evaluate on this target instead of the model's (line:N, rect:WxH, SHAPE*k, ...)"},
             {"planner-episodes", "K", "starts also solved by the planner, above 11 cubes", "50"},
             {"end-loops", "", "greedy: end an episode as failed when it returns to a configuration it had"},
+            {"incremental", "", "greedy: recompute after each move only what it changed (large N; episodes one by one)"},
             {"episodes", "N", "episodes", "500"},
             {"perturb", "M", "start from the target perturbed by M random moves instead of random growth"},
             {"out", "FILE.json", "also write the result (with per-episode results) to this file"}};
@@ -45,12 +46,17 @@ int run_eval(int argc, char** argv) {
   config.planner_episodes = int(std::min<long long>(args.get_int("planner-episodes"), config.episodes));
   if (config.planner_episodes < 0) throw cli::UsageError("--planner-episodes must be >= 0");
   config.end_loops = args.has("end-loops");
+  config.incremental = args.has("incremental");
+  if (config.incremental && config.mode != ppo::ActionMode::kGreedy) throw cli::UsageError("--incremental needs --mode greedy");
 
   const ppo::EvalSummary summary =
       args.has("target") ? model.evaluate_on(target, config) : model.evaluate(config);
   nlohmann::json result = ppo::to_json(summary);
   result["model"] = args.get("model");
   result["target"] = target.name;
+  // Self-describing result files (zero-shot studies draw them beside sweep rows).
+  result["trained_target"] = model.config().target;
+  result.update(model.config().model.to_json());  // family, kernel, channels, variant
   if (auto out = args.get_optional("out")) {
     nlohmann::json full = result;
     for (const ppo::EpisodeResult& r : summary.results)
