@@ -9,6 +9,7 @@ add_library(cubeswarm_ppo
   metrics.cpp
   checkpoint.cpp
   rollout.cpp
+  reversals.cpp
   start_curriculum.cpp
   trainer.cpp
   evaluate.cpp

@@ -20,7 +20,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, target, episode_ste
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, reversal_coef, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -48,6 +48,7 @@ void validate(const TrainConfig& c) {
   require(c.imitation_coef >= 0, "imitation_coef must be non-negative");
   require(c.imitation_greedy_rows >= 0, "imitation_greedy_rows must be non-negative");
   require(c.imitation_greedy_rows == 0 || c.imitation_coef > 0, "imitation_greedy_rows needs imitation_coef > 0");
+  require(c.reversal_coef >= 0, "reversal_coef must be non-negative");
   require(c.threads > 0, "threads must be positive");
   require(c.checkpoint_every >= 0, "checkpoint_every must be non-negative");
 }
@@ -71,12 +72,15 @@ TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target
 nlohmann::json to_json(const TrainConfig& config) {
   nlohmann::json j;
   to_json(j, config);
+  // Written only when used, so the config.json of runs from before it existed stays what sweeps plan.
+  if (config.reversal_coef == 0) j.erase("reversal_coef");
   return j;
 }
 
 TrainConfig train_config_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw std::invalid_argument("training config must be a JSON object");
-  const nlohmann::json known = to_json(TrainConfig{});
+  nlohmann::json known;
+  to_json(known, TrainConfig{});
   // Keys of the doubling curriculum that the adaptive one replaced: older runs' config.json stay readable.
   static const char* const kRetired[] = {"curriculum_start", "curriculum_success"};
   nlohmann::json current = j;

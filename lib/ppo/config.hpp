@@ -63,6 +63,12 @@ struct TrainConfig {
   /// (DAgger on the states greedy evaluation visits; needs imitation_coef > 0). 0 = off.
   int imitation_greedy_rows = 0;
 
+  // --- reversals ---
+  /// Weight of the loss −log(1 − π(reverse | s)) on every rollout state whose previous move is in the
+  /// rollout, `reverse` the action moving the same cube straight back (ppo/reversals.hpp): a shortest
+  /// reconfiguration never undoes its last move, and greedy loops are such 2-cycles. 0 = off.
+  double reversal_coef = 0;
+
   // --- run ---
   std::uint64_t seed = 0;
   int threads = 2;                   ///< intra-op threads (results are reproducible per thread count)

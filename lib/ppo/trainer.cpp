@@ -18,6 +18,7 @@
 #include "ppo/gae.hpp"
 #include "ppo/metrics.hpp"
 #include "ppo/actor_critic.hpp"
+#include "ppo/reversals.hpp"
 #include "ppo/rollout.hpp"
 #include "ppo/rollout_buffer.hpp"
 #include "ppo/start_curriculum.hpp"
@@ -105,6 +106,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, target.size());
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
   std::vector<std::uint8_t> episode_start(num_envs, 1);
+  std::vector<std::int64_t> reverse;  // per rollout sample: the move straight back (−1: none)
 
   std::filesystem::create_directories(options.out_dir);
   write_json_file(options.out_dir + "/config.json", to_json(config));
@@ -148,6 +150,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                 rollout.last_values.data(), rollout.last_dones.data(), float(config.gamma),
                 float(config.gae_lambda), buffer.advantages.data(), buffer.returns.data());
     log.explained_variance = explained_variance(buffer.values, buffer.returns);
+    label_reversals(buffer, reverse);
+    long long reversals = 0;
+    for (int i = 0; i < buffer.size(); ++i) reversals += buffer.actions[i] == reverse[i];
+    log.reversal_share = double(reversals) / double(buffer.size());
 
     // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
     const double imitation_coef =
@@ -174,7 +180,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         masks.clear();  // the rows' masks back to back (sizes may differ)
         optimal.clear();
         std::int64_t nodes = 0;
-        torch::Tensor actions = torch::empty({B}, torch::kInt64), old_log_prob = torch::empty({B}),
+        torch::Tensor actions = torch::empty({B}, torch::kInt64), reverse_actions = torch::empty({B}, torch::kInt64),
+                      old_log_prob = torch::empty({B}),
                       advantages = torch::empty({B}), returns = torch::empty({B});
         for (int b = 0; b < B; ++b) {
           const int i = int(perm[start + b]);
@@ -184,6 +191,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           masks.insert(masks.end(), buffer.mask(i), buffer.mask(i) + 2 * n);
           if (labeller) optimal.insert(optimal.end(), buffer.optimal(i), buffer.optimal(i) + 2 * n);
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
+          reverse_actions.data_ptr<std::int64_t>()[b] = reverse[i];
           old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
           advantages.data_ptr<float>()[b] = buffer.advantages[i];
           returns.data_ptr<float>()[b] = buffer.returns[i];
@@ -218,6 +226,15 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           imitation_loss = -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean();
           loss = loss + imitation_coef * imitation_loss;
         }
+        // Reversals: lower the probability of moving the last cube straight back (rows that have one).
+        torch::Tensor reversal_loss;
+        if (config.reversal_coef > 0) {
+          const torch::Tensor has_reverse = reverse_actions.ge(0).to(torch::kFloat);
+          const torch::Tensor p_reverse =
+              dist.log_probs().narrow(0, 0, B).gather(1, reverse_actions.clamp_min(0).view({-1, 1})).squeeze(1).exp();
+          reversal_loss = -(torch::log1p(-p_reverse.clamp_max(1 - 1e-6)) * has_reverse).sum() / B;
+          loss = loss + config.reversal_coef * reversal_loss;
+        }
         log.update_forward_seconds += seconds_since(t);
 
         t = Clock::now();
@@ -240,13 +257,14 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           log.value_loss += value_loss.item<double>();
           log.entropy_loss += entropy_loss.item<double>();
           if (labeller) log.imitation_loss += imitation_loss.item<double>();
+          if (config.reversal_coef > 0) log.reversal_loss += reversal_loss.item<double>();
         }
         log.flops += 3 * forward_flops_per_node * double(nodes);
         ++minibatches;
       }
     }
     for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss,
-                      &log.imitation_loss})
+                      &log.imitation_loss, &log.reversal_loss})
       *x /= minibatches;
 
     // ---- bookkeeping: statistics, curriculum, log, checkpoint ----
@@ -284,6 +302,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                    log.explained_variance);
       if (config.curriculum) std::fprintf(stderr, " | random starts %.0f%%", 100 * log.start_random_share);
       if (labeller) std::fprintf(stderr, " | optimal moves %.0f%%", 100 * log.optimal_action_share);
+      std::fprintf(stderr, " | moved back %.1f%%", 100 * log.reversal_share);
       std::fputc('\n', stderr);
     }
     if ((config.checkpoint_every > 0 && update % config.checkpoint_every == 0) || update == num_updates)

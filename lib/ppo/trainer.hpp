@@ -38,6 +38,9 @@ struct UpdateLog {
   double optimal_action_share = 0;     ///< share of the rollout's sampled actions that were optimal (NaN: off)
   long long labelled_states = 0;       ///< solver-labelled states so far (training cost beside the steps)
   double greedy_success_rate = 0;      ///< episodes of the greedy shadow environment that succeeded (NaN: none)
+  // Reversals (ppo/reversals.hpp).
+  double reversal_share = 0;           ///< share of the rollout's steps that moved a cube straight back
+  double reversal_loss = 0;            ///< mean −log(1 − π(reverse | s)) over the minibatches (0: off)
   // Where the time went (seconds, this update).
   double env_seconds = 0, label_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0,
          backward_seconds = 0, optimizer_seconds = 0;

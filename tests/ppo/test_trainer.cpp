@@ -212,6 +212,35 @@ TEST(Train, SeveralSizesResolveWithoutImitationAndEachSizeItsOwnLimit) {
   fs::remove_all(dir);
 }
 
+// The reversal loss: zero and unwritten when off (the configs of earlier runs stay as planned); on,
+// a positive loss every update, a different model from the same seed, and the share of steps that
+// moved a cube straight back logged either way (an untrained policy does so often).
+TEST(Train, ReversalLossIsLoggedAndChangesTraining) {
+  TrainConfig c = tiny_config();
+  c.total_steps = 2 * 64 * 2;
+  const std::string off = fresh_dir("reversal_off"), on = fresh_dir("reversal_on");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  EXPECT_FALSE(to_json(c).contains("reversal_coef"));
+  c.reversal_coef = 0.5;
+  EXPECT_EQ(to_json(c).at("reversal_coef"), 0.5);
+  EXPECT_EQ(train_config_from_json(to_json(c)).reversal_coef, 0.5);
+  const TrainSummary with = train(c, {on, false, false, {}});
+  for (const UpdateLog& u : plain.log) {
+    EXPECT_EQ(u.reversal_loss, 0);
+    EXPECT_GT(u.reversal_share, 0) << "update " << u.update;
+  }
+  for (const UpdateLog& u : with.log) EXPECT_GT(u.reversal_loss, 0) << "update " << u.update;
+  EXPECT_EQ(plain.log[0].reversal_share, with.log[0].reversal_share) << "the first rollout comes before any update";
+  const auto a = parameters_of(off), b = parameters_of(on);
+  bool differ = false;
+  for (std::size_t i = 0; i < a.size(); ++i) differ |= !torch::equal(a[i], b[i]);
+  EXPECT_TRUE(differ);
+  const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
+  EXPECT_NEAR(read.back().reversal_loss, with.log.back().reversal_loss, 1e-9);
+  fs::remove_all(off);
+  fs::remove_all(on);
+}
+
 TEST(Train, ResumeWithoutCheckpointSaysSo) {
   const std::string dir = fresh_dir("nockpt");
   EXPECT_THROW(train(tiny_config(), {dir, true, false, {}}), std::runtime_error);

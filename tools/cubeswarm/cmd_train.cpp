@@ -33,6 +33,7 @@ int run_train(int argc, char** argv) {
        {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
        {"anneal-lr", "on|off", "learning rate falls linearly to 0 over the run"},
        {"greedy-rows", "N", "imitation rows per minibatch from a greedy shadow environment (0 = off)"},
+       {"reversal", "COEF", "weight of the loss −log(1 − π(move straight back)) on every state after a move (0 = off)"},
        {"resume", "", "continue from the latest checkpoint in --out"},
        {"quiet", "", "no progress lines"},
        {"out", "DIR", "output directory"}})
@@ -69,6 +70,7 @@ int run_train(int argc, char** argv) {
   on_off("anneal-lr", config.anneal_lr);
   if (args.has("imitation")) config.imitation_coef = args.get_double("imitation");
   if (args.has("greedy-rows")) config.imitation_greedy_rows = int(args.get_int("greedy-rows"));
+  if (args.has("reversal")) config.reversal_coef = args.get_double("reversal");
   try {
     ppo::validate(config);
   } catch (const std::invalid_argument& e) {

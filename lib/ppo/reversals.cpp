@@ -1,0 +1,28 @@
+#include "ppo/reversals.hpp"
+
+#include "env/moves.hpp"
+
+namespace cubeswarm::ppo {
+
+void label_reversals(const RolloutBuffer& buffer, std::vector<std::int64_t>& reverse) {
+  reverse.assign(std::size_t(buffer.size()), -1);
+  for (int step = 1; step < buffer.n_steps(); ++step)
+    for (int e = 0; e < buffer.n_envs(); ++e) {
+      const int i = buffer.index(step, e), previous = buffer.index(step - 1, e);
+      if (buffer.episode_starts[i] != 0) continue;
+      const int cube = env::cube_of(int(buffer.actions[previous]));
+      const graph::Cell from = buffer.positions(previous)[cube];
+      const graph::Cell* now = buffer.positions(i);
+      if (now[cube] == from) continue;  // an illegal action changes nothing
+      const graph::Ensemble ensemble(std::vector<graph::Cell>(now, now + buffer.num_cubes(i)));
+      for (int d = 0; d < 2; ++d) {
+        const std::optional<env::Move> back = env::legal_move(ensemble, env::action_of(cube, d), env::Connectivity::global());
+        if (back && back->to == from) {
+          reverse[i] = env::action_of(cube, d);
+          break;
+        }
+      }
+    }
+}
+
+}  // namespace cubeswarm::ppo
