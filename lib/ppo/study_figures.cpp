@@ -462,18 +462,22 @@ std::string scaling_table(const std::vector<ScalePoint>& points, const std::stri
   std::ostringstream md;
   md << "| series | target | N | success | moves/cube | lower bound/cube | moves / lower bound | planner/cube |"
         " moves / planner | looped | frozen | train steps | train time |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const std::string& name : series_names(points))
-    for (const ScalePoint& p : points) {
-      if (p.series != name) continue;
-      const json& r = *p.row;
-      auto value = [&](const char* key) { return r.contains(key) ? number(r, key) : kNaN; };
-      md << "| " << name << " | " << text(r, "target") << " | " << p.cubes << " | " << cell(100 * value("success_rate"), "%.1f%%")
+  std::vector<ScalePoint> sorted = points;  // series in order of appearance, each by N
+  const std::vector<std::string> names = series_names(points);
+  std::stable_sort(sorted.begin(), sorted.end(), [&](const ScalePoint& a, const ScalePoint& b) {
+    const auto rank = [&](const ScalePoint& p) { return std::find(names.begin(), names.end(), p.series) - names.begin(); };
+    return rank(a) != rank(b) ? rank(a) < rank(b) : a.cubes < b.cubes;
+  });
+  for (const ScalePoint& p : sorted) {
+    const json& r = *p.row;
+    auto value = [&](const char* key) { return r.contains(key) ? number(r, key) : kNaN; };
+    md << "| " << p.series << " | " << text(r, "target") << " | " << p.cubes << " | " << cell(100 * value("success_rate"), "%.1f%%")
          << " | " << cell(value("moves_per_cube"), "%.2f") << " | " << cell(value("lower_bound_per_cube"), "%.2f") << " | "
          << cell(value("lower_bound_ratio"), "%.2f") << " | " << cell(value("planner_moves_per_cube"), "%.2f") << " | "
          << cell(value("planner_ratio"), "%.2f") << " | " << cell(value("looped_episodes"), "%.0f") << " | "
          << cell(value("frozen_starts"), "%.0f") << " | " << cell(value("steps"), "%.0f") << " | "
          << cell(value("train_seconds"), "%.0f s") << " |\n";
-    }
+  }
   md << "\nGreedy evaluation; moves per cube and the ratios over successful episodes (moves / planner on the starts\n"
         "the planner was also given); lower bound and planner per cube over all starts (env/lower_bound.hpp,\n"
         "env/planner.hpp); looped: greedy episodes ended on a repeated configuration; frozen: starts without a\n"
@@ -512,9 +516,15 @@ std::vector<std::string> write_study_figures(const std::vector<json>& rows, cons
 
 std::vector<std::string> write_scaling_figures(const std::vector<json>& rows, const std::vector<json>& zero_shot,
                                                const std::string& out_dir) {
-  const std::vector<ScalePoint> points = scale_points(rows, zero_shot);
-  if (points.empty()) throw std::invalid_argument("no rows to draw against N (only size-range runs and no zero-shot results)");
+  const std::vector<ScalePoint> all = scale_points(rows, zero_shot);
+  if (all.empty()) throw std::invalid_argument("no rows to draw against N (only size-range runs and no zero-shot results)");
   fs::create_directories(out_dir);
+  // The figures span the study's sizes up to kFigureCubes (the n² references would flatten them); the
+  // table lists every point.
+  constexpr double kFigureCubes = 100;
+  std::vector<ScalePoint> points;
+  for (const ScalePoint& p : all)
+    if (p.cubes <= kFigureCubes) points.push_back(p);
   auto svg = [&](const std::string& name, const std::vector<Panel>& panels, const std::string& title) {
     write_file_atomically(out_dir + "/" + name, line_charts_svg(panels, title));
     return out_dir + "/" + name;
@@ -539,9 +549,9 @@ std::vector<std::string> write_scaling_figures(const std::vector<json>& rows, co
   total.series.push_back(worst);
   for (const std::string& family : {std::string("line")}) {
     for (auto [panel, is_total] : {std::pair<Panel*, bool>{&per_cube, false}, {&total, true}}) {
-      panel->series.push_back(reference_series(points, family, "lower_bound_per_cube", family + ": lower bound", is_total));
+      panel->series.push_back(reference_series(points, family, "lower_bound_per_cube", family + ": lower bound (mean of starts)", is_total));
       panel->series.back().colour = "#000000";
-      panel->series.push_back(reference_series(points, family, "planner_moves_per_cube", family + ": planner", is_total));
+      panel->series.push_back(reference_series(points, family, "planner_moves_per_cube", family + ": planner (mean of starts)", is_total));
       panel->series.back().colour = "#8c564b";
     }
   }
@@ -555,7 +565,7 @@ std::vector<std::string> write_scaling_figures(const std::vector<json>& rows, co
           {scale_panel(points, "moves / lower bound", "lower_bound_ratio", "moves / lower bound"),
            scale_panel(points, "moves / planner", "planner_ratio", "moves / planner (same starts)")},
           "Moves against the lower bound and the planner"),
-      scaling_table(points, out_dir)};
+      scaling_table(all, out_dir)};
   if (!trained.empty())
     written.insert(written.end() - 1, svg("scale-cost.svg",
                                           {scale_panel(trained, "training steps", "steps", "environment steps"),

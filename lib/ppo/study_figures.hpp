@@ -38,7 +38,7 @@ std::vector<std::string> write_study_figures(const std::vector<nlohmann::json>& 
 ///   scale-success.svg  greedy success; scale-moves.svg  moves per cube and per episode, with the line's
 ///       lower bound and planner, Sung et al. 2015's measured 0.68·n² and the O(n²) worst case (as n²);
 ///   scale-ratios.svg  moves / lower bound and moves / planner; scale-cost.svg  training steps and wall
-///       time (rows that trained); scaling.md  every point as a table.
+///       time (rows that trained); scaling.md  every point as a table. The figures show N <= 100.
 /// `rows` are sweep rows (runs on a size range are left out: their sizes are drawn by `zero_shot`);
 /// `zero_shot` are `cubeswarm eval --out` results (with trained_target and the model's columns), one
 /// series per training target and model. A series is one shape family (line:N, SHAPE*k) and one model.
