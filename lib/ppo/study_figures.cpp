@@ -71,11 +71,11 @@ double quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v[i];
 }
 
-template <class Key>
-std::vector<Key> in_order_of_appearance(const std::vector<json>& rows, Key (*key)(const json&)) {
+template <class Item, class Key>
+std::vector<Key> in_order_of_appearance(const std::vector<Item>& items, Key (*key)(const Item&)) {
   std::vector<Key> keys;
-  for (const json& row : rows)
-    if (std::find(keys.begin(), keys.end(), key(row)) == keys.end()) keys.push_back(key(row));
+  for (const Item& item : items)
+    if (std::find(keys.begin(), keys.end(), key(item)) == keys.end()) keys.push_back(key(item));
   return keys;
 }
 std::string target_of(const json& row) { return text(row, "target"); }
@@ -112,8 +112,8 @@ Series quartile_series(const std::string& label, const std::map<double, std::vec
   return s;
 }
 
-std::string write_svg(const StudyFigureOptions& options, const std::string& name, const std::string& svg) {
-  const std::string path = options.out_dir + "/" + name;
+std::string write_svg(const std::string& out_dir, const std::string& name, const std::string& svg) {
+  const std::string path = out_dir + "/" + name;
   write_file_atomically(path, svg);
   return path;
 }
@@ -147,7 +147,7 @@ std::string locality_figure(const std::vector<json>& rows, const StudyFigureOpti
   }
   std::string title = "median and quartiles over seeds";
   if (min_success > 0) title += "; runs with success rate >= " + std::to_string(int(std::lround(100 * min_success))) + "%";
-  return write_svg(options, name, line_charts_svg(panels, title));
+  return write_svg(options.out_dir, name, line_charts_svg(panels, title));
 }
 
 // Each row's metrics.csv, read once for both training figures.
@@ -180,7 +180,7 @@ std::string training_figure(const std::vector<json>& rows, const std::vector<std
     }
     panels.push_back(panel);
   }
-  return write_svg(options, name, line_charts_svg(panels, "training episodes; median (line) and quartiles (band) over seeds"));
+  return write_svg(options.out_dir, name, line_charts_svg(panels, "training episodes; median (line) and quartiles (band) over seeds"));
 }
 
 std::vector<int> repair_perturbations(const std::vector<json>& rows) {
@@ -232,7 +232,7 @@ std::string repair_figure(const std::vector<json>& rows, const StudyFigureOption
   char title[160];
   std::snprintf(title, sizeof title, "median and quartiles over seeds of runs repairing >= %.0f%% of the starts",
                 100 * options.repair_min_success);
-  return write_svg(options, "fig6-repair.svg", line_charts_svg(panels, title));
+  return write_svg(options.out_dir, "fig6-repair.svg", line_charts_svg(panels, title));
 }
 
 // The best run (success, then fewest moves) of `label` on `target`, or null.
@@ -279,7 +279,7 @@ std::string morph_figure(const std::vector<json>& rows, const StudyFigureOptions
   env::RenderOptions render;
   render.title = morph.title + " — " + label + ", " + to_string(options.morph_mode);
   render.seconds_per_frame = 0.25;
-  return write_svg(options, "morph.svg", env::render_animation_svg(morph.frames, render));
+  return write_svg(options.out_dir, "morph.svg", env::render_animation_svg(morph.frames, render));
 }
 
 // Table 1: SPEC §5's layouts, counted by creating each model and reading it back as `cubeswarm info` does.
@@ -407,11 +407,10 @@ std::vector<ScalePoint> scale_points(const std::vector<json>& rows, const std::v
 }
 
 // Mean of `column` per N of one series (seeds together); NaN values are left out.
-Series mean_series(const std::vector<ScalePoint>& points, const std::string& series, const std::string& column,
-                   double scale = 1) {
+Series mean_series(const std::vector<ScalePoint>& points, const std::string& series, const std::string& column) {
   std::map<double, std::vector<double>> by_n;
   for (const ScalePoint& p : points)
-    if (p.series == series && p.row->contains(column)) by_n[p.cubes].push_back(number(*p.row, column) * scale);
+    if (p.series == series && p.row->contains(column)) by_n[p.cubes].push_back(number(*p.row, column));
   Series s;
   s.label = series;
   s.markers = true;
@@ -440,19 +439,15 @@ Series reference_series(const std::vector<ScalePoint>& points, const std::string
   return s;
 }
 
-std::vector<std::string> series_names(const std::vector<ScalePoint>& points) {
-  std::vector<std::string> names;
-  for (const ScalePoint& p : points)
-    if (std::find(names.begin(), names.end(), p.series) == names.end()) names.push_back(p.series);
-  return names;
-}
+std::string series_of(const ScalePoint& p) { return p.series; }
+std::vector<std::string> series_names(const std::vector<ScalePoint>& points) { return in_order_of_appearance(points, series_of); }
 
 Panel scale_panel(const std::vector<ScalePoint>& points, const std::string& title, const std::string& column,
-                  const std::string& y_label, double scale = 1) {
+                  const std::string& y_label) {
   Panel panel{title, "cubes N", y_label, {}, true};
   const std::vector<std::string> names = series_names(points);
   for (std::size_t k = 0; k < names.size(); ++k) {
-    panel.series.push_back(mean_series(points, names[k], column, scale));
+    panel.series.push_back(mean_series(points, names[k], column));
     panel.series.back().colour = palette_colour(k);
   }
   return panel;
@@ -526,8 +521,7 @@ std::vector<std::string> write_scaling_figures(const std::vector<json>& rows, co
   for (const ScalePoint& p : all)
     if (p.cubes <= kFigureCubes) points.push_back(p);
   auto svg = [&](const std::string& name, const std::vector<Panel>& panels, const std::string& title) {
-    write_file_atomically(out_dir + "/" + name, line_charts_svg(panels, title));
-    return out_dir + "/" + name;
+    return write_svg(out_dir, name, line_charts_svg(panels, title));
   };
   Panel success = scale_panel(points, "greedy success", "success_rate", "success rate");
   success.y_top_at_least = 1;
@@ -547,13 +541,13 @@ std::vector<std::string> write_scaling_figures(const std::vector<json>& rows, co
   sung.colour = "#555555", worst.colour = "#999999";
   total.series.push_back(sung);
   total.series.push_back(worst);
-  for (const std::string& family : {std::string("line")}) {
-    for (auto [panel, is_total] : {std::pair<Panel*, bool>{&per_cube, false}, {&total, true}}) {
-      panel->series.push_back(reference_series(points, family, "lower_bound_per_cube", family + ": lower bound (mean of starts)", is_total));
-      panel->series.back().colour = "#000000";
-      panel->series.push_back(reference_series(points, family, "planner_moves_per_cube", family + ": planner (mean of starts)", is_total));
-      panel->series.back().colour = "#8c564b";
-    }
+  // The line's references (the family every size of the study has).
+  const std::string family = "line";
+  for (auto [panel, is_total] : {std::pair<Panel*, bool>{&per_cube, false}, {&total, true}}) {
+    panel->series.push_back(reference_series(points, family, "lower_bound_per_cube", family + ": lower bound (mean of starts)", is_total));
+    panel->series.back().colour = "#000000";
+    panel->series.push_back(reference_series(points, family, "planner_moves_per_cube", family + ": planner (mean of starts)", is_total));
+    panel->series.back().colour = "#8c564b";
   }
   std::vector<ScalePoint> trained;
   for (const ScalePoint& p : points)
