@@ -127,6 +127,12 @@ Move move_of_legal_action(const graph::Ensemble& ensemble, int action) {
   return Move{cube, direction, from, from + m->displacement};
 }
 
+std::optional<Move> move_back(const graph::Ensemble& ensemble, int cube, graph::Cell back_to) {
+  for (int d = 0; d < 2; ++d)
+    if (std::optional<Move> m = legal_move(ensemble, action_of(cube, d), Connectivity::global()); m && m->to == back_to) return m;
+  return std::nullopt;
+}
+
 std::vector<Move> legal_moves(const graph::Ensemble& ensemble, Connectivity connectivity) {
   LegalMoves computer;
   const std::vector<std::uint8_t> mask = computer.compute(ensemble, connectivity);

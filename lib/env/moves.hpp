@@ -92,6 +92,10 @@ std::optional<Move> legal_move(const graph::Ensemble& ensemble, int action, Conn
 /// Throws std::invalid_argument if no manoeuvre fits.
 Move move_of_legal_action(const graph::Ensemble& ensemble, int action);
 
+/// The legal move (global check) of `cube` straight back to `back_to`, or nullopt: what undoes the move
+/// that brought it from there (every legal move has one, test Moves.EveryLegalMoveIsReversible).
+std::optional<Move> move_back(const graph::Ensemble& ensemble, int cube, graph::Cell back_to);
+
 /// Every legal move, sorted by cube then direction.
 std::vector<Move> legal_moves(const graph::Ensemble& ensemble, Connectivity connectivity);
 

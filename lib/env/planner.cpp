@@ -204,14 +204,10 @@ Plan Planner::via_line(const std::vector<Cell>& cells, const Placement& placemen
     unbuild = order == 0 ? free_plan : other;
   }
   if (!plan.reached) return plan;
-  graph::Ensemble ensemble(cells);
-  for (const Move& m : plan.moves) apply(ensemble, m);
+  graph::Ensemble ensemble(end_of(cells, plan));
   for (auto m = unbuild.moves.rbegin(); m != unbuild.moves.rend(); ++m) {
-    const int cube = ensemble.cube_at(m->to);
-    std::optional<Move> inverse;
-    for (int d = 0; d < 2 && !(inverse && inverse->to == m->from); ++d)
-      inverse = legal_move(ensemble, action_of(cube, d), Connectivity::global());
-    if (!inverse || inverse->to != m->from) return {false, {}, "a move without a legal inverse"};
+    const std::optional<Move> inverse = move_back(ensemble, ensemble.cube_at(m->to), m->from);
+    if (!inverse) return {false, {}, "a move without a legal inverse"};
     apply(ensemble, *inverse);
     plan.moves.push_back(*inverse);
   }

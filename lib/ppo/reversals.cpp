@@ -15,13 +15,8 @@ void label_reversals(const RolloutBuffer& buffer, std::vector<std::int64_t>& rev
       const graph::Cell* now = buffer.positions(i);
       if (now[cube] == from) continue;  // an illegal action changes nothing
       const graph::Ensemble ensemble(std::vector<graph::Cell>(now, now + buffer.num_cubes(i)));
-      for (int d = 0; d < 2; ++d) {
-        const std::optional<env::Move> back = env::legal_move(ensemble, env::action_of(cube, d), env::Connectivity::global());
-        if (back && back->to == from) {
-          reverse[i] = env::action_of(cube, d);
-          break;
-        }
-      }
+      if (const std::optional<env::Move> back = env::move_back(ensemble, cube, from))
+        reverse[i] = env::action_of(cube, back->direction);
     }
 }
 
