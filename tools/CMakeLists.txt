@@ -6,4 +6,4 @@ target_link_libraries(cubeswarm_cli PUBLIC cubeswarm_graph nlohmann_json::nlohma
 # Each cmd_*.cpp registers one subcommand with the dispatcher in main.cpp.
 file(GLOB CUBESWARM_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cubeswarm/cmd_*.cpp)
 add_executable(cubeswarm cubeswarm/main.cpp ${CUBESWARM_COMMANDS})
-target_link_libraries(cubeswarm PRIVATE cubeswarm_cli cubeswarm_env cubeswarm_gnn cubeswarm_ppo)
+target_link_libraries(cubeswarm PRIVATE cubeswarm_cli cubeswarm_env cubeswarm_gnn cubeswarm_ppo cubeswarm_swarm)

@@ -1,0 +1,123 @@
+#pragma once
+// The program every cube runs (issue 12). It holds only its own state: the weights, what it has heard
+// from other cubes (their offsets, the face on which the route to each starts, their layer outputs and
+// scores) and the faces on which it touches a neighbour (contact sensing). All it learns arrives as
+// messages over its faces; messages for other cubes are relayed (Message::destination).
+//
+// One decision:
+//   1. discovery: every cube floods a beacon for `ttl` hops; a cube learns every cube within ttl hops,
+//      where it is (the sum of the faces crossed) and the first face of a shortest route to it;
+//   2. per k×k layer l ≥ 1, every cube sends its layer-(l−1) outputs to each cube within the layer's
+//      stencil radius (relayed along the routes), then every cube computes layer l (the first layer
+//      reads only the occupancy, known from discovery; 1×1 layers need no message);
+//   3. the heads give the cube's two logits; the cube checks its own pivots with the local rule of
+//      SPEC §2 (manoeuvre and connectivity within the test-time radius) from its map alone; its score is
+//      its best legal logit (ccw on a tie, as the centralised arg-max takes the first maximum);
+//   4. voting (global: max-consensus flood; local: scores exchanged within the voting distance).
+// The move rules are env's (the same code as every other check; env has no LibTorch), the arithmetic
+// Eigen's.
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graph/cell.hpp"
+#include "swarm/controller_weights.hpp"
+#include "swarm/message.hpp"
+
+namespace cubeswarm::swarm {
+
+/// A candidate move with its score; ordered as the centralised arg-max orders actions.
+struct Vote {
+  float score = 0;
+  int action = -1;  ///< −1: no legal move
+  /// True when this vote wins over `other`: a legal move beats none, a higher score wins, and on equal
+  /// scores the lower action (the first maximum).
+  bool beats(const Vote& other) const {
+    if (action < 0) return false;
+    if (other.action < 0) return true;
+    return score > other.score || (score == other.score && action < other.action);
+  }
+};
+
+class CubeController {
+ public:
+  /// `window`: the Chebyshev radius of the map the cube keeps cells and values for (at least the largest
+  /// stencil radius, the connectivity radius, 2 for the manoeuvre and the voting distance).
+  CubeController(const ControllerWeights& weights, int id, int window, int connectivity_radius);
+
+  int id() const { return id_; }
+
+  // --- messages ---
+  /// Messages to send, each with the face (graph::Face) it leaves on. The simulator empties it.
+  std::vector<std::pair<int, Message>>& outbox() { return outbox_; }
+  /// Handles a message that arrived on `face`: relays it if it is for another cube, else takes it in.
+  void receive(Message message, int face);
+
+  // --- one decision ---
+  /// Forgets everything heard (the ensemble may have changed) and senses the faces in contact.
+  void begin_decision(const std::array<bool, 4>& contacts);
+  /// Sends this cube's beacon; relays others' while they have crossed fewer than `ttl` faces.
+  void start_discovery(int ttl);
+  /// Sends the outputs of layer `layer − 1` to every known cube within layer `layer`'s stencil radius.
+  void send_inputs_of(int layer);
+  /// Computes layer `layer` from what arrived (layer 0 from the map's occupancy).
+  void compute_layer(int layer);
+  /// Heads and the local legality check; returns the cube's vote.
+  Vote decide_candidate();
+  /// Global voting: starts the flood of the best vote heard (sent again only when it improves).
+  void start_consensus();
+  void relay_consensus();  ///< one round: sends the best vote heard if it improved since the last round
+  const Vote& best_heard() const { return best_heard_; }
+  /// Local voting: sends the vote to every known cube within Chebyshev `distance`.
+  void send_vote(int distance);
+  /// Local voting: true when the own vote beats every vote that arrived.
+  bool wins_locally() const;
+
+  // --- what it knows ---
+  const Vote& vote() const { return vote_; }
+  std::array<float, 2> logits() const { return logits_; }
+  std::array<bool, 2> legal() const { return legal_; }
+  /// Cubes known within Chebyshev `radius` (the cube itself excluded).
+  int known_within(int radius) const;
+  const std::vector<float>& activation(int layer) const { return own_[std::size_t(layer)]; }
+  /// Bytes of buffers (map, stored inputs, activations), not counting the weights.
+  std::size_t buffer_bytes() const;
+  /// Multiply-adds of the last decision's layers and heads.
+  long long multiply_adds() const { return multiply_adds_; }
+  /// Messages that named a destination this cube had no route to (dropped).
+  long long undeliverable() const { return undeliverable_; }
+
+ private:
+  struct Route {
+    graph::Cell offset;  ///< where the cube is, relative to this one
+    int face;            ///< the first face of the route to it
+    int hops;
+  };
+  int slot(graph::Cell offset) const;  // index into the map window, −1 outside
+  void unicast(Message message, graph::Cell destination_offset);
+  int input_width(int layer) const;
+
+  const ControllerWeights* weights_;
+  int id_, window_, side_, connectivity_radius_;
+  std::array<bool, 4> contacts_{};
+  std::unordered_map<int, Route> routes_;
+  std::vector<int> map_;                       // [side²]: cube at the offset, −1 none
+  std::vector<std::vector<float>> inputs_;     // per layer: [side²][width of its input]
+  std::vector<std::vector<float>> own_;        // per layer: this cube's outputs
+  std::vector<Vote> votes_heard_;
+  Eigen::MatrixXf gathered_;                   // [columns][1 or 2]
+  Eigen::MatrixXf product_;
+  std::array<float, 2> logits_{};
+  std::array<bool, 2> legal_{};
+  Vote vote_, best_heard_;
+  bool best_changed_ = false;
+  std::vector<std::pair<int, Message>> outbox_;
+  long long multiply_adds_ = 0, undeliverable_ = 0;
+  int ttl_ = 0;
+};
+
+}  // namespace cubeswarm::swarm

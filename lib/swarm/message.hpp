@@ -1,0 +1,43 @@
+#pragma once
+// What cubes send each other over their face contacts. Every message travels one face per round (a
+// hop); messages for a cube that is not a face neighbour are relayed by the cubes on the route.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "graph/cell.hpp"
+
+namespace cubeswarm::swarm {
+
+struct Message {
+  enum class Kind : std::uint8_t {
+    kBeacon,      ///< discovery flood: "origin is at −displacement from you"
+    kActivation,  ///< a layer's outputs, for the cubes whose stencil holds the origin
+    kScore,       ///< local voting: the origin's best legal logit and its action
+    kConsensus,   ///< global voting: the best (score, action) the sender has heard of
+    kLockRequest, ///< asynchronous mode: the origin asks to be the only mover near the destination
+    kLockGrant,
+    kLockDeny,
+    kLockRelease,
+  };
+  Kind kind = Kind::kBeacon;
+  int origin = 0;              ///< the cube that wrote it
+  int destination = -1;        ///< −1: for the face neighbour only (floods)
+  int hops = 0;                ///< faces crossed so far
+  graph::Cell displacement{};  ///< beacon: holder − origin; unicast: origin − destination
+  int layer = 0;               ///< activation: index of the layer whose outputs these are
+  float score = 0;             ///< score, consensus: the best legal logit
+  int action = -1;             ///< score, consensus: its action (cube·2 + direction), −1: none
+  std::vector<float> payload;  ///< activation values
+
+  /// Size on the wire: an 8-byte header (kind, origin, destination, hops), plus 2 bytes of
+  /// displacement (beacons and unicasts), 1 byte of layer, 4 per float, 4 + 4 for score and action.
+  std::size_t bytes() const {
+    std::size_t n = 8 + 2;
+    if (kind == Kind::kActivation) n += 1 + 4 * payload.size();
+    if (kind == Kind::kScore || kind == Kind::kConsensus) n += 8;
+    return n;
+  }
+};
+
+}  // namespace cubeswarm::swarm
