@@ -16,5 +16,6 @@ add_library(cubeswarm_swarm
   sync_swarm.cpp
   swarm_episodes.cpp
   path_comparison.cpp
+  async_swarm.cpp
 )
 target_link_libraries(cubeswarm_swarm PUBLIC cubeswarm_controller nlohmann_json::nlohmann_json)

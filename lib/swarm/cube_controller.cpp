@@ -196,7 +196,7 @@ Vote CubeController::decide_candidate() {
   for (int d = 0; d < 2; ++d) {
     legal_[d] = env::legal_move(local, env::action_of(0, d), env::Connectivity::local(connectivity_radius_)).has_value();
     const Vote candidate{logits_[d], env::action_of(id_, d)};
-    if (legal_[d] && candidate.beats(vote_)) vote_ = candidate;
+    if (legal_[d] && !actuator_failed_ && candidate.beats(vote_)) vote_ = candidate;
   }
   return vote_;
 }
@@ -244,6 +244,14 @@ bool CubeController::wins_locally() const {
 int CubeController::known_within(int radius) const {
   return int(std::count_if(routes_.begin(), routes_.end(),
                            [&](const auto& entry) { return graph::chebyshev(entry.second.offset, {0, 0}) <= radius; }));
+}
+
+std::vector<std::pair<int, int>> CubeController::routes_within(int radius) const {
+  std::vector<std::pair<int, int>> out;
+  for (const auto& [cube, route] : routes_)
+    if (graph::chebyshev(route.offset, {0, 0}) <= radius) out.emplace_back(cube, route.hops);
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 std::size_t CubeController::buffer_bytes() const {

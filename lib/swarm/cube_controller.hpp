@@ -50,6 +50,8 @@ class CubeController {
   CubeController(const ControllerWeights& weights, int id, int window, int connectivity_radius);
 
   int id() const { return id_; }
+  /// A cube whose actuator failed still computes, relays and answers, but never votes for itself.
+  void set_actuator_failed(bool failed) { actuator_failed_ = failed; }
 
   // --- messages ---
   /// Messages to send, each with the face (graph::Face) it leaves on. The simulator empties it.
@@ -83,6 +85,8 @@ class CubeController {
   std::array<bool, 2> legal() const { return legal_; }
   /// Cubes known within Chebyshev `radius` (the cube itself excluded).
   int known_within(int radius) const;
+  /// The known cubes within Chebyshev `radius`, each with the hops of its route.
+  std::vector<std::pair<int, int>> routes_within(int radius) const;
   const std::vector<float>& activation(int layer) const { return own_[std::size_t(layer)]; }
   /// Bytes of buffers (map, stored inputs, activations), not counting the weights.
   std::size_t buffer_bytes() const;
@@ -118,6 +122,7 @@ class CubeController {
   std::vector<std::pair<int, Message>> outbox_;
   long long multiply_adds_ = 0, undeliverable_ = 0;
   int ttl_ = 0;
+  bool actuator_failed_ = false;
 };
 
 }  // namespace cubeswarm::swarm

@@ -13,16 +13,6 @@
 namespace cubeswarm::swarm {
 namespace {
 
-// Cells a move occupies while it happens: start, end and the cells its manoeuvre needs empty.
-std::vector<graph::Cell> footprint(const graph::Ensemble& ensemble, const env::Move& move) {
-  std::vector<graph::Cell> cells{move.from, move.to};
-  const env::Manoeuvre* m = env::first_fitting_manoeuvre(env::surrounding_word(ensemble, move.cube), move.direction);
-  if (m)
-    for (int bit = 0; bit < 24; ++bit)
-      if (m->empty >> bit & 1u) cells.push_back(move.from + env::surrounding_offset(bit));
-  return cells;
-}
-
 // Best vote minus the next best legal logit over the whole swarm (how near the arg-max was to a tie).
 float margin_of(const std::vector<CubeController>& cubes) {
   float best = -std::numeric_limits<float>::infinity(), second = best;
@@ -47,14 +37,12 @@ void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const s
       ++episode.globally_illegal;
       continue;
     }
-    prints.push_back(footprint(ensemble, *m));
+    prints.push_back(move_footprint(ensemble, *m));
     moves.push_back(*m);
   }
   for (std::size_t a = 0; a < prints.size(); ++a)
     for (std::size_t b = a + 1; b < prints.size(); ++b)
-      if (std::any_of(prints[a].begin(), prints[a].end(),
-                      [&](graph::Cell c) { return std::find(prints[b].begin(), prints[b].end(), c) != prints[b].end(); }))
-        ++episode.collisions;
+      episode.collisions += footprints_meet(prints[a], prints[b]);
   for (const env::Move& planned : moves) {
     const std::optional<env::Move> now = env::legal_move(ensemble, env::action_of(planned.cube, planned.direction), env::Connectivity::global());
     if (!now || now->to != planned.to) {
@@ -69,6 +57,30 @@ void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const s
 
 }  // namespace
 
+std::vector<graph::Cell> eval_start(const env::Target& target, std::uint64_t seed, int episode) {
+  env::Environment start(target);
+  env::Rng rng(env::derive_seed(seed, std::uint64_t(episode)));
+  env::start_episode(start, env::StartDistribution::random_growth(), rng, false);
+  return start.ensemble().positions();
+}
+
+bool frozen(const graph::Ensemble& ensemble) {
+  const std::vector<std::uint8_t> global = env::LegalMoves().compute(ensemble, env::Connectivity::global());
+  return std::find(global.begin(), global.end(), 1) == global.end();
+}
+
+std::vector<graph::Cell> move_footprint(const graph::Ensemble& ensemble, const env::Move& move) {
+  std::vector<graph::Cell> cells{move.from, move.to};
+  if (const env::Manoeuvre* m = env::first_fitting_manoeuvre(env::surrounding_word(ensemble, move.cube), move.direction))
+    for (int bit = 0; bit < 24; ++bit)
+      if (m->empty >> bit & 1u) cells.push_back(move.from + env::surrounding_offset(bit));
+  return cells;
+}
+
+bool footprints_meet(const std::vector<graph::Cell>& a, const std::vector<graph::Cell>& b) {
+  return std::any_of(a.begin(), a.end(), [&](graph::Cell c) { return std::find(b.begin(), b.end(), c) != b.end(); });
+}
+
 SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& target, const SwarmRunConfig& config) {
   if (config.episodes <= 0) throw std::invalid_argument("swarm: at least one episode");
   SwarmSummary summary;
@@ -78,21 +90,16 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
   summary.config.swarm = swarm.config();  // the radius resolved
   summary.vote_distance = swarm.vote_distance();
   const int n = target.size();
-  env::LegalMoves legal;
+  const int max_steps = config.max_steps > 0 ? config.max_steps : target.max_steps;
   for (int i = 0; i < config.episodes; ++i) {
-    // The start exactly as `eval` draws it.
-    env::Environment start(target, config.max_steps);
-    env::Rng rng(env::derive_seed(config.seed, std::uint64_t(i)));
-    env::start_episode(start, env::StartDistribution::random_growth(), rng, false);
     SwarmEpisode episode;
-    graph::Ensemble ensemble(start.ensemble().positions());
+    graph::Ensemble ensemble(eval_start(target, config.seed, i));
     env::OverlapTracker overlap(target.cells);
     overlap.reset(ensemble.positions());
     if (config.record_paths) episode.path.push_back(ensemble.positions());
-    const std::vector<std::uint8_t> global = legal.compute(ensemble, env::Connectivity::global());
-    episode.frozen = std::find(global.begin(), global.end(), 1) == global.end();
+    episode.frozen = frozen(ensemble);
     episode.success = overlap.value() == n;
-    for (int step = 0; !episode.success && !episode.frozen && step < start.max_steps(); ++step) {
+    for (int step = 0; !episode.success && !episode.frozen && step < max_steps; ++step) {
       const Decision decision = swarm.decide(ensemble);
       ++episode.decisions;
       episode.rounds += decision.traffic.rounds;
@@ -171,6 +178,7 @@ nlohmann::json to_json(const SwarmSummary& s) {
                    {"max_relay_hops", s.max_relay_hops},
                    {"stuck_episodes", s.stuck_episodes}};
   if (s.config.swarm.voting == Voting::kLocal) j["vote_distance"] = s.vote_distance;
+  if (s.config.swarm.voting == Voting::kLocal && s.config.swarm.gate >= 0) j["gate"] = s.config.swarm.gate;
   if (s.config.swarm.relay_hops > 0) j["relay_hops"] = s.config.swarm.relay_hops, j["missed_neighbours"] = s.missed_neighbours;
   if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;
   return j;

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "env/moves.hpp"
 #include "env/target.hpp"
 #include "graph/cell.hpp"
 #include "swarm/controller_weights.hpp"
@@ -47,6 +48,14 @@ struct SwarmSummary {
   long long multiply_adds_per_cube_per_decision = 0;
   std::vector<SwarmEpisode> results;
 };
+
+/// The start of eval's episode `episode`: random growth from stream derive_seed(seed, episode).
+std::vector<graph::Cell> eval_start(const env::Target& target, std::uint64_t seed, int episode);
+/// True when no legal move exists at all (global check): eval counts such starts apart.
+bool frozen(const graph::Ensemble& ensemble);
+/// Cells a move occupies while it happens: start, end and the cells its manoeuvre needs empty.
+std::vector<graph::Cell> move_footprint(const graph::Ensemble& ensemble, const env::Move& move);
+bool footprints_meet(const std::vector<graph::Cell>& a, const std::vector<graph::Cell>& b);
 
 SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& target, const SwarmRunConfig& config);
 

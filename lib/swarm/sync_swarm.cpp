@@ -76,9 +76,14 @@ SyncSwarm::SyncSwarm(const ControllerWeights& weights, SwarmConfig config)
   if (config_.connectivity_radius < 0) config_.connectivity_radius = weights.receptive_radius();
   if (config_.loss < 0 || config_.loss >= 1) throw std::invalid_argument("swarm: loss must be in [0, 1)");
   vote_distance_ = local_vote_distance(config_.connectivity_radius);
+  if (config_.vote_distance > 0 && config_.vote_distance < vote_distance_)
+    throw std::invalid_argument("swarm: voting distance " + std::to_string(config_.vote_distance) + " is below the safe " +
+                                std::to_string(vote_distance_) + " for connectivity radius " + std::to_string(config_.connectivity_radius));
+  vote_distance_ = std::max(vote_distance_, config_.vote_distance);
   window_ = std::max(2, config_.connectivity_radius);
   for (const ControllerLayer& layer : weights.layers) window_ = std::max(window_, layer.radius());
   if (config_.voting == Voting::kLocal) window_ = std::max(window_, vote_distance_);
+  window_ = std::max(window_, config_.lock_radius);
 }
 
 Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
@@ -89,7 +94,10 @@ Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
   }
   Decision decision;
   TrafficCounters& traffic = decision.traffic;
-  for (int i = 0; i < n; ++i) cubes_[std::size_t(i)].begin_decision(contacts_of(ensemble, i));
+  for (int i = 0; i < n; ++i) {
+    cubes_[std::size_t(i)].begin_decision(contacts_of(ensemble, i));
+    cubes_[std::size_t(i)].set_actuator_failed(std::size_t(i) < failed_.size() && failed_[std::size_t(i)]);
+  }
 
   decision.relay_hops = config_.relay_hops > 0 ? config_.relay_hops : hops_needed(ensemble, window_);
   for (CubeController& cube : cubes_) cube.start_discovery(decision.relay_hops);
@@ -106,18 +114,21 @@ Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
   }
   for (CubeController& cube : cubes_) cube.decide_candidate();
 
-  if (config_.voting == Voting::kGlobal) {
+  const bool gated = config_.voting == Voting::kLocal && config_.gate >= 0;
+  if (config_.voting == Voting::kGlobal || gated) {
     for (CubeController& cube : cubes_) cube.start_consensus();
     links_.run_rounds(ensemble, cubes_, face_diameter(ensemble), traffic, [](CubeController& cube) { cube.relay_consensus(); });
-    const Vote winner = cubes_[0].best_heard();
     for (const CubeController& cube : cubes_)
-      if (cube.best_heard().action != winner.action) throw std::logic_error("swarm: max-consensus did not agree");
-    if (winner.action >= 0) decision.actions.push_back(winner.action);
+      if (cube.best_heard().action != cubes_[0].best_heard().action) throw std::logic_error("swarm: max-consensus did not agree");
+  }
+  if (config_.voting == Voting::kGlobal) {
+    if (const Vote winner = cubes_[0].best_heard(); winner.action >= 0) decision.actions.push_back(winner.action);
   } else {
     for (CubeController& cube : cubes_) cube.send_vote(vote_distance_);
     links_.run_until_quiet(ensemble, cubes_, traffic);
     for (const CubeController& cube : cubes_)
-      if (cube.wins_locally()) decision.actions.push_back(cube.vote().action);
+      if (cube.wins_locally() && (!gated || cube.vote().score >= cube.best_heard().score - config_.gate))
+        decision.actions.push_back(cube.vote().action);
   }
   return decision;
 }

@@ -22,6 +22,8 @@
 //            empty (SPEC §2), all within Chebyshev 2 of its start; |a − b| ≥ 5 keeps those of a and b
 //            disjoint, so two moving cubes never meet.
 //            The simulator checks every round globally anyway (collisions, globally illegal moves).
+//   gated local — local voting, but only moves nearly as likely as the policy's best (SwarmConfig::gate);
+//            the gate costs the consensus flood's rounds, the safety argument is the same.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -41,6 +43,12 @@ struct SwarmConfig {
   Voting voting = Voting::kGlobal;
   int connectivity_radius = -1;  ///< the local rule's radius; −1: the network's receptive radius (as eval)
   int relay_hops = 0;            ///< discovery floods this many faces; 0: as many as the ensemble needs
+  int vote_distance = 0;         ///< local voting's d; 0: the smallest safe one (local_vote_distance), larger: fewer, surer moves
+  /// Local voting with a gate: the cubes also learn the best score S* (the max-consensus flood of global
+  /// voting), and a local winner moves only if its score is at least S* − gate, i.e. if the policy finds
+  /// its move at least e^−gate times as likely as its best one. < 0: no gate (pure local voting).
+  double gate = -1;
+  int lock_radius = 0;           ///< asynchronous mode: the map also covers the lock region (async_swarm.hpp)
   double loss = 0;               ///< per transmission; lost ones are sent again the next round
   std::uint64_t seed = 1;        ///< of the losses
 };
@@ -66,12 +74,15 @@ class SyncSwarm {
   int vote_distance() const { return vote_distance_; }
   int window() const { return window_; }
   const std::vector<CubeController>& cubes() const { return cubes_; }
+  /// Cubes whose actuator failed (they never vote for themselves); resized to the ensemble as needed.
+  void set_failed(const std::vector<char>& failed) { failed_ = failed; }
 
  private:
   const ControllerWeights& weights_;
   SwarmConfig config_;
   int vote_distance_, window_;
   std::vector<CubeController> cubes_;
+  std::vector<char> failed_;
   Links links_;
 };
 

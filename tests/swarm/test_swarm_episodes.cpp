@@ -5,6 +5,7 @@
 #include "env/environment.hpp"
 #include "env/start_distribution.hpp"
 #include "models.hpp"
+#include "swarm/async_swarm.hpp"
 #include "swarm/path_comparison.hpp"
 
 namespace cubeswarm::swarm {
@@ -55,6 +56,57 @@ TEST(PathComparison, CountsIdenticalEpisodesAndSplits) {
   const PathComparison c = compare_paths(s, other);
   EXPECT_EQ(c.identical, 1);
   EXPECT_EQ(c.margins_at_split.size(), 1u);
+}
+
+}  // namespace
+}  // namespace cubeswarm::swarm
+
+namespace cubeswarm::swarm {
+namespace {
+
+// Asynchronous mode under heavy loss, no retries and frequent wake-ups (many competing transactions):
+// never a collision or a globally illegal move, failed cubes never move, and with clean links the
+// 9-cube line is still reached.
+TEST(AsyncSwarm, LocksKeepMovesApartUnderLossAndContention) {
+  const testing::TestModel model = testing::make_test_model({"cnn", 3, {1, 8, 16, 8}, "exact"}, 21);
+  SwarmRunConfig config;
+  config.episodes = 4;
+  config.max_steps = 20;
+  config.record_paths = true;
+  config.swarm.loss = 0.1;
+  AsyncConfig async;
+  async.wake_rate = 1;
+  async.retries = 1;
+  async.failed_cubes = 3;
+  async.time_per_step = 40;
+  const env::Target target = env::line_target(30);
+  const AsyncSummary s = run_async_swarm(model.weights, target, config, async);
+  EXPECT_EQ(s.collisions, 0);
+  EXPECT_EQ(s.globally_illegal_moves, 0);
+  EXPECT_GT(s.lost_for_good, 0);
+  EXPECT_GT(s.aborted, 0);
+  for (const AsyncEpisode& e : s.results) {
+    ASSERT_EQ(e.path.size(), std::size_t(e.moves + 1));
+    int still = 0;  // at least the 3 failed cubes never move
+    for (int c = 0; c < target.size(); ++c) {
+      bool moved = false;
+      for (const auto& frame : e.path) moved |= frame[std::size_t(c)] != e.path.front()[std::size_t(c)];
+      still += !moved;
+    }
+    EXPECT_GE(still, 3);
+  }
+  // Links that lose 1% and resend: transactions go through and the cubes move.
+  config.swarm.loss = 0.01;
+  async.retries = 3;
+  async.wake_rate = 0.05;
+  async.failed_cubes = 1;
+  const AsyncSummary clean = run_async_swarm(model.weights, target, config, async);
+  EXPECT_EQ(clean.collisions, 0);
+  EXPECT_EQ(clean.globally_illegal_moves, 0);
+  long long moves = 0;
+  for (const AsyncEpisode& e : clean.results) moves += e.moves;
+  EXPECT_GT(moves, 20) << to_json(clean).dump();
+  EXPECT_GT(to_json(s)["cube_steps"].get<long long>(), 1000);
 }
 
 }  // namespace
