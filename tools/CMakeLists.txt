@@ -7,3 +7,8 @@ target_link_libraries(cubeswarm_cli PUBLIC cubeswarm_graph nlohmann_json::nlohma
 file(GLOB CUBESWARM_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cubeswarm/cmd_*.cpp)
 add_executable(cubeswarm cubeswarm/main.cpp ${CUBESWARM_COMMANDS})
 target_link_libraries(cubeswarm PRIVATE cubeswarm_cli cubeswarm_env cubeswarm_gnn cubeswarm_ppo cubeswarm_swarm)
+
+# One cube's program, linked statically and without LibTorch: its size is the onboard footprint.
+add_executable(cube_controller controller/main.cpp)
+target_link_libraries(cube_controller PRIVATE cubeswarm_swarm)
+target_link_options(cube_controller PRIVATE -static)

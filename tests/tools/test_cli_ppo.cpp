@@ -1,6 +1,7 @@
 // train / eval / repair / morph run as a user runs them, on a 4-cube target small enough for seconds.
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "support/cli_runner.hpp"
 
@@ -152,6 +153,84 @@ TEST(CliMorph, WritesTheAnimationOrNothing) {
   EXPECT_NE(run("morph --from line --models " + trained_dir() + " --out " + svg).status, 0);
   EXPECT_NE(stderr_text().find("cubes"), std::string::npos) << stderr_text();
   EXPECT_FALSE(fs::exists(svg));
+}
+
+// --- cubeswarm swarm and the stand-alone cube controller (lib/swarm, issue 12) ---
+
+TEST(CliSwarm, GlobalVotingEqualsEvalMoveForMove) {
+  const Result r = run("swarm --model " + trained_dir() + " --episodes 20 --compare-eval");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& c = j["compare_eval"];
+  EXPECT_EQ(c["episodes"], 20);
+  EXPECT_EQ(c["identical"].get<int>() + c["splits"].get<int>(), 20);
+  for (const auto& margin : c["margins_at_split"]) EXPECT_LT(margin.get<double>(), 1e-4);  // only near-ties part them
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_EQ(j["globally_illegal_moves"], 0);
+  for (const char* key : {"success_rate", "moves_per_cube", "makespan_per_cube", "rounds_per_cube",
+                          "messages_per_cube_per_decision", "bytes_per_cube_per_decision", "episodes"})
+    EXPECT_TRUE(j.contains(key)) << key;
+}
+
+TEST(CliSwarm, LocalAndAsynchronousRunsAndTheirAnimation) {
+  const std::string svg = temp_path("swarm.svg");
+  const Result local = run("swarm --model " + trained_dir() + " --voting local --episodes 10 --out " + svg);
+  ASSERT_EQ(local.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(local.out)["voting"], "local");
+  EXPECT_NE(file_text(svg).find("<svg"), std::string::npos);
+  const Result async = run("swarm --model " + trained_dir() + " --async --loss 0.01 --failed 1 --episodes 10");
+  ASSERT_EQ(async.status, 0) << stderr_text();
+  const nlohmann::json j = nlohmann::json::parse(async.out);
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_EQ(j["globally_illegal_moves"], 0);
+  EXPECT_GT(j["cube_steps"].get<long long>(), 0);
+}
+
+TEST(CliSwarm, BadOptionsAreUsageErrors) {
+  const std::string m = " --model " + trained_dir();
+  EXPECT_EQ(run("swarm" + m + " --voting both").status, 2);
+  EXPECT_EQ(run("swarm" + m + " --loss 1").status, 2);
+  EXPECT_EQ(run("swarm" + m + " --voting local --vote-distance 1").status, 2);
+  EXPECT_EQ(run("swarm" + m + " --async --gate 1").status, 2);
+  EXPECT_EQ(run("swarm" + m + " --voting local --compare-eval").status, 2);
+  EXPECT_EQ(run("swarm --model /nonexistent").status, 1);
+  EXPECT_EQ(run("swarm --help").status, 0);
+}
+
+// The controller binary computes what the policy command computes, links no LibTorch (static, no
+// c10/torch/at symbols) and fits OPS-SAT's 10 MB with this model's weights.
+TEST(CliSwarm, ControllerBinaryMatchesThePolicyWithoutLibTorch) {
+  const std::string weights = temp_path("controller.bin");
+  ASSERT_EQ(run("export-dense --model " + trained_dir() + "/model --format controller --out " + weights).status, 0);
+  const std::string view = temp_path("view.jsonl");
+  std::ofstream(view) << R"({"cells": [[1, 0], [1, 1], [0, 1]]})" << "\n" << "not json\n";
+  FILE* pipe = popen((std::string(CUBE_CONTROLLER_BINARY) + " " + weights + " < " + view).c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 2);  // the bad line was answered with an error
+  std::istringstream lines(out);
+  std::string first, second;
+  std::getline(lines, first), std::getline(lines, second);
+  const nlohmann::json mine = nlohmann::json::parse(first);
+  EXPECT_TRUE(nlohmann::json::parse(second).contains("error"));
+  const Result policy = run("policy --model " + trained_dir() + "/model", R"({"cells": [[0, 0], [1, 0], [1, 1], [0, 1]]})" "\n");
+  ASSERT_EQ(policy.status, 0);
+  const nlohmann::json want = nlohmann::json::parse(policy.out)["logits"][0];
+  for (int d = 0; d < 2; ++d) EXPECT_NEAR(mine["logits"][d].get<double>(), want[d].get<double>(), 1e-5);
+  EXPECT_LT(fs::file_size(CUBE_CONTROLLER_BINARY) + fs::file_size(weights), 10u << 20);
+  FILE* nm = popen(("nm -C " + std::string(CUBE_CONTROLLER_BINARY) + " | grep -cE 'c10::|torch::|at::Tensor'").c_str(), "r");
+  ASSERT_NE(nm, nullptr);
+  char count[32] = {0};
+  ASSERT_NE(fgets(count, sizeof count, nm), nullptr);
+  pclose(nm);
+  EXPECT_EQ(std::string(count), "0\n");
+  FILE* ldd = popen(("ldd " + std::string(CUBE_CONTROLLER_BINARY) + " 2>&1").c_str(), "r");
+  char kind[512] = {0};
+  ASSERT_NE(fgets(kind, sizeof kind, ldd), nullptr);
+  pclose(ldd);
+  EXPECT_NE(std::string(kind).find("not a dynamic executable"), std::string::npos) << kind;
 }
 
 }  // namespace
