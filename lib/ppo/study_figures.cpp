@@ -568,4 +568,39 @@ std::vector<std::string> write_scaling_figures(const std::vector<json>& rows, co
   return written;
 }
 
+std::vector<std::string> write_swarm_figures(const std::vector<json>& results, const std::string& out_dir) {
+  if (results.empty()) throw std::invalid_argument("no swarm results to draw");
+  // One series per voting mode, points sorted by N; null values (no success) are gaps.
+  std::map<std::string, std::map<double, const json*>> by_mode;
+  for (const json& r : results) {
+    if (!r.contains("cubes") || !r.contains("voting") || !r.contains("moves_per_round"))
+      throw std::invalid_argument("a swarm result without cubes, voting or moves_per_round");
+    const std::string mode = r["voting"].get<std::string>() + (r.contains("gate") ? " voting, gate " + r["gate"].dump() : " voting");
+    by_mode[mode][r["cubes"].get<double>()] = &r;
+  }
+  auto panel = [&](const std::string& title, const std::string& key, const std::string& y_label) {
+    Panel p{title, "cubes N", y_label, {}};
+    for (const auto& [mode, points] : by_mode) {
+      Series s{mode};
+      s.markers = true;
+      for (const auto& [n, r] : points) {
+        s.x.push_back(n);
+        s.y.push_back((*r)[key].is_number() ? (*r)[key].get<double>() : NAN);
+      }
+      p.series.push_back(std::move(s));
+    }
+    return p;
+  };
+  Panel parallel = panel("moves per round", "moves_per_round", "moves per round with a move (all episodes)");
+  parallel.y_from_zero = true;
+  Panel success = panel("success", "success_rate", "success rate");
+  success.y_top_at_least = 1;
+  success.y_from_zero = true;
+  Panel makespan = panel("makespan / moves", "makespan_ratio", "rounds with a move / moves (successes)");
+  makespan.y_from_zero = true;
+  fs::create_directories(out_dir);
+  return {write_svg(out_dir, "swarm-parallelism.svg",
+                    line_charts_svg({parallel, success, makespan}, "Decentralised runtime against N (same model, same starts)"))};
+}
+
 }  // namespace cubeswarm::ppo

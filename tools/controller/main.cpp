@@ -2,7 +2,7 @@
 // footprint). It loads the compact weights (`cubeswarm export-dense --format controller`) and answers
 // JSON lines on stdin: {"cells": [[dx, dy], ...]} — what the cube knows around it, itself at [0, 0]
 // (added if missing) — with {"logits": [ccw, cw], "legal": [ccw, cw], "vote": action or -1,
-// "multiply_adds": n, "messages": m} computed by the same controllers exchanging the same messages
+// "multiply_adds": n, "messages": m, "weight_bytes", "buffer_bytes"} computed by the same controllers exchanging the same messages
 // as in the swarm simulator, or {"error": ...} for a bad line (the batch goes on, exit 2 at the end).
 #include <iostream>
 #include <string>
@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
       const swarm::Decision d = swarm.decide(graph::Ensemble(cells));
       const swarm::CubeController& me = swarm.cubes()[0];
       out = {{"logits", me.logits()}, {"legal", me.legal()}, {"vote", me.vote().action},
-             {"multiply_adds", me.multiply_adds()}, {"messages", d.traffic.messages}};
+             {"multiply_adds", me.multiply_adds()}, {"messages", d.traffic.messages},
+             {"weight_bytes", weights.parameter_floats() * sizeof(float)}, {"buffer_bytes", me.buffer_bytes()}};
     } catch (const std::exception& e) {
       out = {{"error", e.what()}};
       bad = true;

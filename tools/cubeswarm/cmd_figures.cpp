@@ -24,6 +24,7 @@ int run_figures(int argc, char** argv) {
       "Prints {\"written\": [paths]} on stdout.",
       {{"results", "FILE.json[,…]", "results.json written by cubeswarm sweep (several with --scaling)", "runs/sweep/results.json"},
        {"scaling", "", "figures against N: success, moves, moves / lower bound and / planner, training cost"},
+       {"swarm", "DIR", "the decentralised runtime against N from the `cubeswarm swarm` results DIR/scale-*.json (docs/swarm.md)"},
        {"zero-shot", "DIR", "with --scaling: eval results (eval --out) of models run on other sizes, *.json"},
        {"runs", "DIR", "the sweep's --out holding the run directories (default: the folder of --results)"},
        {"out", "DIR", "where the figures go", "docs/figures"},
@@ -44,6 +45,22 @@ int run_figures(int argc, char** argv) {
       throw cli::InputError("--results " + path + " has no \"rows\" array (is it a sweep's results.json?)");
     return results["rows"].get<std::vector<nlohmann::json>>();
   };
+  if (auto dir = args.get_optional("swarm")) {
+    std::vector<std::string> paths;
+    for (const auto& entry : std::filesystem::directory_iterator(*dir))
+      if (entry.path().extension() == ".json" && entry.path().filename().string().rfind("scale-", 0) == 0) paths.push_back(entry.path().string());
+    std::sort(paths.begin(), paths.end());
+    std::vector<nlohmann::json> results;
+    for (const std::string& path : paths) results.push_back(read_json(path, "--swarm file"));
+    std::vector<std::string> written;
+    try {
+      written = ppo::write_swarm_figures(results, args.get("out"));
+    } catch (const std::invalid_argument& e) {
+      throw cli::InputError(std::string("--swarm: ") + e.what());
+    }
+    std::cout << nlohmann::json{{"written", written}}.dump() << "\n";
+    return 0;
+  }
   if (args.has("scaling")) {
     std::vector<nlohmann::json> rows, zero_shot;
     std::stringstream list(args.get("results"));
