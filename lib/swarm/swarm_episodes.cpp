@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 #include "env/environment.hpp"
@@ -99,6 +100,7 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
     if (config.record_paths) episode.path.push_back(ensemble.positions());
     episode.frozen = frozen(ensemble);
     episode.success = overlap.value() == n;
+    std::set<std::vector<graph::Cell>> seen{ensemble.positions()};
     for (int step = 0; !episode.success && !episode.frozen && step < max_steps; ++step) {
       const Decision decision = swarm.decide(ensemble);
       ++episode.decisions;
@@ -121,15 +123,21 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
       ++episode.rounds;  // the move itself
       if (config.record_paths) episode.path.push_back(ensemble.positions());
       episode.success = overlap.value() == n;
+      if (!episode.success && config.end_loops && !seen.insert(ensemble.positions()).second) {
+        episode.looped = true;
+        break;
+      }
     }
     summary.results.push_back(std::move(episode));
   }
 
   int counted = 0, successes = 0;
-  long long decisions = 0, messages = 0, bytes = 0, relays = 0;
+  long long decisions = 0, messages = 0, bytes = 0, relays = 0, moves = 0, move_rounds = 0;
   for (const SwarmEpisode& e : summary.results) {
     summary.frozen_starts += e.frozen;
     summary.stuck_episodes += e.stuck;
+    summary.looped_episodes += e.looped;
+    moves += e.moves, move_rounds += e.makespan;
     summary.collisions += e.collisions;
     summary.globally_illegal_moves += e.globally_illegal;
     summary.missed_neighbours += e.missed_neighbours;
@@ -151,6 +159,7 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
     *v = successes ? *v / successes : nan;
   summary.messages_per_cube_per_decision = decisions ? double(messages) / (double(decisions) * n) : nan;
   summary.bytes_per_cube_per_decision = decisions ? double(bytes) / (double(decisions) * n) : nan;
+  summary.moves_per_round = move_rounds ? double(moves) / double(move_rounds) : nan;
   summary.relay_share = messages ? double(relays) / double(messages) : nan;
   return summary;
 }
@@ -161,6 +170,7 @@ nlohmann::json to_json(const SwarmSummary& s) {
                    {"moves_per_cube", number(s.moves_per_cube)},
                    {"makespan_per_cube", number(s.makespan_per_cube)},
                    {"makespan_ratio", number(s.makespan_ratio)},
+                   {"moves_per_round", number(s.moves_per_round)},
                    {"rounds_per_cube", number(s.rounds_per_cube)},
                    {"messages_per_cube_per_decision", number(s.messages_per_cube_per_decision)},
                    {"bytes_per_cube_per_decision", number(s.bytes_per_cube_per_decision)},
@@ -176,7 +186,8 @@ nlohmann::json to_json(const SwarmSummary& s) {
                    {"loss", s.config.swarm.loss},
                    {"seed", s.config.seed},
                    {"max_relay_hops", s.max_relay_hops},
-                   {"stuck_episodes", s.stuck_episodes}};
+                   {"stuck_episodes", s.stuck_episodes},
+                   {"looped_episodes", s.looped_episodes}};
   if (s.config.swarm.voting == Voting::kLocal) j["vote_distance"] = s.vote_distance;
   if (s.config.swarm.voting == Voting::kLocal && s.config.swarm.gate >= 0) j["gate"] = s.config.swarm.gate;
   if (s.config.swarm.relay_hops > 0) j["relay_hops"] = s.config.swarm.relay_hops, j["missed_neighbours"] = s.missed_neighbours;

@@ -22,10 +22,13 @@ struct SwarmRunConfig {
   std::uint64_t seed = 1'000'000;  ///< as EvalConfig::seed
   int max_steps = 0;               ///< decisions per episode; 0 = the target's S_max
   bool record_paths = false;       ///< configurations after every round with a move
+  /// End an episode as failed when it returns to a configuration it had: the synchronous swarm decides
+  /// as a function of the configuration alone, so it would repeat the cycle until the step limit.
+  bool end_loops = true;
 };
 
 struct SwarmEpisode {
-  bool success = false, frozen = false, stuck = false;
+  bool success = false, frozen = false, stuck = false, looped = false;
   int moves = 0;               ///< sequential moves (all cubes)
   int makespan = 0;            ///< rounds in which at least one cube moved
   int decisions = 0;
@@ -42,9 +45,10 @@ struct SwarmSummary {
   int num_cubes = 0, vote_distance = 0;
   double success_rate = 0, moves_per_cube = 0, makespan_per_cube = 0, rounds_per_cube = 0;
   double makespan_ratio = 0;  ///< mean makespan / moves over successes
+  double moves_per_round = 0; ///< all episodes: moves / rounds with a move (parallelism, success or not)
   double messages_per_cube_per_decision = 0, bytes_per_cube_per_decision = 0, relay_share = 0;
   long long collisions = 0, globally_illegal_moves = 0, missed_neighbours = 0, decisions = 0;
-  int frozen_starts = 0, stuck_episodes = 0, max_relay_hops = 0;
+  int frozen_starts = 0, stuck_episodes = 0, looped_episodes = 0, max_relay_hops = 0;
   long long multiply_adds_per_cube_per_decision = 0;
   std::vector<SwarmEpisode> results;
 };

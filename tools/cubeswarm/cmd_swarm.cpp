@@ -83,6 +83,7 @@ int run_swarm(int argc, char** argv) {
   const bool compare = args.has("compare-eval");
   if (compare && config.swarm.voting != swarm::Voting::kGlobal) throw cli::UsageError("--compare-eval needs --voting global");
   config.record_paths = compare || args.has("out");
+  config.end_loops = !compare;  // eval's greedy runs a loop to the step limit: so must the path it is compared with
 
   const swarm::ControllerWeights weights = swarm::weights_from_dense_export(gnn::export_dense_file(dir + "/model"));
   if (args.has("async")) {
