@@ -10,5 +10,5 @@ target_link_libraries(cubeswarm PRIVATE cubeswarm_cli cubeswarm_env cubeswarm_gn
 
 # One cube's program, linked statically and without LibTorch: its size is the onboard footprint.
 add_executable(cube_controller controller/main.cpp)
-target_link_libraries(cube_controller PRIVATE cubeswarm_swarm)
+target_link_libraries(cube_controller PRIVATE cubeswarm_swarm cubeswarm_cli)
 target_link_options(cube_controller PRIVATE -static)

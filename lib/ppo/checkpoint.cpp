@@ -50,6 +50,8 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
   write_file_atomically((fs::path(out_dir) / "checkpoints" / "latest").string(), std::string(name) + "\n");
 }
 
+bool has_checkpoint(const std::string& out_dir) { return fs::exists(fs::path(out_dir) / "checkpoints" / "latest"); }
+
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
                                      torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator) {
   const fs::path root = fs::path(out_dir) / "checkpoints";

@@ -34,6 +34,8 @@ struct TrainingState {
 /// Writes out_dir/checkpoints/update-NNNNN/ and then points out_dir/checkpoints/latest at it.
 void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn::PolicyNetImpl& net,
                      torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator);
+/// True when out_dir/checkpoints/latest exists (a run killed before its first checkpoint has none).
+bool has_checkpoint(const std::string& out_dir);
 /// Restores the latest checkpoint into the given objects (built from the same config); throws
 /// std::runtime_error naming what is missing or inconsistent.
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,

@@ -112,7 +112,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   write_json_file(options.out_dir + "/config.json", to_json(config));
   TrainSummary summary;
   int first_update = 1;
-  if (options.resume) {
+  if (options.resume && has_checkpoint(options.out_dir)) {  // nothing to resume: from the beginning
     const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator);
     first_update = state.update + 1;
     if (config.curriculum) curriculum.load_state(state.curriculum);

@@ -49,7 +49,7 @@ struct UpdateLog {
 
 struct TrainOptions {
   std::string out_dir;   ///< model/, config.json, metrics.csv, curve.svg, checkpoints/
-  bool resume = false;   ///< continue from the latest checkpoint in out_dir
+  bool resume = false;   ///< continue from the latest checkpoint in out_dir (none there: start from the beginning)
   bool progress = true;  ///< progress line on stderr
   std::function<void(const UpdateLog&)> on_update;  ///< called after every update (tests, tools)
 };

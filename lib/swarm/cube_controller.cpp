@@ -43,18 +43,32 @@ void CubeController::begin_decision(const std::array<bool, 4>& contacts) {
   multiply_adds_ = 0;
 }
 
+void CubeController::flood(const Message& m, int except_face) {
+  for (int f = 0; f < 4; ++f)
+    if (contacts_[f] && f != except_face) {
+      Message copy = m;
+      if (m.kind == Message::Kind::kBeacon) copy.displacement = m.displacement + graph::kFaceOffsets[f];  // holder − origin
+      outbox_.emplace_back(f, std::move(copy));
+    }
+}
+
+void CubeController::send_within(int radius, const Message& m) {
+  for (const auto& [cube, route] : routes_)
+    if (graph::chebyshev(route.offset, {0, 0}) <= radius) {
+      Message copy = m;
+      copy.destination = cube;
+      unicast(std::move(copy), route.offset);
+    }
+}
+
 void CubeController::start_discovery(int ttl) {
   ttl_ = ttl;
   if (ttl <= 0) return;
-  for (int f = 0; f < 4; ++f)
-    if (contacts_[f]) {
-      Message beacon;
-      beacon.kind = Message::Kind::kBeacon;
-      beacon.origin = id_;
-      beacon.hops = 1;
-      beacon.displacement = graph::kFaceOffsets[f];
-      outbox_.emplace_back(f, std::move(beacon));
-    }
+  Message beacon;
+  beacon.kind = Message::Kind::kBeacon;
+  beacon.origin = id_;
+  beacon.hops = 1;
+  flood(beacon, -1);
 }
 
 void CubeController::unicast(Message message, graph::Cell destination_offset) {
@@ -75,13 +89,8 @@ void CubeController::receive(Message m, int face) {
     routes_.emplace(m.origin, Route{offset, face, m.hops});
     if (const int s = slot(offset); s >= 0) map_[std::size_t(s)] = m.origin;
     if (m.hops >= ttl_) return;
-    for (int f = 0; f < 4; ++f)
-      if (contacts_[f] && f != face) {
-        Message next = m;
-        next.hops += 1;
-        next.displacement = m.displacement + graph::kFaceOffsets[f];
-        outbox_.emplace_back(f, std::move(next));
-      }
+    m.hops += 1;
+    flood(m, face);
     return;
   }
   if (m.kind == Message::Kind::kConsensus) {
@@ -116,16 +125,12 @@ void CubeController::send_inputs_of(int layer) {
   const std::size_t width = std::size_t(input_width(layer));
   std::copy(mine.begin(), mine.end(), inputs_[std::size_t(layer)].begin() + std::ptrdiff_t(std::size_t(slot({0, 0})) * width));
   if (radius == 0) return;
-  for (const auto& [cube, route] : routes_)
-    if (graph::chebyshev(route.offset, {0, 0}) <= radius) {
-      Message m;
-      m.kind = Message::Kind::kActivation;
-      m.origin = id_;
-      m.destination = cube;
-      m.layer = layer - 1;
-      m.payload = mine;
-      unicast(std::move(m), route.offset);
-    }
+  Message m;
+  m.kind = Message::Kind::kActivation;
+  m.origin = id_;
+  m.layer = layer - 1;
+  m.payload = mine;
+  send_within(radius, m);
 }
 
 void CubeController::compute_layer(int l) {
@@ -210,30 +215,23 @@ void CubeController::start_consensus() {
 void CubeController::relay_consensus() {
   if (!best_changed_) return;
   best_changed_ = false;
-  for (int f = 0; f < 4; ++f)
-    if (contacts_[f]) {
-      Message m;
-      m.kind = Message::Kind::kConsensus;
-      m.origin = id_;
-      m.hops = 1;
-      m.score = best_heard_.score;
-      m.action = best_heard_.action;
-      outbox_.emplace_back(f, std::move(m));
-    }
+  Message m;
+  m.kind = Message::Kind::kConsensus;
+  m.origin = id_;
+  m.hops = 1;
+  m.score = best_heard_.score;
+  m.action = best_heard_.action;
+  flood(m, -1);
 }
 
 void CubeController::send_vote(int distance) {
   if (vote_.action < 0) return;  // without a legal move the cube cannot win and need not be heard
-  for (const auto& [cube, route] : routes_)
-    if (graph::chebyshev(route.offset, {0, 0}) <= distance) {
-      Message m;
-      m.kind = Message::Kind::kScore;
-      m.origin = id_;
-      m.destination = cube;
-      m.score = vote_.score;
-      m.action = vote_.action;
-      unicast(std::move(m), route.offset);
-    }
+  Message m;
+  m.kind = Message::Kind::kScore;
+  m.origin = id_;
+  m.score = vote_.score;
+  m.action = vote_.action;
+  send_within(distance, m);
 }
 
 bool CubeController::wins_locally() const {

@@ -103,6 +103,10 @@ class CubeController {
   };
   int slot(graph::Cell offset) const;  // index into the map window, −1 outside
   void unicast(Message message, graph::Cell destination_offset);
+  // A copy of `m` on every face in contact but `except_face` (a beacon's displacement grows by the face).
+  void flood(const Message& m, int except_face);
+  // A copy of `m` routed to every known cube within Chebyshev `radius`.
+  void send_within(int radius, const Message& m);
   int input_width(int layer) const;
 
   const ControllerWeights* weights_;

@@ -40,6 +40,18 @@ TEST(CliTrain, WritesModelConfigMetricsAndCurve) {
   EXPECT_EQ(nlohmann::json::parse(info.out)["family"], "rot");
 }
 
+// A run killed before its first checkpoint leaves nothing to resume: --resume then starts from the
+// beginning and ends exactly where a run without it does.
+TEST(CliTrain, ResumeWithNothingToResumeStartsFromTheBeginning) {
+  const std::string& dir = trained_dir();
+  const std::string root = fs::path(dir).parent_path().string(), out = root + "/resumed-from-nothing";
+  fs::remove_all(out);
+  fs::create_directories(out);  // as a killed run leaves it: a directory without checkpoints
+  const Result r = run("train --config " + root + "/config.json --out " + out + " --resume --quiet");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(file_text(out + "/model/model.pt"), file_text(dir + "/model/model.pt"));
+}
+
 TEST(CliTrain, BadConfigFileIsAUsageErrorAndWritesNothing) {
   const std::string out = ::testing::TempDir() + "cubeswarm_cli_progress_" + std::to_string(::getpid());
   const Result r = run("train --target line --channels 1,4,4,4 --steps 64 --threads 1 --out " + out +

@@ -169,6 +169,33 @@ graph::Ensemble ensemble_from_json(const nlohmann::json& query) {
   }
 }
 
+namespace {
+
+// nlohmann's parser recurses once per nesting level: a line of a million '[' would overflow the stack.
+// Queries are two levels deep; anything deeper than this is refused before parsing.
+constexpr int kMaxNesting = 64;
+
+bool nested_deeper_than(const std::string& line, int limit) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : line) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return true;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 int answer_json_lines(std::istream& in, std::ostream& out,
                       const std::function<nlohmann::json(const nlohmann::json& query)>& answer) {
   int status = 0;
@@ -177,17 +204,18 @@ int answer_json_lines(std::istream& in, std::ostream& out,
     nlohmann::json reply;
     const std::string where = "line " + std::to_string(number) + ": ";
     try {
+      if (nested_deeper_than(line, kMaxNesting))
+        throw InputError("nested deeper than " + std::to_string(kMaxNesting) + " levels");
       const nlohmann::json query = nlohmann::json::parse(line);
       reply = answer(query);
     } catch (const nlohmann::json::parse_error& e) {
       reply = {{"error", where + "not valid JSON (" + std::string(e.what()) + ")"}};
-    } catch (const InputError& e) {
-      reply = {{"error", where + e.what()}};
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::exception& e) {  // InputError, invalid_argument, a JSON value of the wrong type or range
       reply = {{"error", where + e.what()}};
     }
     if (reply.contains("error")) status = 2;
-    out << reply.dump() << '\n' << std::flush;
+    // An error message may quote the line's bytes, which need not be UTF-8: replaced, never a throw.
+    out << reply.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n' << std::flush;
   }
   return status;
 }

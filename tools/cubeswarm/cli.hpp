@@ -69,8 +69,9 @@ std::vector<graph::Cell> cells_from_json(const nlohmann::json& query);
 graph::Ensemble ensemble_from_json(const nlohmann::json& query);
 
 /// The batch-query contract: reads JSON lines from `in`; for each, writes `answer(query)` or
-/// `{"error": "line L: ..."}` (for InputError / std::invalid_argument from parsing or `answer`) as one
-/// line to `out`, flushed, in order. Returns 0 when every line was answered, 2 when any was rejected.
+/// `{"error": "line L: ..."}` (any byte sequence: not JSON, not UTF-8, nested too deep, values of the wrong
+/// type or range, or an exception from `answer`) as one line to `out`, flushed, in order. Returns 0 when
+/// every line was answered, 2 when any was rejected.
 int answer_json_lines(std::istream& in, std::ostream& out,
                       const std::function<nlohmann::json(const nlohmann::json& query)>& answer);
 
