@@ -86,7 +86,10 @@ void save_trained_model(const std::string& out_dir, const gnn::PolicyNet& net) {
 TrainConfig load_train_config(const std::string& out_dir) {
   const fs::path path = fs::path(out_dir) / "config.json";
   try {
-    return train_config_from_json(nlohmann::json::parse(read_text(path)));
+    nlohmann::json saved = nlohmann::json::parse(read_text(path));
+    // to_json omits reversal_coef exactly when it is 0 (also in runs from before it existed).
+    if (saved.is_object() && !saved.contains("reversal_coef")) saved["reversal_coef"] = 0;
+    return train_config_from_json(saved);
   } catch (const std::exception& e) {
     throw std::runtime_error("'" + path.string() + "' is not a training config: " + e.what());
   }

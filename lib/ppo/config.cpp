@@ -72,7 +72,8 @@ TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target
 nlohmann::json to_json(const TrainConfig& config) {
   nlohmann::json j;
   to_json(j, config);
-  // Written only when used, so the config.json of runs from before it existed stays what sweeps plan.
+  // Omitted exactly when 0, so the config.json of runs from before it existed (and grids that pin 0) stay
+  // what sweeps plan; load_train_config reads a missing key back as 0.
   if (config.reversal_coef == 0) j.erase("reversal_coef");
   return j;
 }

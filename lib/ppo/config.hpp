@@ -66,8 +66,10 @@ struct TrainConfig {
   // --- reversals ---
   /// Weight of the loss −log(1 − π(reverse | s)) on every rollout state whose previous move is in the
   /// rollout, `reverse` the action moving the same cube straight back (ppo/reversals.hpp): a shortest
-  /// reconfiguration never undoes its last move, and greedy loops are such 2-cycles. 0 = off.
-  double reversal_coef = 0;
+  /// reconfiguration never undoes its last move, and greedy loops are such 2-cycles. 0 = off. Default 1
+  /// since the 40-run grid with it (docs/ppo.md "After the grid"); a saved config.json omits the key
+  /// exactly when it is 0, so run directories from before it existed read back as 0.
+  double reversal_coef = 1;
 
   // --- run ---
   std::uint64_t seed = 0;

@@ -579,9 +579,11 @@ std::vector<std::string> write_swarm_figures(const std::vector<json>& results, c
     by_mode[mode][r["cubes"].get<double>()] = &r;
   }
   auto panel = [&](const std::string& title, const std::string& key, const std::string& y_label) {
-    Panel p{title, "cubes N", y_label, {}};
+    Panel p;
+    p.title = title, p.x_label = "cubes N", p.y_label = y_label;
     for (const auto& [mode, points] : by_mode) {
-      Series s{mode};
+      Series s;
+      s.label = mode;
       s.markers = true;
       for (const auto& [n, r] : points) {
         s.x.push_back(n);

@@ -212,15 +212,20 @@ TEST(Train, SeveralSizesResolveWithoutImitationAndEachSizeItsOwnLimit) {
   fs::remove_all(dir);
 }
 
-// The reversal loss: zero and unwritten when off (the configs of earlier runs stay as planned); on,
-// a positive loss every update, a different model from the same seed, and the share of steps that
-// moved a cube straight back logged either way (an untrained policy does so often).
+// The reversal loss (on by default): zero and unwritten when off (the configs of earlier runs stay as
+// planned, and read back as off); on, a positive loss every update, a different model from the same
+// seed, and the share of steps that moved a cube straight back logged either way (an untrained policy
+// does so often).
 TEST(Train, ReversalLossIsLoggedAndChangesTraining) {
+  EXPECT_EQ(TrainConfig{}.reversal_coef, 1);
+  EXPECT_EQ(train_config_from_json(nlohmann::json::object()).reversal_coef, 1) << "a user's config without the key";
   TrainConfig c = tiny_config();
   c.total_steps = 2 * 64 * 2;
+  c.reversal_coef = 0;
   const std::string off = fresh_dir("reversal_off"), on = fresh_dir("reversal_on");
   const TrainSummary plain = train(c, {off, false, false, {}});
   EXPECT_FALSE(to_json(c).contains("reversal_coef"));
+  EXPECT_EQ(load_train_config(off).reversal_coef, 0) << "a saved config without the key";
   c.reversal_coef = 0.5;
   EXPECT_EQ(to_json(c).at("reversal_coef"), 0.5);
   EXPECT_EQ(train_config_from_json(to_json(c)).reversal_coef, 0.5);
@@ -241,10 +246,17 @@ TEST(Train, ReversalLossIsLoggedAndChangesTraining) {
   fs::remove_all(on);
 }
 
-TEST(Train, ResumeWithoutCheckpointSaysSo) {
-  const std::string dir = fresh_dir("nockpt");
-  EXPECT_THROW(train(tiny_config(), {dir, true, false, {}}), std::runtime_error);
-  fs::remove_all(dir);
+// A run killed before its first checkpoint has nothing to resume: --resume starts from the beginning and
+// ends exactly where a run without it does (issue 14).
+TEST(Train, ResumeWithoutCheckpointStartsFromTheBeginning) {
+  const std::string resumed = fresh_dir("nockpt"), fresh = fresh_dir("nockpt_fresh");
+  train(tiny_config(), {resumed, true, false, {}});
+  train(tiny_config(), {fresh, false, false, {}});
+  const auto a = parameters_of(resumed), b = parameters_of(fresh);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "parameter " << i;
+  fs::remove_all(resumed);
+  fs::remove_all(fresh);
 }
 
 }  // namespace

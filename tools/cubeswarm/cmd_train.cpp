@@ -33,7 +33,7 @@ int run_train(int argc, char** argv) {
        {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
        {"anneal-lr", "on|off", "learning rate falls linearly to 0 over the run"},
        {"greedy-rows", "N", "imitation rows per minibatch from a greedy shadow environment (0 = off)"},
-       {"reversal", "COEF", "weight of the loss −log(1 − π(move straight back)) on every state after a move (0 = off)"},
+       {"reversal", "COEF", "weight of the loss −log(1 − π(move straight back)) on every state after a move (default 1; 0 = off)"},
        {"resume", "", "continue from the latest checkpoint in --out (none yet: start from the beginning)"},
        {"quiet", "", "no progress lines"},
        {"out", "DIR", "output directory"}})
