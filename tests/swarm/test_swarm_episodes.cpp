@@ -64,9 +64,9 @@ TEST(PathComparison, CountsIdenticalEpisodesAndSplits) {
 namespace cubeswarm::swarm {
 namespace {
 
-// Asynchronous mode under heavy loss, no retries and frequent wake-ups (many competing transactions):
-// never a collision or a globally illegal move, failed cubes never move, and with clean links the
-// 9-cube line is still reached.
+// Asynchronous mode under heavy loss (10%, one resend, so messages are lost for good), frequent wake-ups
+// (many competing transactions) and 3 failed cubes: never a collision or a globally illegal move, failed
+// cubes never move; with 1% loss and three resends the transactions go through and cubes move.
 TEST(AsyncSwarm, LocksKeepMovesApartUnderLossAndContention) {
   const testing::TestModel model = testing::make_test_model({"cnn", 3, {1, 8, 16, 8}, "exact"}, 21);
   SwarmRunConfig config;
