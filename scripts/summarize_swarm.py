@@ -51,8 +51,9 @@ print(f"collisions {totals['collisions']}, globally illegal moves {totals['globa
 print()
 print("| target | cubes | voting | success | moves per round | makespan / moves | rounds per cube | messages per cube per decision | bytes per cube per decision |")
 print("|---|---|---|---|---|---|---|---|---|")
-for path in sorted(glob.glob(os.path.join(keep, "scale-*.json")), key=lambda p: (json.load(open(p))["target"], json.load(open(p))["cubes"], p)):
-    r = json.load(open(path))
+scale = [json.load(open(p)) for p in glob.glob(os.path.join(keep, "scale-*.json"))]
+family = lambda r: r["target"].split(":")[0].split("*")[0]  # line:N, SHAPE*k
+for r in sorted(scale, key=lambda r: (family(r) != "line", family(r), r["cubes"], r["voting"], "gate" in r)):
     mode = r["voting"] + (f", gate {r['gate']:g}" if "gate" in r else "")
     print(f"| {r['target']} | {r['cubes']} | {mode} | {pct(r['success_rate'])} | {num(r['moves_per_round'])} | "
           f"{num(r['makespan_ratio'])} | {num(r['rounds_per_cube'], 1)} | {num(r['messages_per_cube_per_decision'], 1)} | "

@@ -575,7 +575,11 @@ std::vector<std::string> write_swarm_figures(const std::vector<json>& results, c
   for (const json& r : results) {
     if (!r.contains("cubes") || !r.contains("voting") || !r.contains("moves_per_round"))
       throw std::invalid_argument("a swarm result without cubes, voting or moves_per_round");
-    const std::string mode = r["voting"].get<std::string>() + (r.contains("gate") ? " voting, gate " + r["gate"].dump() : " voting");
+    // One series per shape family (line:N, SHAPE*k) and voting mode.
+    const std::string target = r.value("target", "");
+    const std::string family = target.substr(0, std::min(target.find(':'), target.find('*')));
+    const std::string mode = family + ", " + r["voting"].get<std::string>() +
+                             (r.contains("gate") ? " voting, gate " + r["gate"].dump() : " voting");
     by_mode[mode][r["cubes"].get<double>()] = &r;
   }
   auto panel = [&](const std::string& title, const std::string& key, const std::string& y_label) {

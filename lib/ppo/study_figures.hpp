@@ -48,7 +48,8 @@ std::vector<std::string> write_scaling_figures(const std::vector<nlohmann::json>
 
 /// The decentralised runtime against N (issue 12, docs/swarm.md), into out_dir: swarm-parallelism.svg
 /// (moves per round with a move, all episodes; success rate; makespan / moves over successes) with one
-/// series per voting mode. `results` are `cubeswarm swarm` objects (cubes, voting, gate when gated).
+/// series per shape family and voting mode. `results` are `cubeswarm swarm` objects (target, cubes,
+/// voting, gate when gated).
 /// Throws std::invalid_argument when an object lacks those fields or there are none.
 std::vector<std::string> write_swarm_figures(const std::vector<nlohmann::json>& results, const std::string& out_dir);
 

@@ -170,5 +170,26 @@ TEST_F(StudyFixture, ScalingFiguresDrawSeriesAgainstN) {
   EXPECT_THROW(write_scaling_figures({range}, {}, out), std::invalid_argument);
 }
 
+// Swarm results against N: one series per shape family and voting mode (a table*2 point at 36 cubes
+// does not overwrite the line's), null values (no success) left as gaps.
+TEST_F(StudyFixture, SwarmFiguresKeepFamiliesApart) {
+  std::vector<json> results;
+  for (int n : {16, 36})
+    for (const char* voting : {"local", "global"})
+      results.push_back({{"target", "line:" + std::to_string(n)}, {"cubes", n}, {"voting", voting},
+                         {"moves_per_round", std::string(voting) == "local" ? 2.5 : 1.0}, {"success_rate", 0.5},
+                         {"makespan_ratio", nullptr}});
+  results.push_back({{"target", "table*2"}, {"cubes", 36}, {"voting", "local"}, {"moves_per_round", 1.5},
+                     {"success_rate", 0.0}, {"makespan_ratio", nullptr}});
+  const std::string out = root + "/swarm";
+  const std::vector<std::string> written = write_swarm_figures(results, out);
+  ASSERT_EQ(written.size(), 1u);
+  const std::string svg = file_text(written[0]);
+  for (const char* label : {"line, local voting", "line, global voting", "table, local voting"})
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
+  EXPECT_THROW(write_swarm_figures({json{{"cubes", 9}}}, out), std::invalid_argument);
+  EXPECT_THROW(write_swarm_figures({}, out), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo
