@@ -28,7 +28,7 @@ for row in csv.DictReader(open("results/sweep-v2/results.csv")):
     if row["seed"] == "0":
         greedy[(row["target"], row["family"] + row["kernel"])] = float(row["success_rate"])
 
-print("| target | model | eval greedy | global: identical / splits (max margin) | local: success, moves/round, makespan/moves | gate 2: success, makespan/moves | async: success | async, 1% loss, 1 failed: success |")
+print("| target | model | eval greedy | global: success, identical / splits (max margin) | local: success, moves/round, makespan/moves | gate 2: success, makespan/moves | async: success | async, 1% loss, 1 failed: success |")
 print("|---|---|---|---|---|---|---|---|")
 totals = {"collisions": 0, "globally_illegal_moves": 0, "cube_steps": 0}
 for target in ["line", "table", "chair", "sunshield"]:
@@ -39,7 +39,7 @@ for target in ["line", "table", "chair", "sunshield"]:
                 for k in totals:
                     totals[k] += r.get(k, 0)
         cmp = g["compare_eval"] if g else None
-        split = "–" if not cmp else f"{cmp['identical']} / {cmp['splits']}" + (
+        split = "–" if not cmp else f"{pct(g['success_rate'])}, {cmp['identical']} / {cmp['splits']}" + (
             f" ({cmp['max_margin_at_split']:.1e})" if cmp["splits"] else "")
         print(f"| {target} | {model} | {pct(greedy.get((target, model)))} | {split} | "
               f"{pct(l and l['success_rate'])}, {num(l and l['moves_per_round'])}, {num(l and l['makespan_ratio'])} | "
