@@ -234,6 +234,7 @@ class Episode {
     moving_.emplace_back(now + 1, print);
     env::apply(ensemble_, *move);
     overlap_.move(move->from, move->to);
+    swarm_.moved(move->cube, move->to - move->from);
     ++result_.moves;
     if (record_paths_) result_.path.push_back(ensemble_.positions());
     recompute(now + 1);

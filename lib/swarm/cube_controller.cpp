@@ -198,10 +198,14 @@ Vote CubeController::decide_candidate() {
     if (map_[std::size_t(s)] >= 0 && map_[std::size_t(s)] != id_) cells.push_back({s % side_ - window_, s / side_ - window_});
   const graph::Ensemble local(cells);
   vote_ = Vote{};
+  const bool returning = no_return_ && just_moved_;
+  just_moved_ = false;
   for (int d = 0; d < 2; ++d) {
-    legal_[d] = env::legal_move(local, env::action_of(0, d), env::Connectivity::local(connectivity_radius_)).has_value();
+    const std::optional<env::Move> m = env::legal_move(local, env::action_of(0, d), env::Connectivity::local(connectivity_radius_));
+    legal_[d] = m.has_value();
     const Vote candidate{logits_[d], env::action_of(id_, d)};
-    if (legal_[d] && !actuator_failed_ && candidate.beats(vote_)) vote_ = candidate;
+    const bool back = returning && m && m->to == came_from_;
+    if (legal_[d] && !back && !actuator_failed_ && candidate.beats(vote_)) vote_ = candidate;
   }
   return vote_;
 }

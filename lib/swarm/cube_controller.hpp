@@ -52,6 +52,10 @@ class CubeController {
   int id() const { return id_; }
   /// A cube whose actuator failed still computes, relays and answers, but never votes for itself.
   void set_actuator_failed(bool failed) { actuator_failed_ = failed; }
+  /// No return (an option): the cube remembers its own last move, made by `displacement`, and at its next
+  /// decision does not vote for the move straight back (the 2-cycle the reversal loss trains against).
+  void set_no_return(bool on) { no_return_ = on; }
+  void moved(graph::Cell displacement) { came_from_ = graph::Cell{0, 0} - displacement, just_moved_ = true; }
 
   // --- messages ---
   /// Messages to send, each with the face (graph::Face) it leaves on. The simulator empties it.
@@ -127,6 +131,8 @@ class CubeController {
   long long multiply_adds_ = 0, undeliverable_ = 0;
   int ttl_ = 0;
   bool actuator_failed_ = false;
+  bool no_return_ = false, just_moved_ = false;
+  graph::Cell came_from_{};
 };
 
 }  // namespace cubeswarm::swarm

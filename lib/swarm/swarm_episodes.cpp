@@ -29,7 +29,8 @@ float margin_of(const std::vector<CubeController>& cubes) {
 
 // The round's moves, all at once: collisions between their footprints, then in cube order each checked
 // globally at its turn (a move that is illegal there is not made and counted).
-void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const std::vector<int>& actions, SwarmEpisode& episode) {
+void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const std::vector<int>& actions, SwarmEpisode& episode,
+                SyncSwarm& swarm) {
   std::vector<env::Move> moves;
   std::vector<std::vector<graph::Cell>> prints;
   for (int action : actions) {
@@ -52,6 +53,7 @@ void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const s
     }
     env::apply(ensemble, *now);
     overlap.move(now->from, now->to);
+    swarm.moved(now->cube, now->to - now->from);
     ++episode.moves;
   }
 }
@@ -118,7 +120,7 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
         episode.stuck = true;
         break;
       }
-      make_moves(ensemble, overlap, decision.actions, episode);
+      make_moves(ensemble, overlap, decision.actions, episode, swarm);
       ++episode.makespan;
       ++episode.rounds;  // the move itself
       if (config.record_paths) episode.path.push_back(ensemble.positions());
@@ -190,6 +192,7 @@ nlohmann::json to_json(const SwarmSummary& s) {
                    {"looped_episodes", s.looped_episodes}};
   if (s.config.swarm.voting == Voting::kLocal) j["vote_distance"] = s.vote_distance;
   if (s.config.swarm.voting == Voting::kLocal && s.config.swarm.gate >= 0) j["gate"] = s.config.swarm.gate;
+  if (s.config.swarm.no_return) j["no_return"] = true;
   if (s.config.swarm.relay_hops > 0) j["relay_hops"] = s.config.swarm.relay_hops, j["missed_neighbours"] = s.missed_neighbours;
   if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;
   return j;

@@ -90,7 +90,10 @@ Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
   const int n = ensemble.size();
   if (int(cubes_.size()) != n) {
     cubes_.clear();
-    for (int i = 0; i < n; ++i) cubes_.emplace_back(weights_, i, window_, config_.connectivity_radius);
+    for (int i = 0; i < n; ++i) {
+      cubes_.emplace_back(weights_, i, window_, config_.connectivity_radius);
+      cubes_.back().set_no_return(config_.no_return);
+    }
   }
   Decision decision;
   TrafficCounters& traffic = decision.traffic;

@@ -49,6 +49,7 @@ struct SwarmConfig {
   /// its move at least e^−gate times as likely as its best one. < 0: no gate (pure local voting).
   double gate = -1;
   int lock_radius = 0;           ///< asynchronous mode: the map also covers the lock region (async_swarm.hpp)
+  bool no_return = false;        ///< a cube does not vote to undo its own last move (CubeController::set_no_return)
   double loss = 0;               ///< per transmission; lost ones are sent again the next round
   std::uint64_t seed = 1;        ///< of the losses
 };
@@ -76,6 +77,8 @@ class SyncSwarm {
   const std::vector<CubeController>& cubes() const { return cubes_; }
   /// Cubes whose actuator failed (they never vote for themselves); resized to the ensemble as needed.
   void set_failed(const std::vector<char>& failed) { failed_ = failed; }
+  /// Tells `cube` that it moved by `displacement` (what its own actuator knows).
+  void moved(int cube, graph::Cell displacement) { cubes_[std::size_t(cube)].moved(displacement); }
 
  private:
   const ControllerWeights& weights_;

@@ -60,3 +60,40 @@ TEST(CubeController, DiagonalInputsArriveThroughRelays) {
 
 }  // namespace
 }  // namespace cubeswarm::swarm
+
+namespace cubeswarm::swarm {
+namespace {
+
+// No return: right after a cube moved, its vote is never the move straight back, where a plain swarm
+// with the same (random) weights votes for it for some of them; a decision later it may again.
+TEST(CubeController, NoReturnSkipsTheMoveStraightBackOnce) {
+  int plain_back = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const testing::TestModel model = testing::make_test_model({"cnn", 3, {1, 8, 8, 8}, "exact"}, seed);
+    SwarmConfig config;
+    config.no_return = true;
+    SyncSwarm swarm(model.weights, config), plain(model.weights, {});
+    graph::Ensemble ensemble({{0, 0}, {1, 0}, {2, 0}});
+    swarm.decide(ensemble);
+    // Cube 2 pivots from (2, 0) onto the middle cube; from there it can go back or on.
+    const std::optional<env::Move> up = env::legal_move(ensemble, env::action_of(2, 0), env::Connectivity::global());
+    ASSERT_TRUE(up.has_value());
+    env::apply(ensemble, *up);
+    swarm.moved(2, up->to - up->from);
+    swarm.decide(ensemble);
+    plain.decide(ensemble);
+    auto goes_back = [&](const Vote& v) {
+      if (v.action < 0 || env::cube_of(v.action) != 2) return false;
+      const std::optional<env::Move> next = env::legal_move(ensemble, v.action, env::Connectivity::global());
+      return next && next->to == up->from;
+    };
+    EXPECT_FALSE(goes_back(swarm.cubes()[2].vote())) << "seed " << seed << ": voted to undo its own last move";
+    plain_back += goes_back(plain.cubes()[2].vote());
+    swarm.decide(ensemble);  // the memory lasts one decision
+    EXPECT_EQ(swarm.cubes()[2].vote().action, plain.cubes()[2].vote().action) << "seed " << seed;
+  }
+  EXPECT_GT(plain_back, 0) << "no seed's plain vote went back: the test shows nothing";
+}
+
+}  // namespace
+}  // namespace cubeswarm::swarm

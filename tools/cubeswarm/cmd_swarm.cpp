@@ -40,6 +40,7 @@ int run_swarm(int argc, char** argv) {
        {"loss", "P", "probability that a link loses a transmission (sent again the next round)", "0"},
        {"vote-distance", "D", "local voting: a cube moves when it beats every cube within D (0: the smallest safe D)", "0"},
        {"gate", "G", "local voting: a winner moves only if its logit is within G of the best (a consensus flood); -1: off", "-1"},
+       {"no-return", "", "a cube does not vote to undo its own last move (local or global voting)"},
        {"relay-hops", "H", "discovery floods H faces (0: as many as the ensemble needs)", "0"},
        {"radius", "R", "connectivity radius of the cubes' legality check (default: the model's receptive radius)"},
        {"episodes", "N", "episodes", "500"},
@@ -69,6 +70,7 @@ int run_swarm(int argc, char** argv) {
   if (config.swarm.relay_hops < 0) throw cli::UsageError("--relay-hops must be >= 0");
   config.swarm.vote_distance = int(args.get_int("vote-distance"));
   config.swarm.gate = args.get_double("gate");
+  config.swarm.no_return = args.has("no-return");
   if (config.swarm.vote_distance < 0) throw cli::UsageError("--vote-distance must be >= 0");
   config.swarm.connectivity_radius = args.has("radius") ? int(args.get_int("radius")) : model.receptive_radius();
   if (config.swarm.connectivity_radius < 0) throw cli::UsageError("--radius must be >= 0");
