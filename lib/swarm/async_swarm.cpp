@@ -283,6 +283,7 @@ AsyncSummary run_async_swarm(const ControllerWeights& weights, const env::Target
   s.episodes = config.episodes;
   s.async = async;
   s.config = config;
+  s.lock_radius = Episode::lock_config(weights, config.swarm).lock_radius;
   int counted = 0, successes = 0;
   long long moves = 0, messages = 0, bytes = 0;
   for (int i = 0; i < config.episodes; ++i) {
@@ -290,7 +291,6 @@ AsyncSummary run_async_swarm(const ControllerWeights& weights, const env::Target
     if (frozen(graph::Ensemble(start))) continue;  // as eval: counted apart (never above 11 cubes here)
     Episode episode(weights, target, config, async, start, env::derive_seed(config.seed ^ 0xa5a5a5a5ULL, std::uint64_t(i)));
     const AsyncEpisode e = episode.run();
-    s.lock_radius = Episode::lock_config(weights, config.swarm).lock_radius;
     ++counted;
     s.wakes += e.wakes, s.transactions += e.transactions, s.aborted += e.aborted, s.lost_for_good += e.lost_for_good;
     s.collisions += e.collisions, s.globally_illegal_moves += e.globally_illegal;

@@ -15,11 +15,6 @@ constexpr std::int32_t kMaxDimension = 1 << 16;
 
 int blocks_of(ControllerLayer::Kind kind) { return kind == ControllerLayer::Kind::kPair ? 2 : 1; }
 
-// cnn/rot: single layers; mr: a split layer, then pairs.
-ControllerLayer::Kind kind_for(const std::string& family, std::size_t layer) {
-  if (family != "mr") return ControllerLayer::Kind::kSingle;
-  return layer == 0 ? ControllerLayer::Kind::kSplit : ControllerLayer::Kind::kPair;
-}
 
 void put_i32(std::ostream& out, std::int32_t v) {
   unsigned char b[4];
@@ -67,6 +62,11 @@ class Reader {
 
 }  // namespace
 
+ControllerLayer::Kind expected_layer_kind(const std::string& family, std::size_t layer) {
+  if (family != "mr") return ControllerLayer::Kind::kSingle;
+  return layer == 0 ? ControllerLayer::Kind::kSplit : ControllerLayer::Kind::kPair;
+}
+
 int ControllerWeights::receptive_radius() const {
   int r = 0;
   for (const ControllerLayer& layer : layers) r += layer.radius();
@@ -86,7 +86,7 @@ void ControllerWeights::validate() const {
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const ControllerLayer& layer = layers[l];
     const std::string where = "controller weights: layer " + std::to_string(l) + ": ";
-    if (layer.kind != kind_for(family, l)) throw std::invalid_argument(where + "kind does not fit family " + family);
+    if (layer.kind != expected_layer_kind(family, l)) throw std::invalid_argument(where + "kind does not fit family " + family);
     if (layer.kernel < 1 || layer.kernel % 2 == 0) throw std::invalid_argument(where + "kernel must be odd");
     if (layer.inputs != channels) throw std::invalid_argument(where + "takes " + std::to_string(layer.inputs) + " inputs, the previous layer gives " + std::to_string(channels));
     if (layer.matrix.rows() != layer.outputs ||
@@ -133,7 +133,7 @@ ControllerWeights read_controller_weights(std::istream& in, const std::string& w
     const std::int32_t kind = r.i32("layer kind");
     if (kind < 0 || kind > 2) r.fail("layer " + std::to_string(l) + ": unknown kind " + std::to_string(kind));
     layer.kind = ControllerLayer::Kind(kind);
-    if (layer.kind != kind_for(w.family, std::size_t(l))) r.fail("layer " + std::to_string(l) + ": kind " + std::to_string(kind) + " does not fit family " + w.family);
+    if (layer.kind != expected_layer_kind(w.family, std::size_t(l))) r.fail("layer " + std::to_string(l) + ": kind " + std::to_string(kind) + " does not fit family " + w.family);
     layer.kernel = r.dimension("kernel", 1);
     if (layer.kernel > 15) r.fail("layer " + std::to_string(l) + ": kernel " + std::to_string(layer.kernel) + " out of range");
     layer.inputs = r.dimension("inputs", 1);

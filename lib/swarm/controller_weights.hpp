@@ -33,6 +33,9 @@ struct ControllerLayer {
   int radius() const { return kernel / 2; }
 };
 
+/// The kind layer `layer` of a `family` network has: cnn/rot single layers; mr a split layer, then pairs.
+ControllerLayer::Kind expected_layer_kind(const std::string& family, std::size_t layer);
+
 struct ControllerWeights {
   std::string family;          ///< cnn, rot or mr
   bool paper_variant = false;  ///< mr: the paper's pair formula (no mirror in the y block)

@@ -55,8 +55,8 @@ ControllerWeights weights_from_dense_export(const nlohmann::json& j) {
     const nlohmann::json& src = layers[l];
     ControllerLayer layer;
     const std::string kind = src.value("kind", "");
-    layer.kind = kind == "pair" ? ControllerLayer::Kind::kPair : kind == "split" ? ControllerLayer::Kind::kSplit : ControllerLayer::Kind::kSingle;
-    if (kind != (mr ? (l == 0 ? "split" : "pair") : "single"))
+    layer.kind = expected_layer_kind(w.family, l);
+    if (kind != (layer.kind == ControllerLayer::Kind::kPair ? "pair" : layer.kind == ControllerLayer::Kind::kSplit ? "split" : "single"))
       throw std::invalid_argument(where + ": kind '" + kind + "' does not fit family " + w.family);
     const bool pair = layer.kind == ControllerLayer::Kind::kPair;
     const nlohmann::json& first = field(src, pair ? "weight0" : "weight", where);

@@ -113,9 +113,6 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
       episode.missed_neighbours += decision.missed_neighbours;
       episode.max_relay_hops = std::max(episode.max_relay_hops, decision.relay_hops);
       if (config.swarm.voting == Voting::kGlobal) episode.margins.push_back(margin_of(swarm.cubes()));
-      summary.multiply_adds_per_cube_per_decision = 0;
-      for (const CubeController& cube : swarm.cubes()) summary.multiply_adds_per_cube_per_decision += cube.multiply_adds();
-      summary.multiply_adds_per_cube_per_decision /= n;
       if (decision.actions.empty()) {
         episode.stuck = true;
         break;
@@ -133,6 +130,9 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
     summary.results.push_back(std::move(episode));
   }
 
+  // Every decision does the same dense products, so the last one's count is each one's.
+  for (const CubeController& cube : swarm.cubes()) summary.multiply_adds_per_cube_per_decision += cube.multiply_adds();
+  if (!swarm.cubes().empty()) summary.multiply_adds_per_cube_per_decision /= n;
   int counted = 0, successes = 0;
   long long decisions = 0, messages = 0, bytes = 0, relays = 0, moves = 0, move_rounds = 0;
   for (const SwarmEpisode& e : summary.results) {
