@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Tables of docs/swarm.md from results/swarm/ (scripts/swarm_study) and the greedy evaluation of the
-same models (results/sweep-v2/results.csv, seed 0)."""
+same models (seed 0 of a sweep's results.csv).
+usage: scripts/summarize_swarm.py [KEEP [RESULTS.csv]]   (default: results/swarm results/sweep-v2/results.csv)"""
 import csv
 import glob
 import json
@@ -8,6 +9,7 @@ import os
 import sys
 
 keep = sys.argv[1] if len(sys.argv) > 1 else "results/swarm"
+sweep_results = sys.argv[2] if len(sys.argv) > 2 else "results/sweep-v2/results.csv"
 
 
 def load(name):
@@ -24,7 +26,7 @@ def num(v, digits=2):
 
 
 greedy = {}
-for row in csv.DictReader(open("results/sweep-v2/results.csv")):
+for row in csv.DictReader(open(sweep_results)):
     if row["seed"] == "0":
         greedy[(row["target"], row["family"] + row["kernel"])] = float(row["success_rate"])
 
