@@ -13,14 +13,15 @@ namespace cubeswarm::env {
 VecEnv::VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps, StartDistribution start)
     : VecEnv(std::vector<Target>{std::move(target)}, num_envs, seed, max_steps, std::move(start)) {}
 
-VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, int max_steps, StartDistribution start)
+VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, int max_steps, StartDistribution start,
+               int first_env)
     : start_(std::move(start)), targets_(std::move(targets)), max_steps_(max_steps) {
   if (num_envs < 1) throw std::invalid_argument("VecEnv needs at least one environment");
   if (targets_.empty()) throw std::invalid_argument("VecEnv needs at least one target");
   start_.validate();
   for (int e = 0; e < num_envs; ++e) {
     envs_.emplace_back(targets_[0], max_steps);
-    rngs_.emplace_back(derive_seed(seed, std::uint64_t(e)));
+    rngs_.emplace_back(derive_seed(seed, std::uint64_t(first_env + e)));
     finals_.emplace_back(targets_[0].cells);
   }
   target_of_.assign(num_envs, 0);

@@ -33,8 +33,10 @@ class VecEnv {
          StartDistribution start = StartDistribution::random_growth());
   /// Several targets (e.g. one shape at several sizes): every episode first draws one uniformly from its
   /// environment's stream (with one target nothing is drawn, so the streams equal the constructor above).
+  /// `first_env` > 0: these are environments first_env, first_env + 1, … of a larger batch, drawing from
+  /// streams derive_seed(seed, first_env + e) (one rank's share in data-parallel training).
   VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, int max_steps = 0,
-         StartDistribution start = StartDistribution::random_growth());
+         StartDistribution start = StartDistribution::random_growth(), int first_env = 0);
 
   /// Takes effect at each environment's next (auto-)reset; the curriculum hook.
   void set_start_distribution(StartDistribution start);

@@ -51,9 +51,24 @@ at::Tensor MaskedCategorical::entropy() const {
 }
 
 at::Tensor MaskedCategorical::sample(std::optional<at::Generator> generator) const {
-  const at::Tensor probs = log_probs_.detach().exp();
-  return at::multinomial(probs, 1, false, generator ? c10::optional<at::Generator>(*generator) : c10::nullopt)
-      .squeeze(1);
+  return sample({0, log_probs_.size(0), log_probs_.size(1)}, generator);
+}
+
+at::Tensor MaskedCategorical::sample(const BatchRows& rows, std::optional<at::Generator> generator) const {
+  const std::int64_t graphs = log_probs_.size(0), width = log_probs_.size(1);
+  if (rows.first_row < 0 || rows.first_row + graphs > rows.total_rows || width > rows.total_width)
+    throw std::invalid_argument("MaskedCategorical::sample: " + std::to_string(graphs) + " rows of width " +
+                                std::to_string(width) + " do not fit at row " + std::to_string(rows.first_row) +
+                                " of a batch of " + std::to_string(rows.total_rows) + " × " +
+                                std::to_string(rows.total_width));
+  at::Tensor whole = at::zeros({rows.total_rows, rows.total_width}, log_probs_.options());
+  whole.select(1, 0).fill_(1);  // placeholder rows: the first action for sure
+  at::Tensor mine = whole.narrow(0, rows.first_row, graphs);
+  mine.zero_();
+  mine.narrow(1, 0, width).copy_(log_probs_.detach().exp());
+  return at::multinomial(whole, 1, false, generator ? c10::optional<at::Generator>(*generator) : c10::nullopt)
+      .squeeze(1)
+      .narrow(0, rows.first_row, graphs);
 }
 
 at::Tensor MaskedCategorical::mode() const { return log_probs_.detach().argmax(1); }

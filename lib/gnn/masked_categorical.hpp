@@ -1,5 +1,6 @@
 #pragma once
 // One categorical distribution per ensemble over its 2N actions, illegal actions masked out (SPEC §6).
+#include <cstdint>
 #include <optional>
 
 #include <ATen/core/Generator.h>
@@ -24,6 +25,17 @@ class MaskedCategorical {
   at::Tensor log_prob(const at::Tensor& actions) const;  // actions [B] int64 local index -> [B]
   at::Tensor entropy() const;                            // [B]
   at::Tensor sample(std::optional<at::Generator> generator = std::nullopt) const;  // [B] int64
+  /// These B graphs as rows [first_row, first_row + B) of a batch of `total_rows` graphs whose widest has
+  /// `total_width` actions (one rank's environments of a data-parallel rollout).
+  struct BatchRows {
+    std::int64_t first_row = 0, total_rows = 0, total_width = 0;
+  };
+  /// The actions sample() would draw for these rows if it sampled the whole batch: at::multinomial draws
+  /// its noise for every entry of the [total_rows, total_width] probabilities in order, and a row's draw
+  /// depends only on that noise and the row, so the other rows get a placeholder distribution (test
+  /// MaskedCategorical.RowsOfALargerBatchSampleAsTheWholeBatch). The whole batch ({0, B, width}) draws
+  /// exactly what sample() draws.
+  at::Tensor sample(const BatchRows& rows, std::optional<at::Generator> generator) const;  // [B] int64
   at::Tensor mode() const;                               // [B] int64, arg-max legal action
   const at::Tensor& log_probs() const { return log_probs_; }  // [B, width]
   const at::Tensor& mask() const { return mask_; }            // [B, width] bool

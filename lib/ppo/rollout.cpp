@@ -11,12 +11,15 @@
 namespace cubeswarm::ppo {
 RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuffer& buffer,
                               std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma,
-                              const Demonstrations& demonstrations) {
+                              const Demonstrations& demonstrations, const RolloutRanks& ranks) {
   torch::NoGradGuard no_grad;
   policy.net->eval();
   const env::OptimalSolver* labeller = demonstrations.labeller;
   env::VecEnv* greedy = labeller ? demonstrations.greedy_envs : nullptr;
   const int num_envs = envs.num_envs(), num_greedy = greedy ? greedy->num_envs() : 0;
+  Communicator single_process;
+  Communicator& communicator = ranks.ranks ? *ranks.ranks : single_process;
+  const EnvShare share = ranks.ranks ? ranks.share : EnvShare{0, num_envs, num_envs};
   RolloutResult result;
   std::vector<const graph::Ensemble*> current(num_envs + num_greedy), finals;
   std::vector<std::uint8_t> masks;  // both kinds of environment's masks side by side (with greedy rows)
@@ -69,7 +72,11 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       total = masks.size();
     }
     const gnn::MaskedCategorical dist(out.logits, mask_tensor(all_masks, 1, std::int64_t(total)), batch);
-    const torch::Tensor actions = dist.sample(generator).contiguous();
+    // Drawn as one batch of every rank's environments (then the greedy ones), padded to the widest.
+    torch::Tensor widest = torch::full({1}, dist.log_probs().size(1), torch::kInt64);
+    communicator.max(widest);
+    const gnn::MaskedCategorical::BatchRows rows{share.first, share.total + num_greedy, widest.item<std::int64_t>()};
+    const torch::Tensor actions = dist.sample(rows, generator).contiguous();
     const torch::Tensor log_prob = dist.log_prob(actions).to(torch::kFloat).contiguous();
     const torch::Tensor value = out.value.to(torch::kFloat).contiguous();
     for (int e = 0; e < num_envs; ++e) {
@@ -108,10 +115,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     }
     for (const env::EpisodeStats& episode : envs.finished_episodes()) {
       result.finished.push_back(episode);
-      ++result.episodes;
-      result.return_sum += episode.return_;
-      result.length_sum += episode.length;
-      result.successes += episode.success;
+      result.finished_steps.push_back(step);
     }
     result.env_seconds += seconds_since(t);
 

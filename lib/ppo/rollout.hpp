@@ -9,6 +9,7 @@
 #include "env/solver.hpp"
 #include "env/vec_env.hpp"
 #include "ppo/actor_critic.hpp"
+#include "ppo/communicator.hpp"
 #include "ppo/rollout_buffer.hpp"
 
 namespace cubeswarm::ppo {
@@ -17,8 +18,7 @@ struct RolloutResult {
   std::vector<float> last_values;  ///< V(state after the last step), per environment
   std::vector<float> last_dones;   ///< whether the last step ended the episode, per environment
   std::vector<env::EpisodeStats> finished;  ///< episodes finished during the rollout, in order
-  int episodes = 0;                ///< finished.size()
-  double return_sum = 0, length_sum = 0, successes = 0;
+  std::vector<int> finished_steps;  ///< the rollout step each of them finished in
   long long optimal_actions = 0;   ///< sampled actions that were optimal (with `labeller`)
   int greedy_episodes = 0;         ///< episodes of the greedy environments finished during the rollout
   double greedy_successes = 0;
@@ -42,8 +42,15 @@ struct Demonstrations {
   env::VecEnv* greedy_envs = nullptr;
   RolloutBuffer* greedy_buffer = nullptr;
 };
+/// Data-parallel rollouts (ppo/communicator.hpp): `envs` are environments [share.first, share.first +
+/// share.count) of share.total, and their actions are those one process stepping all of them would
+/// sample (the generator in the same state on every rank). Without `ranks`: one process, all of `envs`.
+struct RolloutRanks {
+  Communicator* ranks = nullptr;
+  EnvShare share;
+};
 RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuffer& buffer,
                               std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma,
-                              const Demonstrations& demonstrations = {});
+                              const Demonstrations& demonstrations = {}, const RolloutRanks& ranks = {});
 
 }  // namespace cubeswarm::ppo

@@ -1,9 +1,13 @@
 #include "ppo/trainer.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <utility>
 
 #include <torch/torch.h>
 
@@ -14,6 +18,7 @@
 #include "gnn/orthogonal_init.hpp"
 #include "gnn/policy_net.hpp"
 #include "ppo/checkpoint.hpp"
+#include "ppo/communicator.hpp"
 #include "ppo/flops.hpp"
 #include "ppo/gae.hpp"
 #include "ppo/metrics.hpp"
@@ -65,6 +70,55 @@ void log_curriculum_estimates(const StartCurriculum& curriculum, UpdateLog& log)
   log.random_growth_success = curriculum.random_growth_success();
 }
 
+// Every rank's arrays [n_steps][its environments] as the arrays [n_steps][total_envs] of the whole
+// rollout, in sample order (step · total_envs + env); several arrays in one exchange.
+std::vector<std::vector<float>> whole_rollout(Communicator& ranks, const std::vector<const std::vector<float>*>& mine,
+                                              int n_steps, int total_envs) {
+  std::string bytes;
+  for (const std::vector<float>* array : mine)
+    bytes.append(reinterpret_cast<const char*>(array->data()), array->size() * sizeof(float));
+  const std::vector<std::string> all = ranks.all_gather(bytes);
+  std::vector<std::vector<float>> whole(mine.size(), std::vector<float>(std::size_t(n_steps) * total_envs));
+  for (int r = 0; r < int(all.size()); ++r) {
+    const EnvShare share = env_share(total_envs, r, int(all.size()));
+    const char* from = all[r].data();
+    for (std::vector<float>& array : whole)
+      for (int step = 0; step < n_steps; ++step, from += share.count * sizeof(float))
+        std::memcpy(&array[std::size_t(step) * total_envs + share.first], from, share.count * sizeof(float));
+  }
+  return whole;
+}
+
+// The episodes all ranks finished during the rollout (EpisodeStats::env the global environment), in
+// the order one process stepping every environment finishes them: by step, then environment. The
+// curriculum's success windows depend on that order.
+std::vector<env::EpisodeStats> episodes_of_all_ranks(Communicator& ranks, const RolloutResult& rollout,
+                                                     const EnvShare& share) {
+  constexpr int kFields = 7;
+  std::vector<double> mine;
+  for (std::size_t k = 0; k < rollout.finished.size(); ++k) {
+    const env::EpisodeStats& e = rollout.finished[k];
+    mine.insert(mine.end(), {double(rollout.finished_steps[k]), double(share.first + e.env), e.return_, double(e.length),
+                             double(e.success), double(e.final_overlap), double(e.start_moves)});
+  }
+  std::vector<std::pair<int, env::EpisodeStats>> all;  // (step, episode)
+  for (const std::string& bytes : ranks.all_gather(std::string(reinterpret_cast<const char*>(mine.data()),
+                                                               mine.size() * sizeof(double)))) {
+    std::vector<double> fields(bytes.size() / sizeof(double));
+    std::memcpy(fields.data(), bytes.data(), bytes.size());
+    for (std::size_t f = 0; f < fields.size(); f += kFields)
+      all.push_back({int(fields[f]),
+                     {int(fields[f + 1]), fields[f + 2], int(fields[f + 3]), fields[f + 4] != 0, int(fields[f + 5]),
+                      int(fields[f + 6])}});
+  }
+  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+    return std::make_pair(a.first, a.second.env) < std::make_pair(b.first, b.second.env);
+  });
+  std::vector<env::EpisodeStats> episodes;
+  for (const auto& [step, episode] : all) episodes.push_back(episode);
+  return episodes;
+}
+
 std::string format_duration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
@@ -75,22 +129,33 @@ std::string format_duration(double seconds) {
 }  // namespace
 
 TrainSummary train(TrainConfig config, const TrainOptions& options) {
-  // ---- set-up: target, budget, environments, network, optimiser, storage ----
+  // ---- set-up: target, budget, this rank's environments, network, optimiser, storage ----
   validate(config);
+  Communicator single_process;
+  Communicator& ranks = options.ranks ? *options.ranks : single_process;
+  const bool writes_files = ranks.rank() == 0;
+  if (ranks.world_size() > 1 && (options.resume || config.imitation_greedy_rows > 0))
+    throw std::invalid_argument(
+        "training on several ranks supports neither resuming nor imitation_greedy_rows (the greedy shadow "
+        "environment); train on one rank for those");
   const std::vector<env::Target> targets = env::resolve_targets(config.target);
   const env::Target& target = targets.front();
   config = with_target_budget(std::move(config), targets);
   const int num_envs = config.num_envs, n_steps = config.n_steps;
   const long long steps_per_update = 1LL * n_steps * num_envs;
   const int num_updates = int((config.total_steps + steps_per_update - 1) / steps_per_update);
+  const int rollout_size = n_steps * num_envs;  // samples of all ranks, index step · num_envs + env
+  const EnvShare share = env_share(num_envs, ranks.rank(), ranks.world_size());
+  // This rank's buffer holds its samples, index step · share.count + (env − share.first).
+  auto local_sample = [&](int i) { return (i / num_envs) * share.count + i % num_envs - share.first; };
 
   torch::set_num_threads(config.threads);
   torch::manual_seed(config.seed);
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(config.seed);
 
   StartCurriculum curriculum(curriculum_settings(config));
-  env::VecEnv envs(targets, num_envs, config.seed, config.episode_steps,
-                   config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth());
+  env::VecEnv envs(targets, share.count, config.seed, config.episode_steps,
+                   config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth(), share.first);
   // Demonstrations: the exact solver labels every rollout state with its optimal moves.
   const std::shared_ptr<const env::OptimalSolver> labeller =
       config.imitation_coef > 0 ? env::cached_solver(target) : nullptr;
@@ -98,18 +163,20 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   gnn::orthogonal_init(*policy.net, config.seed);
   torch::optim::Adam optimizer(policy.net->parameters(),
                                torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps));
-  RolloutBuffer buffer(n_steps, num_envs, envs.max_cubes());
+  RolloutBuffer buffer(n_steps, share.count, envs.max_cubes());
   // Greedy shadow environment: the deployed (arg-max) policy's states, labelled for the imitation loss.
   const int greedy_rows = labeller ? config.imitation_greedy_rows : 0;
   env::VecEnv greedy_envs(target, 1, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
                           envs.start_distribution());
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, target.size());
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
-  std::vector<std::uint8_t> episode_start(num_envs, 1);
+  std::vector<std::uint8_t> episode_start(share.count, 1);
   std::vector<std::int64_t> reverse;  // per rollout sample: the move straight back (−1: none)
 
-  std::filesystem::create_directories(options.out_dir);
-  write_json_file(options.out_dir + "/config.json", to_json(config));
+  if (writes_files) {
+    std::filesystem::create_directories(options.out_dir);
+    write_json_file(options.out_dir + "/config.json", to_json(config));
+  }
   TrainSummary summary;
   int first_update = 1;
   if (options.resume && has_checkpoint(options.out_dir)) {  // nothing to resume: from the beginning
@@ -139,21 +206,24 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     const auto update_start = Clock::now();
 
     // ---- rollout: n_steps steps of every environment (labelled by the solver), then advantages by GAE ----
-    const RolloutResult rollout =
-        collect_rollout(policy, envs, buffer, episode_start, generator, float(config.gamma), demonstrations);
+    const RolloutResult rollout = collect_rollout(policy, envs, buffer, episode_start, generator, float(config.gamma),
+                                                  demonstrations, {&ranks, share});
     log.env_seconds = rollout.env_seconds;
     log.label_seconds = rollout.label_seconds;
     log.rollout_forward_seconds = rollout.forward_seconds;
     log.flops = forward_flops_per_node * double(rollout.forward_nodes);
-    log.episodes = rollout.episodes;
-    compute_gae(n_steps, num_envs, buffer.rewards.data(), buffer.values.data(), buffer.episode_starts.data(),
+    compute_gae(n_steps, share.count, buffer.rewards.data(), buffer.values.data(), buffer.episode_starts.data(),
                 rollout.last_values.data(), rollout.last_dones.data(), float(config.gamma),
                 float(config.gae_lambda), buffer.advantages.data(), buffer.returns.data());
-    log.explained_variance = explained_variance(buffer.values, buffer.returns);
+    // Every rank holds the whole rollout's values, returns and advantages: the statistics over the
+    // rollout and each minibatch's advantage normalisation are then those of one process.
+    const std::vector<std::vector<float>> whole =
+        whole_rollout(ranks, {&buffer.values, &buffer.returns, &buffer.advantages}, n_steps, num_envs);
+    const std::vector<float>& rollout_advantages = whole[2];
+    log.explained_variance = explained_variance(whole[0], whole[1]);
     label_reversals(buffer, reverse);
-    long long reversals = 0;
+    double reversals = 0;  // summed over the ranks with the other counts after the update
     for (int i = 0; i < buffer.size(); ++i) reversals += buffer.actions[i] == reverse[i];
-    log.reversal_share = double(reversals) / double(buffer.size());
 
     // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
     const double imitation_coef =
@@ -165,26 +235,43 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     std::vector<graph::Ensemble> observations;
     std::vector<const graph::Ensemble*> observation_ptrs;
     std::vector<std::uint8_t> masks, optimal;
+    std::vector<std::int64_t> own_rows;  // the minibatch's rows that are this rank's samples
     for (int epoch = 0; epoch < config.n_epochs; ++epoch) {
-      const torch::Tensor order = torch::randperm(buffer.size(), generator, torch::kInt64);
+      // The same permutation of the whole rollout on every rank (the generator is in the same state).
+      const torch::Tensor order = torch::randperm(rollout_size, generator, torch::kInt64);
       const std::int64_t* perm = order.data_ptr<std::int64_t>();
       // Greedy states for the imitation rows: a permutation per epoch, read cyclically.
       const torch::Tensor greedy_order =
           greedy_rows > 0 ? torch::randperm(greedy_buffer.size(), generator, torch::kInt64) : torch::Tensor();
       int greedy_cursor = 0;
-      for (int start = 0; start < buffer.size(); start += config.batch_size) {
-        const int B = std::min(config.batch_size, buffer.size() - start), rows = B + greedy_rows;
+      for (int start = 0; start < rollout_size; start += config.batch_size) {
+        const int B = std::min(config.batch_size, rollout_size - start);
         auto t = Clock::now();
+        // Advantages normalised over the whole minibatch, then this rank's rows of it: its own samples.
+        torch::Tensor minibatch_advantages = torch::empty({B});
+        own_rows.clear();
+        for (int b = 0; b < B; ++b) {
+          const int i = int(perm[start + b]);
+          minibatch_advantages.data_ptr<float>()[b] = rollout_advantages[i];
+          if (share.owns(i % num_envs)) own_rows.push_back(b);
+        }
+        if (B > 1)
+          minibatch_advantages =
+              (minibatch_advantages - minibatch_advantages.mean()) / (minibatch_advantages.std() + 1e-8);
+        // Each rank's loss is its rows' share of the minibatch means, so the gradients summed over the
+        // ranks are those of the whole minibatch (with one rank: share 1, the loss itself).
+        const int own = int(own_rows.size()), rows = own + greedy_rows;
+        const double share_of_minibatch = double(own) / B;
         observations.clear();
         observation_ptrs.clear();
         masks.clear();  // the rows' masks back to back (sizes may differ)
         optimal.clear();
         std::int64_t nodes = 0;
-        torch::Tensor actions = torch::empty({B}, torch::kInt64), reverse_actions = torch::empty({B}, torch::kInt64),
-                      old_log_prob = torch::empty({B}),
-                      advantages = torch::empty({B}), returns = torch::empty({B});
-        for (int b = 0; b < B; ++b) {
-          const int i = int(perm[start + b]);
+        torch::Tensor actions = torch::empty({own}, torch::kInt64), reverse_actions = torch::empty({own}, torch::kInt64),
+                      old_log_prob = torch::empty({own}), returns = torch::empty({own}),
+                      advantages = minibatch_advantages.index_select(0, torch::tensor(own_rows, torch::kInt64));
+        for (int b = 0; b < own; ++b) {
+          const int i = local_sample(int(perm[start + own_rows[b]]));
           const int n = buffer.num_cubes(i);
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(buffer.positions(i), buffer.positions(i) + n));
@@ -193,10 +280,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
           reverse_actions.data_ptr<std::int64_t>()[b] = reverse[i];
           old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
-          advantages.data_ptr<float>()[b] = buffer.advantages[i];
           returns.data_ptr<float>()[b] = buffer.returns[i];
         }
-        for (int b = B; b < rows; ++b) {
+        for (int b = own; b < rows; ++b) {
           const int i = int(greedy_order.data_ptr<std::int64_t>()[greedy_cursor++ % greedy_buffer.size()]);
           const int n = greedy_buffer.num_cubes(i);
           nodes += n;
@@ -205,59 +291,78 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + 2 * n);
         }
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
-        if (B > 1) advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
 
-        // PPO's terms on the first B rows (the rollout's samples); imitation on every row.
-        const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch);
-        const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), 1, std::int64_t(masks.size())), batch);
-        const torch::Tensor log_prob = dist.log_probs().narrow(0, 0, B).gather(1, actions.view({-1, 1})).squeeze(1);
-        const torch::Tensor ratio = torch::exp(log_prob - old_log_prob);
-        const torch::Tensor policy_loss =
-            -torch::min(advantages * ratio, advantages * torch::clamp(ratio, 1 - config.clip_range, 1 + config.clip_range))
-                 .mean();
-        const torch::Tensor value_loss = torch::mse_loss(out.value.narrow(0, 0, B), returns);
-        const torch::Tensor entropy_loss = -dist.entropy().narrow(0, 0, B).mean();
-        torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
-        // Imitation: raise the probability of the set of optimal moves (any shortest path will do).
-        torch::Tensor imitation_loss;
-        if (labeller) {
-          // One target when labelled (with_target_budget): rows of equal width, as dist.log_probs().
-          const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, 2 * target.size()).logical_not();
-          imitation_loss = -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean();
-          loss = loss + imitation_coef * imitation_loss;
-        }
-        // Reversals: lower the probability of moving the last cube straight back (rows that have one).
-        torch::Tensor reversal_loss;
-        if (config.reversal_coef > 0) {
-          const torch::Tensor has_reverse = reverse_actions.ge(0).to(torch::kFloat);
-          const torch::Tensor p_reverse =
-              dist.log_probs().narrow(0, 0, B).gather(1, reverse_actions.clamp_min(0).view({-1, 1})).squeeze(1).exp();
-          reversal_loss = -(torch::log1p(-p_reverse.clamp_max(1 - 1e-6)) * has_reverse).sum() / B;
-          loss = loss + config.reversal_coef * reversal_loss;
-        }
-        log.update_forward_seconds += seconds_since(t);
-
-        t = Clock::now();
+        // This rank's statistics of the minibatch, as its shares of them: approx KL, clip fraction,
+        // policy, value, entropy, imitation and reversal loss; and max |ratio − 1| over its rows.
+        std::array<double, 7> statistics{};
+        double ratio_error = 0;
         optimizer.zero_grad();
-        loss.backward();
-        log.backward_seconds += seconds_since(t);
+        if (own > 0) {  // a rank without samples in the minibatch adds zero gradients
+          // PPO's terms on the first `own` rows (the rollout's samples); imitation on every row.
+          const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch);
+          const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), 1, std::int64_t(masks.size())), batch);
+          const torch::Tensor log_prob = dist.log_probs().narrow(0, 0, own).gather(1, actions.view({-1, 1})).squeeze(1);
+          const torch::Tensor ratio = torch::exp(log_prob - old_log_prob);
+          const torch::Tensor policy_loss =
+              -torch::min(advantages * ratio,
+                          advantages * torch::clamp(ratio, 1 - config.clip_range, 1 + config.clip_range))
+                   .mean() *
+              share_of_minibatch;
+          const torch::Tensor value_loss = torch::mse_loss(out.value.narrow(0, 0, own), returns) * share_of_minibatch;
+          const torch::Tensor entropy_loss = -dist.entropy().narrow(0, 0, own).mean() * share_of_minibatch;
+          torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
+          // Imitation: raise the probability of the set of optimal moves (any shortest path will do).
+          torch::Tensor imitation_loss;
+          if (labeller) {
+            // One target when labelled (with_target_budget): rows of equal width, as dist.log_probs().
+            const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, 2 * target.size()).logical_not();
+            imitation_loss =
+                -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean() * share_of_minibatch;
+            loss = loss + imitation_coef * imitation_loss;
+          }
+          // Reversals: lower the probability of moving the last cube straight back (rows that have one).
+          torch::Tensor reversal_loss;
+          if (config.reversal_coef > 0) {
+            const torch::Tensor has_reverse = reverse_actions.ge(0).to(torch::kFloat);
+            const torch::Tensor p_reverse =
+                dist.log_probs().narrow(0, 0, own).gather(1, reverse_actions.clamp_min(0).view({-1, 1})).squeeze(1).exp();
+            reversal_loss = -(torch::log1p(-p_reverse.clamp_max(1 - 1e-6)) * has_reverse).sum() / B;
+            loss = loss + config.reversal_coef * reversal_loss;
+          }
+          log.update_forward_seconds += seconds_since(t);
+
+          t = Clock::now();
+          loss.backward();
+          log.backward_seconds += seconds_since(t);
+
+          torch::NoGradGuard no_grad;
+          const torch::Tensor log_ratio = log_prob - old_log_prob;
+          statistics = {((torch::exp(log_ratio) - 1) - log_ratio).mean().item<double>() * share_of_minibatch,
+                        ((ratio - 1).abs() > config.clip_range).to(torch::kFloat).mean().item<double>() *
+                            share_of_minibatch,
+                        policy_loss.item<double>(),
+                        value_loss.item<double>(),
+                        entropy_loss.item<double>(),
+                        labeller ? imitation_loss.item<double>() : 0,
+                        config.reversal_coef > 0 ? reversal_loss.item<double>() : 0};
+          ratio_error = (ratio - 1).abs().max().item<double>();
+        }
 
         t = Clock::now();
+        sum_gradients(ranks, policy.net->parameters());
         torch::nn::utils::clip_grad_norm_(policy.net->parameters(), config.max_grad_norm);
         optimizer.step();
         log.optimizer_seconds += seconds_since(t);
 
-        {
-          torch::NoGradGuard no_grad;
-          const torch::Tensor log_ratio = log_prob - old_log_prob;
-          log.approx_kl += ((torch::exp(log_ratio) - 1) - log_ratio).mean().item<double>();
-          log.clip_fraction += ((ratio - 1).abs() > config.clip_range).to(torch::kFloat).mean().item<double>();
-          if (minibatches == 0) log.first_ratio_error = (ratio - 1).abs().max().item<double>();
-          log.policy_loss += policy_loss.item<double>();
-          log.value_loss += value_loss.item<double>();
-          log.entropy_loss += entropy_loss.item<double>();
-          if (labeller) log.imitation_loss += imitation_loss.item<double>();
-          if (config.reversal_coef > 0) log.reversal_loss += reversal_loss.item<double>();
+        torch::Tensor summed = torch::tensor(std::vector<double>(statistics.begin(), statistics.end()), torch::kFloat64);
+        ranks.sum(summed);
+        double* const totals[] = {&log.approx_kl,    &log.clip_fraction,  &log.policy_loss,  &log.value_loss,
+                                  &log.entropy_loss, &log.imitation_loss, &log.reversal_loss};
+        for (std::size_t k = 0; k < statistics.size(); ++k) *totals[k] += summed.data_ptr<double>()[k];
+        if (minibatches == 0) {
+          torch::Tensor largest = torch::full({1}, ratio_error, torch::kFloat64);
+          ranks.max(largest);
+          log.first_ratio_error = largest.item<double>();
         }
         log.flops += 3 * forward_flops_per_node * double(nodes);
         ++minibatches;
@@ -267,14 +372,26 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                       &log.imitation_loss, &log.reversal_loss})
       *x /= minibatches;
 
-    // ---- bookkeeping: statistics, curriculum, log, checkpoint ----
+    // ---- bookkeeping: statistics of all ranks, curriculum, log, checkpoint (rank 0 writes) ----
+    torch::Tensor counts = torch::tensor({reversals, double(rollout.optimal_actions), log.flops}, torch::kFloat64);
+    ranks.sum(counts);
+    log.reversal_share = counts[0].item<double>() / double(steps_per_update);
+    log.flops = counts[2].item<double>();
+    const std::vector<env::EpisodeStats> finished = episodes_of_all_ranks(ranks, rollout, share);
+    double return_sum = 0, length_sum = 0, successes = 0;
+    for (const env::EpisodeStats& episode : finished) {
+      return_sum += episode.return_;
+      length_sum += episode.length;
+      successes += episode.success;
+    }
     const double nan = std::nan("");
-    log.episode_return = log.episodes ? rollout.return_sum / log.episodes : nan;
-    log.episode_length = log.episodes ? rollout.length_sum / log.episodes : nan;
-    log.success_rate = log.episodes ? rollout.successes / log.episodes : nan;
+    log.episodes = int(finished.size());
+    log.episode_return = log.episodes ? return_sum / log.episodes : nan;
+    log.episode_length = log.episodes ? length_sum / log.episodes : nan;
+    log.success_rate = log.episodes ? successes / log.episodes : nan;
     summary.steps += steps_per_update;
     log.steps = summary.steps;
-    log.optimal_action_share = labeller ? double(rollout.optimal_actions) / double(steps_per_update) : nan;
+    log.optimal_action_share = labeller ? counts[1].item<double>() / double(steps_per_update) : nan;
     log.labelled_states = (summary.log.empty() ? 0 : summary.log.back().labelled_states) +
                           (labeller ? steps_per_update + (greedy_rows > 0 ? n_steps : 0) : 0);
     log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
@@ -283,15 +400,15 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     summary.flops += log.flops;
 
     if (config.curriculum) {
-      for (const env::EpisodeStats& episode : rollout.finished) curriculum.record(episode.start_moves, episode.success);
+      for (const env::EpisodeStats& episode : finished) curriculum.record(episode.start_moves, episode.success);
       envs.set_start_distribution(curriculum.distribution());
       greedy_envs.set_start_distribution(curriculum.distribution());
     }
     log_curriculum_estimates(curriculum, log);
 
     summary.log.push_back(log);
-    write_metrics_csv(options.out_dir + "/metrics.csv", summary.log);
-    if (options.progress) {
+    if (writes_files) write_metrics_csv(options.out_dir + "/metrics.csv", summary.log);
+    if (options.progress && writes_files) {
       const double rate = double(summary.steps - (first_update - 1) * steps_per_update) / seconds_since(run_start);
       std::fprintf(stderr,
                    "[train] update %d/%d | %lld/%lld steps | %.0f steps/s | ETA %s | success %.0f%% of %d | "
@@ -305,7 +422,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       std::fprintf(stderr, " | moved back %.1f%%", 100 * log.reversal_share);
       std::fputc('\n', stderr);
     }
-    if ((config.checkpoint_every > 0 && update % config.checkpoint_every == 0) || update == num_updates)
+    // A checkpoint holds one process's environments: none with several ranks.
+    const bool checkpoint = (config.checkpoint_every > 0 && update % config.checkpoint_every == 0) || update == num_updates;
+    if (checkpoint && ranks.world_size() == 1)
       save_checkpoint(options.out_dir,
                       TrainingState{update, episode_start, curriculum.save_state(), greedy_envs.save_state()},
                       *policy.net, optimizer, envs, generator);
@@ -313,8 +432,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   }
 
   summary.seconds = summary.log.empty() ? 0 : summary.log.back().seconds;
-  save_trained_model(options.out_dir, policy.net);
-  write_training_curve_svg(options.out_dir + "/curve.svg", summary.log, config.target);
+  if (writes_files) {
+    save_trained_model(options.out_dir, policy.net);
+    write_training_curve_svg(options.out_dir + "/curve.svg", summary.log, config.target);
+  }
   return summary;
 }
 

@@ -11,6 +11,8 @@
 
 namespace cubeswarm::ppo {
 
+class Communicator;
+
 /// Perturbation levels logged in metrics.csv: m = 1, 2, 4, …, 64 (curriculum_max is at most 64).
 inline constexpr int kLoggedLevels = 7;
 
@@ -52,6 +54,10 @@ struct TrainOptions {
   bool resume = false;   ///< continue from the latest checkpoint in out_dir (none there: start from the beginning)
   bool progress = true;  ///< progress line on stderr
   std::function<void(const UpdateLog&)> on_update;  ///< called after every update (tests, tools)
+  /// Data-parallel training (ppo/communicator.hpp): this process is one rank of ranks->world_size(),
+  /// stepping its share of the environments; every rank takes the same steps on the same model and
+  /// rank 0 alone writes files and progress. nullptr: this process alone.
+  Communicator* ranks = nullptr;
 };
 
 struct TrainSummary {
@@ -64,6 +70,9 @@ struct TrainSummary {
 /// Trains as configured; writes out_dir/{model/, config.json, metrics.csv, curve.svg}
 /// and checkpoints. The same config (seed, threads) gives the same result, also across a resume.
 /// Throws std::invalid_argument for a bad config and std::runtime_error on I/O failure.
+/// With several ranks: the same result as one process up to float rounding (the gradients of each
+/// minibatch are summed in a different order); not supported, with an error saying so: resuming,
+/// checkpoints (none are written) and imitation_greedy_rows.
 TrainSummary train(TrainConfig config, const TrainOptions& options);
 
 }  // namespace cubeswarm::ppo

@@ -63,6 +63,33 @@ TEST(MaskedCategorical, SamplesOnlyLegalActionsReproducibly) {
   }
 }
 
+// A rank of a data-parallel rollout holds some rows of the batch and must draw what one process holding
+// all of them draws (ppo/communicator.hpp); the whole batch draws what at::multinomial draws.
+TEST(MaskedCategorical, RowsOfALargerBatchSampleAsTheWholeBatch) {
+  const std::vector<int> sizes{3, 6, 2, 5};
+  const Case whole = make_case(sizes, 5);
+  const MaskedCategorical all(whole.logits, whole.mask, whole.batch);
+  const std::int64_t width = all.log_probs().size(1);
+  for (int i = 0; i < 20; ++i) {
+    at::Generator a = at::make_generator<at::CPUGeneratorImpl>(11 + i), b = at::make_generator<at::CPUGeneratorImpl>(11 + i);
+    const torch::Tensor drawn = all.sample(a);
+    EXPECT_TRUE(torch::equal(drawn, at::multinomial(all.log_probs().exp(), 1, false, b).squeeze(1)));
+    for (const auto& [first, count] : std::vector<std::pair<int, int>>{{0, 2}, {1, 2}, {2, 2}, {3, 1}}) {
+      // Graphs first … first + count − 1 as a batch of their own, with the same logits and masks.
+      Case part;
+      for (int g = first; g < first + count; ++g)
+        part.ensembles.push_back(std::make_unique<graph::Ensemble>(testing::line_cells(sizes[g])));
+      part.batch = make_batch(testing::pointers(part.ensembles), 3);
+      const std::int64_t from = 2 * whole.batch.graph_offsets[first], to = 2 * whole.batch.graph_offsets[first + count];
+      const MaskedCategorical mine(whole.logits.reshape({-1}).slice(0, from, to), whole.mask.slice(0, from, to),
+                                   part.batch);
+      at::Generator c = at::make_generator<at::CPUGeneratorImpl>(11 + i);
+      EXPECT_TRUE(torch::equal(mine.sample({first, std::int64_t(sizes.size()), width}, c), drawn.slice(0, first, first + count)))
+          << "rows " << first << "+" << count << ", draw " << i;
+    }
+  }
+}
+
 TEST(MaskedCategorical, GraphWithoutLegalActionIsAnError) {
   Case c = make_case({3, 4, 2}, 4);
   c.mask.slice(0, 2 * 3, 2 * 7).fill_(false);

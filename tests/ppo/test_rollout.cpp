@@ -61,7 +61,7 @@ TEST(CollectRollout, BootstrapsTruncatedStepsOnly) {
     }
   }
   EXPECT_GT(truncations, 10);
-  EXPECT_GE(result.episodes, truncations);  // finished episodes include the truncated ones
+  EXPECT_GE(int(result.finished.size()), truncations);  // finished episodes include the truncated ones
 }
 
 // The imitation targets of every stored state are the solver's optimal moves of that state, computed
@@ -123,7 +123,7 @@ TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
   }
   EXPECT_LE(breaks, result.greedy_episodes);
   EXPECT_LE(breaks, n_steps / 40 + 1);
-  EXPECT_GT(result.episodes, 0);
+  EXPECT_GT(result.finished.size(), 0u);
   for (const env::EpisodeStats& episode : result.finished)
     EXPECT_TRUE(episode.start_moves == 0 || episode.start_moves == 1 || episode.start_moves == 4);
 }

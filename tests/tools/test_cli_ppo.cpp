@@ -1,6 +1,8 @@
 // train / eval / repair / morph run as a user runs them, on a 4-cube target small enough for seconds.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "support/cli_runner.hpp"
@@ -101,6 +103,93 @@ TEST(CliTrain, CurriculumAndDemonstrationsAreLoggedAndEvaluated) {
   ASSERT_TRUE(summary["optimal_move_share"].is_number());
   EXPECT_GE(summary["optimal_move_share"].get<double>(), 0);
   EXPECT_LE(summary["optimal_move_share"].get<double>(), 1);
+  fs::remove_all(root);
+}
+
+// metrics.csv as columns by name.
+std::map<std::string, std::vector<double>> metrics_columns(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::stringstream header(line); std::getline(header, line, ',');) names.push_back(line);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    for (const std::string& name : names) {
+      std::string cell;
+      std::getline(row, cell, ',');
+      columns[name].push_back(std::strtod(cell.c_str(), nullptr));
+    }
+  }
+  return columns;
+}
+
+std::string data_parallel_config(const std::string& root) {
+  fs::remove_all(root);
+  fs::create_directories(root);
+  std::ofstream(root + "/config.json") << R"({"target": "line", "model": {"family": "cnn", "kernel": 3,
+    "channels": [1, 8, 16, 8]}, "num_envs": 4, "n_steps": 32, "batch_size": 16, "n_epochs": 2, "episode_steps": 30,
+    "total_steps": 384, "curriculum_max": 4, "curriculum_window": 4, "threads": 1, "seed": 5})";
+  return root + "/config.json";
+}
+
+// `train --ranks 2` (two processes on loopback, ppo/communicator.hpp) against one process: every
+// metrics.csv column but the times to float rounding (tests/ppo/test_data_parallel.cpp tells which
+// are exact), one summary on stdout, files from rank 0 only.
+TEST(CliTrain, TwoLocalRanksTrainWhatOneProcessTrains) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_ranks_" + std::to_string(::getpid());
+  const std::string config = data_parallel_config(root);
+  const Result alone = run("train --config " + config + " --out " + root + "/alone --quiet");
+  ASSERT_EQ(alone.status, 0) << stderr_text();
+  const Result ranks = run("train --config " + config + " --ranks 2 --out " + root + "/ranks");
+  ASSERT_EQ(ranks.status, 0) << stderr_text();
+  ASSERT_EQ(ranks.lines().size(), 1u) << ranks.out;
+  EXPECT_EQ(ranks.lines()[0]["steps"], 384);
+  EXPECT_EQ(occurrences(stderr_text(), "[train] update 3/3"), 1) << "progress from rank 0 only";
+  const auto a = metrics_columns(root + "/ranks/metrics.csv"), b = metrics_columns(root + "/alone/metrics.csv");
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, values] : b) {
+    if (name == "seconds" || name == "steps_per_second" || name.find("_seconds") != std::string::npos) continue;
+    ASSERT_EQ(a.at(name).size(), values.size()) << name;
+    for (std::size_t u = 0; u < values.size(); ++u) {
+      if (std::isnan(values[u])) {
+        EXPECT_TRUE(std::isnan(a.at(name)[u])) << name << " of update " << u + 1;
+        continue;
+      }
+      EXPECT_NEAR(a.at(name)[u], values[u], 1e-5 * (1 + std::abs(values[u]))) << name << " of update " << u + 1;
+    }
+  }
+  EXPECT_TRUE(fs::exists(root + "/ranks/model/model.pt"));
+  EXPECT_FALSE(fs::exists(root + "/ranks/checkpoints"));
+  fs::remove_all(root);
+}
+
+// A rank whose partner stops fails at once with an error naming itself, instead of waiting forever:
+// rank 1 trains one update, rank 0 three.
+TEST(CliTrain, ARankWhosePartnerStopsFailsWithAClearError) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_rank_stops_" + std::to_string(::getpid());
+  const std::string config = data_parallel_config(root);
+  const std::string port = std::to_string(20000 + ::getpid() % 20000);
+  const std::string rank = " --world-size 2 --master-port " + port + " --rank-timeout 60 --quiet --config " + config;
+  const Result r = run("train --rank 1 --steps 128 --out " + root + "/one" + rank + " & " + CUBESWARM_BINARY +
+                       " train --rank 0 --out " + root + "/zero" + rank + "; status=$?; wait; exit $status");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(stderr_text().find("rank 0 of 2"), std::string::npos) << stderr_text();
+  EXPECT_NE(stderr_text().find("has one of them stopped?"), std::string::npos) << stderr_text();
+  fs::remove_all(root);
+}
+
+TEST(CliTrain, RanksRefuseWhatTheyDoNotSupport) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_ranks_refuse_" + std::to_string(::getpid());
+  const std::string config = data_parallel_config(root);
+  const Result r = run("train --config " + config + " --ranks 2 --greedy-rows 2 --out " + root + "/run --quiet");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(stderr_text().find("imitation_greedy_rows"), std::string::npos) << stderr_text();
+  EXPECT_NE(stderr_text().find("exited with status 1"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --ranks 0 --out " + root + "/never").status, 2);
+  EXPECT_EQ(run("train --ranks 2 --rank 1 --out " + root + "/never").status, 2);
+  EXPECT_EQ(run("train --rank 2 --world-size 2 --out " + root + "/never").status, 2);
   fs::remove_all(root);
 }
 

@@ -1,13 +1,67 @@
 // cubeswarm train: masked PPO for one target (SPEC §6), writing the model and its training record.
+#include <cstdlib>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "cubeswarm/cli.hpp"
+#include "cubeswarm/local_ranks.hpp"
 #include "cubeswarm/model_options.hpp"
 #include "ppo/config.hpp"
+#include "ppo/gloo_communicator.hpp"
 #include "ppo/trainer.hpp"
 
 namespace cubeswarm {
 namespace {
+
+// An integer environment variable, or nullopt when it is not set.
+std::optional<long long> integer_variable(const char* name) {
+  const char* text = std::getenv(name);
+  if (!text) return std::nullopt;
+  char* end = nullptr;
+  const long long value = std::strtoll(text, &end, 10);
+  if (*text == '\0' || *end != '\0') throw cli::UsageError(std::string(name) + " must be an integer, got '" + text + "'");
+  return value;
+}
+
+// This process's place in a data-parallel run: the options, else torchrun's variables (RANK, WORLD_SIZE,
+// MASTER_ADDR, MASTER_PORT), else Slurm's (SLURM_PROCID, SLURM_NTASKS: srun -n R starts R ranks); none
+// of them: a single process.
+ppo::RankAddress rank_address(const cli::ArgParser& args) {
+  ppo::RankAddress address;
+  std::optional<long long> rank = integer_variable("RANK"), world = integer_variable("WORLD_SIZE");
+  if (!world) rank = integer_variable("SLURM_PROCID"), world = integer_variable("SLURM_NTASKS");
+  if (args.has("rank")) rank = args.get_int("rank");
+  if (args.has("world-size")) world = args.get_int("world-size");
+  address.world_size = int(world.value_or(1));
+  address.rank = int(rank.value_or(0));
+  if (address.world_size < 1 || address.rank < 0 || address.rank >= address.world_size)
+    throw cli::UsageError("rank " + std::to_string(address.rank) + " does not exist among " +
+                          std::to_string(address.world_size) + " ranks (--rank, --world-size)");
+  if (const char* addr = std::getenv("MASTER_ADDR")) address.master_addr = addr;
+  if (args.has("master-addr")) address.master_addr = args.get("master-addr");
+  else if (!std::getenv("MASTER_ADDR") && address.world_size > 1 && integer_variable("SLURM_NNODES").value_or(1) > 1)
+    throw cli::UsageError("ranks on several hosts need rank 0's host in --master-addr or MASTER_ADDR, e.g. "
+                          "MASTER_ADDR=$(scontrol show hostnames \"$SLURM_JOB_NODELIST\" | head -n 1)");
+  address.master_port = int(integer_variable("MASTER_PORT").value_or(address.master_port));
+  if (args.has("master-port")) address.master_port = int(args.get_int("master-port"));
+  if (address.master_port < 1 || address.master_port > 65535)
+    throw cli::UsageError("--master-port must be in 1..65535, got " + std::to_string(address.master_port));
+  address.timeout_seconds = args.get_double("rank-timeout");
+  if (!(address.timeout_seconds > 0)) throw cli::UsageError("--rank-timeout must be positive");
+  return address;
+}
+
+// train's arguments without --ranks (and its value), for the ranks it starts.
+std::vector<std::string> arguments_without_ranks(int argc, char** argv) {
+  std::vector<std::string> kept;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--ranks") ++i;
+    else if (arg.rfind("--ranks=", 0) != 0) kept.push_back(arg);
+  }
+  return kept;
+}
 
 int run_train(int argc, char** argv) {
   cli::ArgParser args(
@@ -35,6 +89,12 @@ int run_train(int argc, char** argv) {
        {"greedy-rows", "N", "imitation rows per minibatch from a greedy shadow environment (0 = off)"},
        {"reversal", "COEF", "weight of the loss −log(1 − π(move straight back)) on every state after a move (default 1; 0 = off)"},
        {"resume", "", "continue from the latest checkpoint in --out (none yet: start from the beginning)"},
+       {"ranks", "R", "data-parallel training on R processes of this machine (each --threads threads; see docs/cluster.md)"},
+       {"rank", "I", "this process's rank in a data-parallel run (default: RANK, else SLURM_PROCID)"},
+       {"world-size", "R", "ranks in the run (default: WORLD_SIZE, else SLURM_NTASKS, else 1)"},
+       {"master-addr", "HOST", "rank 0's host, where the ranks meet (default: MASTER_ADDR, else 127.0.0.1)"},
+       {"master-port", "P", "the port they meet at (default: MASTER_PORT, else 29500)"},
+       {"rank-timeout", "S", "seconds a rank waits for the others before failing", "300"},
        {"quiet", "", "no progress lines"},
        {"out", "DIR", "output directory"}})
           options.push_back(o);
@@ -81,7 +141,22 @@ int run_train(int argc, char** argv) {
   options.out_dir = args.get("out");
   options.resume = args.has("resume");
   options.progress = !args.has("quiet");
+  if (args.has("ranks")) {
+    const long long ranks = args.get_int("ranks");
+    if (ranks < 1) throw cli::UsageError("--ranks must be at least 1");
+    if (args.has("rank") || args.has("world-size"))
+      throw cli::UsageError("--ranks starts the ranks itself: no --rank or --world-size with it");
+    if (ranks > 1) {
+      const int port = args.has("master-port") ? int(args.get_int("master-port")) : cli::free_loopback_port();
+      return cli::run_local_ranks(arguments_without_ranks(argc, argv), int(ranks), port);
+    }
+  }
+  const ppo::RankAddress address = args.has("ranks") ? ppo::RankAddress{} : rank_address(args);
+  std::unique_ptr<ppo::GlooCommunicator> ranks;
+  if (address.world_size > 1) ranks = std::make_unique<ppo::GlooCommunicator>(address);
+  options.ranks = ranks.get();
   const ppo::TrainSummary summary = ppo::train(config, options);
+  if (address.rank != 0) return 0;
   const ppo::UpdateLog& last = summary.log.back();
   std::cout << nlohmann::json{{"out", options.out_dir},
                               {"steps", summary.steps},
