@@ -18,8 +18,6 @@ find_package(Torch REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
-# Data shipped with the project (built-in target shapes, configs) is located relative to the source tree.
-add_compile_definitions(CUBESWARM_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 
 add_subdirectory(lib/graph)
 add_subdirectory(lib/env)
