@@ -1,13 +1,16 @@
 include(GoogleTest)
 # One test executable per library, sources mirroring lib/. Tests that take more than a few seconds
-# live in *_slow executables and carry the ctest label "slow".
+# live in *_slow executables and carry the ctest label "slow"; LABEL gives another (e.g. "slurm").
 function(cubeswarm_test name)
-  cmake_parse_arguments(T "SLOW" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SLOW" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/tests)
   if(T_SLOW)
-    gtest_discover_tests(${name} PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+    set(T_LABEL slow)
+  endif()
+  if(T_LABEL)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()

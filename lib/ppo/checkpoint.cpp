@@ -25,6 +25,15 @@ std::string read_text(const fs::path& path) {
   return ss.str();
 }
 
+// Through memory, a temporary file and a rename, as every file a run writes: a kill leaves the old
+// file or the new one, never part of one.
+template <class Serialize>
+void save_archive_atomically(const fs::path& path, Serialize&& serialize) {
+  std::ostringstream bytes;
+  serialize(bytes);
+  write_file_atomically(path.string(), bytes.str());
+}
+
 }  // namespace
 
 void write_json_file(const std::string& path, const nlohmann::json& j) { write_file_atomically(path, j.dump(2) + "\n"); }
@@ -35,13 +44,13 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
   std::snprintf(name, sizeof name, "update-%05d", state.update);
   const fs::path dir = fs::path(out_dir) / "checkpoints" / name;
   fs::create_directories(dir);
-  {
+  save_archive_atomically(dir / "model.pt", [&](std::ostream& out) {
     torch::serialize::OutputArchive archive;
     net.save(archive);
-    archive.save_to((dir / "model.pt").string());
-  }
-  torch::save(optimizer, (dir / "optimizer.pt").string());
-  torch::save(generator.get_state(), (dir / "generator.pt").string());
+    archive.save_to(out);
+  });
+  save_archive_atomically(dir / "optimizer.pt", [&](std::ostream& out) { torch::save(optimizer, out); });
+  save_archive_atomically(dir / "generator.pt", [&](std::ostream& out) { torch::save(generator.get_state(), out); });
   write_file_atomically((dir / "environments.txt").string(), envs.save_state());
   write_file_atomically((dir / "curriculum.txt").string(), state.curriculum);
   write_file_atomically((dir / "greedy-environments.txt").string(), state.greedy_environments);
@@ -51,6 +60,8 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
 }
 
 bool has_checkpoint(const std::string& out_dir) { return fs::exists(fs::path(out_dir) / "checkpoints" / "latest"); }
+
+void remove_checkpoints(const std::string& out_dir) { fs::remove_all(fs::path(out_dir) / "checkpoints"); }
 
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
                                      torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator) {

@@ -36,6 +36,9 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
                      torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator);
 /// True when out_dir/checkpoints/latest exists (a run killed before its first checkpoint has none).
 bool has_checkpoint(const std::string& out_dir);
+/// Removes out_dir/checkpoints: a run started afresh must not leave an earlier run's checkpoints where a
+/// later resume would take them for its own (before its first checkpoint, `latest` would name theirs).
+void remove_checkpoints(const std::string& out_dir);
 /// Restores the latest checkpoint into the given objects (built from the same config); throws
 /// std::runtime_error naming what is missing or inconsistent.
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <ATen/Parallel.h>
+
 #include "env/target.hpp"
 #include "graph/file_io.hpp"
 #include "ppo/checkpoint.hpp"
@@ -309,6 +311,9 @@ bool run_finished(const SweepRun& run) { return finished_row(run).has_value(); }
 
 void execute_run(const SweepRun& run, bool progress) {
   const SweepGrid& grid = *run.grid;
+  // Evaluations at the run's thread count too, also when an earlier process did the training:
+  // results are reproducible per thread count, and a resumed sweep must give the same table.
+  at::set_num_threads(run.config.threads);
   const json planned = to_json(run.config);
   const std::string config_path = run.dir + "/config.json";
   const bool trained = is_file(trained_model_dir(run.dir) + "/model.json");

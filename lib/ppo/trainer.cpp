@@ -116,11 +116,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator);
     first_update = state.update + 1;
     if (config.curriculum) curriculum.load_state(state.curriculum);
-    if (greedy_rows > 0) greedy_envs.load_state(state.greedy_environments);
+    greedy_envs.load_state(state.greedy_environments);  // also when unused: the next checkpoint saves it
     episode_start = state.episode_start;
     summary.log = read_metrics_csv(options.out_dir + "/metrics.csv", state.update);
     if (!summary.log.empty()) summary.steps = summary.log.back().steps, summary.seconds = summary.log.back().seconds;
   } else {
+    remove_checkpoints(options.out_dir);
     envs.reset();
     greedy_envs.reset();
   }
@@ -313,8 +314,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   }
 
   summary.seconds = summary.log.empty() ? 0 : summary.log.back().seconds;
-  save_trained_model(options.out_dir, policy.net);
+  // The model last: the sweep takes its presence for a finished training.
   write_training_curve_svg(options.out_dir + "/curve.svg", summary.log, config.target);
+  save_trained_model(options.out_dir, policy.net);
   return summary;
 }
 

@@ -1,12 +1,14 @@
 // cubeswarm sweep: a grid of trainings and evaluations (the paper's study), resumable, in parallel
 // child processes or as a Slurm job array, with one results table.
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -111,15 +113,21 @@ class SweepDriver {
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    pid_t pid = 0;
-    // The running binary itself, even when a rebuild has replaced the file at its path meanwhile.
-    const int error = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (error != 0) throw std::runtime_error("cannot start " + command.front() + ": " + std::strerror(error));
+    const pid_t driver = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("cannot start " + command.front() + ": " + std::strerror(errno));
+    if (pid == 0) {  // only async-signal-safe calls until exec
+      // A child must not outlive a killed driver: it would go on writing the run directory that the
+      // rerun's own child for the same run then writes too.
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != driver) ::_exit(127);
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (fd < 0 || ::dup2(fd, STDOUT_FILENO) < 0 || ::dup2(fd, STDERR_FILENO) < 0) ::_exit(127);
+      // The running binary itself, even when a rebuild has replaced the file at its path meanwhile.
+      ::execve("/proc/self/exe", argv.data(), environ);
+      const char message[] = "[sweep] cannot execute /proc/self/exe\n";
+      [[maybe_unused]] const ssize_t ignored = ::write(STDERR_FILENO, message, sizeof message - 1);
+      ::_exit(127);
+    }
     std::fprintf(stderr, "[sweep] run %d started: %s (log %s)\n", index, run.dir.c_str(), log.c_str());
     return pid;
   }
@@ -174,6 +182,7 @@ int run_sweep(int argc, char** argv) {
        {"only", "I", "run only run I of the plan (what each parallel job and Slurm task does); no table"},
        {"collect", "", "write the results table from the finished runs, run nothing"},
        {"emit", "slurm", "write OUT/sweep.slurm, a Slurm job-array script for the grid, instead of running it"},
+       {"resume", "", "what a sweep always does (finished runs skipped, interrupted ones resumed); accepted as train's"},
        {"quiet", "", "no training progress lines (the sweep's own lines stay)"}});
   if (!args.parse(argc, argv)) return 0;
   const std::string grid_list = args.get("grid"), out_dir = args.get("out");
