@@ -75,12 +75,16 @@ std::vector<std::string> metrics_without_time(const std::string& path) {
   return rows;
 }
 
-// A results table (results.json) without its time columns.
+void erase_time_columns(nlohmann::json& row) {
+  for (auto it = row.begin(); it != row.end();) it = is_time_column(it.key()) ? row.erase(it) : std::next(it);
+}
+
+// A results table (results.json) or a run's result.json without its time columns.
 nlohmann::json results_without_time(const std::string& path) {
   std::ifstream in(path);
   nlohmann::json table = nlohmann::json::parse(in);
-  for (nlohmann::json& row : table["rows"])
-    for (auto it = row.begin(); it != row.end();) it = is_time_column(it.key()) ? row.erase(it) : std::next(it);
+  if (table.contains("row")) erase_time_columns(table["row"]);
+  for (nlohmann::json& row : table["rows"]) erase_time_columns(row);
   return table;
 }
 
@@ -113,7 +117,7 @@ std::map<std::string, std::string> comparable_files(const std::string& dir) {
       std::string rows;
       for (const std::string& row : metrics_without_time(entry.path().string())) rows += row + "\n";
       files[relative.string()] = rows;
-    } else if (name == "results.json") {
+    } else if (name == "results.json" || name == "result.json") {
       files[relative.string()] = results_without_time(entry.path().string()).dump(1);
     } else if (name == "optimizer.pt") {
       files[relative.string()] = archive_tensors(file_text(entry.path().string()));
