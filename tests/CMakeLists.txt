@@ -13,6 +13,6 @@ function(cubeswarm_test name)
   endif()
 endfunction()
 
-foreach(dir graph env gnn ppo swarm tools)
+foreach(dir graph env gnn ppo swarm tools fuzz)
   add_subdirectory(${dir})
 endforeach()

@@ -11,4 +11,7 @@ target_link_libraries(cubeswarm PRIVATE cubeswarm_cli cubeswarm_env cubeswarm_gn
 # One cube's program, linked statically and without LibTorch: its size is the onboard footprint.
 add_executable(cube_controller controller/main.cpp)
 target_link_libraries(cube_controller PRIVATE cubeswarm_swarm cubeswarm_cli)
-target_link_options(cube_controller PRIVATE -static)
+# The sanitizer runtimes cannot be linked into a static executable.
+if(NOT CUBESWARM_SANITIZE AND NOT CUBESWARM_FUZZ)
+  target_link_options(cube_controller PRIVATE -static)
+endif()

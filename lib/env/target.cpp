@@ -44,6 +44,17 @@ int first_disconnected(const std::vector<graph::Cell>& cells) {
   return it == label.end() ? -1 : int(it - label.begin());
 }
 
+// A JSON integer within ±kMaxCoordinate, else nullopt. Read unsigned values as unsigned: above
+// 2^63 - 1, get<long long>() wraps them to negatives (and std::abs of the minimum overflows).
+std::optional<int> coordinate(const nlohmann::json& v) {
+  if (v.is_number_unsigned())
+    return v.get<unsigned long long>() <= graph::kMaxCoordinate ? std::optional<int>(int(v.get<unsigned long long>()))
+                                                                 : std::nullopt;
+  const long long value = v.get<long long>();
+  if (value > graph::kMaxCoordinate || value < -graph::kMaxCoordinate) return std::nullopt;
+  return int(value);
+}
+
 Target with_default_budget(std::string name, std::vector<graph::Cell> cells) {
   Target t;
   t.name = std::move(name);
@@ -164,11 +175,11 @@ Target parse_json_target(const std::string& text, const std::string& name, const
     const std::string here = source + ": cells[" + std::to_string(i) + "]";
     if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number_integer() || !pair[1].is_number_integer())
       throw std::invalid_argument(here + " must be a pair of integers [x, y], got " + pair.dump());
-    const long long x = pair[0].get<long long>(), y = pair[1].get<long long>();
-    if (std::max(std::abs(x), std::abs(y)) > graph::kMaxCoordinate)
+    const std::optional<int> x = coordinate(pair[0]), y = coordinate(pair[1]);
+    if (!x || !y)
       throw std::invalid_argument(here + " = " + pair.dump() + " is out of range (|coordinate| <= " +
                                   std::to_string(graph::kMaxCoordinate) + ")");
-    cells.push_back({int(x), int(y)});
+    cells.push_back({*x, *y});
   }
   if (std::string err = graph::validate_cells(cells, true); !err.empty())
     throw std::invalid_argument(source + ": " + err);

@@ -1,5 +1,6 @@
 #include "gnn/model_config.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 
 #include "gnn/offset_orbits.hpp"
@@ -9,8 +10,9 @@ namespace cubeswarm::gnn {
 void ModelConfig::validate() const {
   if (family != "cnn" && family != "rot" && family != "mr")
     throw std::invalid_argument("family must be cnn, rot or mr, got '" + family + "'");
-  if (kernel <= 0 || kernel % 2 == 0)
-    throw std::invalid_argument("kernel must be a positive odd number, got " + std::to_string(kernel));
+  if (kernel <= 0 || kernel % 2 == 0 || kernel > kMaxKernel)
+    throw std::invalid_argument("kernel must be a positive odd number up to " + std::to_string(kMaxKernel) + ", got " +
+                                std::to_string(kernel));
   if (channels.size() < 3)
     throw std::invalid_argument("channels must be [1, c1, ..., cL, c_out] with at least one k×k layer, got " +
                                 std::to_string(channels.size()) + " entries");
@@ -18,9 +20,18 @@ void ModelConfig::validate() const {
     throw std::invalid_argument("channels must start with 1 (one input feature per cube), got " +
                                 std::to_string(channels.front()));
   for (std::size_t i = 0; i < channels.size(); ++i)
-    if (channels[i] <= 0)
-      throw std::invalid_argument("channels[" + std::to_string(i) + "] must be positive, got " +
-                                  std::to_string(channels[i]));
+    if (channels[i] <= 0 || channels[i] > kMaxChannels)
+      throw std::invalid_argument("channels[" + std::to_string(i) + "] must be in [1, " + std::to_string(kMaxChannels) +
+                                  "], got " + std::to_string(channels[i]));
+  if (channels.size() > std::size_t(kMaxLayers) + 1)
+    throw std::invalid_argument("at most " + std::to_string(kMaxLayers) + " layers, got " +
+                                std::to_string(channels.size() - 1));
+  std::int64_t dense_weights = 0;  // at most 64 terms below 2^16 · 2^16 · 15²: no overflow
+  for (std::size_t i = 0; i + 1 < channels.size(); ++i)
+    dense_weights += channels[i] * channels[i + 1] * (i + 2 < channels.size() ? kernel * kernel : 1);
+  if (dense_weights > kMaxDenseWeights)
+    throw std::invalid_argument("channels ask for " + std::to_string(dense_weights) + " kernel weights, more than " +
+                                std::to_string(kMaxDenseWeights));
   if (variant != "exact" && variant != "paper")
     throw std::invalid_argument("variant must be exact or paper, got '" + variant + "'");
   if (variant == "paper" && family != "mr")
@@ -40,11 +51,25 @@ nlohmann::json ModelConfig::to_json() const {
 
 ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw std::invalid_argument("model config must be a JSON object");
+  // Whole numbers only, read without wrapping: get<int>() of 3.5 or 2^32 + 3 would quietly be 3 (and of
+  // 1e300 undefined).
+  auto whole = [](const nlohmann::json& v, const std::string& what) {
+    if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(INT64_MAX)))
+      throw std::invalid_argument("model config: " + what + " must be a whole number, got " + v.dump());
+    return v.get<std::int64_t>();
+  };
   ModelConfig config;
   try {
     config.family = j.at("family").get<std::string>();
-    config.kernel = j.at("kernel").get<int>();
-    config.channels = j.at("channels").get<std::vector<std::int64_t>>();
+    const std::int64_t kernel = whole(j.at("kernel"), "kernel");
+    if (kernel < 1 || kernel > kMaxKernel)
+      throw std::invalid_argument("model config: kernel must be in [1, " + std::to_string(kMaxKernel) + "], got " +
+                                  std::to_string(kernel));
+    config.kernel = int(kernel);
+    const nlohmann::json& channels = j.at("channels");
+    if (!channels.is_array()) throw std::invalid_argument("model config: channels must be an array, got " + channels.dump());
+    for (std::size_t i = 0; i < channels.size(); ++i)
+      config.channels.push_back(whole(channels[i], "channels[" + std::to_string(i) + "]"));
     if (j.contains("variant")) config.variant = j.at("variant").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("model config: ") + e.what());

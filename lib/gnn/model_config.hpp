@@ -13,6 +13,16 @@ namespace cubeswarm::gnn {
 /// x and y (SPEC §5's parameter table). `variant` is "exact" (SPEC §5) or, for mr only, "paper"
 /// (the paper's literal y' = ½(W1 ⋆ x + W0 ⋆ y) + b, not mirror-equivariant for k×k pair layers).
 struct ModelConfig {
+  /// Limits on what a config may ask for, so that a config file cannot make a loader allocate without
+  /// bound: a cube's controller holds at most 64 layers reading 15×15 offsets and 2^16 channels
+  /// (swarm/controller_weights.hpp), and 2^28
+  /// dense kernel weights (1 GiB of floats) is far beyond any network of the study (the paper's
+  /// largest, mr 5×5 [1, 64, 512, 32], has 0.8 M).
+  static constexpr int kMaxKernel = 15;
+  static constexpr int kMaxLayers = 64;  // k×k layers and the 1×1 layer
+  static constexpr std::int64_t kMaxChannels = 1 << 16;
+  static constexpr std::int64_t kMaxDenseWeights = std::int64_t(1) << 28;
+
   std::string family;  // "cnn" | "rot" | "mr"
   int kernel = 3;
   std::vector<std::int64_t> channels;

@@ -1,7 +1,7 @@
 #include "ppo/config.hpp"
 
 #include <algorithm>
-
+#include <cstdint>
 #include <stdexcept>
 
 #include "env/solver.hpp"
@@ -78,6 +78,19 @@ nlohmann::json to_json(const TrainConfig& config) {
   return j;
 }
 
+namespace {
+
+// Equal as integers; nlohmann's == compares a signed with an unsigned value after a cast (-1 == 2^64 - 1).
+bool same_integer(const nlohmann::json& a, const nlohmann::json& b) {
+  if (!a.is_number_integer() || !b.is_number_integer()) return false;
+  const bool a_negative = !a.is_number_unsigned() && a.get<std::int64_t>() < 0;
+  const bool b_negative = !b.is_number_unsigned() && b.get<std::int64_t>() < 0;
+  if (a_negative || b_negative) return a_negative && b_negative && a.get<std::int64_t>() == b.get<std::int64_t>();
+  return a.get<std::uint64_t>() == b.get<std::uint64_t>();
+}
+
+}  // namespace
+
 TrainConfig train_config_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw std::invalid_argument("training config must be a JSON object");
   nlohmann::json known;
@@ -86,13 +99,26 @@ TrainConfig train_config_from_json(const nlohmann::json& j) {
   static const char* const kRetired[] = {"curriculum_start", "curriculum_success"};
   nlohmann::json current = j;
   for (const char* key : kRetired) current.erase(key);
-  for (const auto& [key, value] : current.items())
+  for (const auto& [key, value] : current.items()) {
     if (!known.contains(key)) throw std::invalid_argument("unknown training config key \"" + key + "\"");
+    // get<int>() of 2.5 would quietly be 2 (and of 1e300 undefined).
+    if (known[key].is_number_integer() && !value.is_number_integer())
+      throw std::invalid_argument("training config \"" + key + "\" must be a whole number, got " + value.dump());
+  }
+  TrainConfig config;
   try {
-    return current.get<TrainConfig>();
+    config = current.get<TrainConfig>();
   } catch (const nlohmann::json::exception& e) {  // ModelConfig::from_json throws invalid_argument itself
     throw std::invalid_argument(std::string("training config has a value of the wrong type: ") + e.what());
   }
+  // A whole number that does not fit its field wraps (2^32 + 16 for an int reads as 16, -1 for the seed as
+  // 2^64 - 1): what was read must be what was given.
+  nlohmann::json read;
+  to_json(read, config);
+  for (const auto& [key, value] : current.items())
+    if (known[key].is_number_integer() && !same_integer(read[key], value))
+      throw std::invalid_argument("training config \"" + key + "\" = " + value.dump() + " is out of range");
+  return config;
 }
 
 }  // namespace cubeswarm::ppo

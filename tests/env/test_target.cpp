@@ -84,6 +84,18 @@ TEST(Target, JsonShapesAreNormalisedAndValidated) {
   EXPECT_NE(message_of([] { parse_json_target(R"({"cell": []})", "j", "j.json"); }).find("expected"), std::string::npos);
 }
 
+// Integers beyond int64 used to wrap (2^63 and above) or overflow std::abs (-2^63) into accepted
+// coordinates, read as another cell (tests/fuzz/regressions/target_file).
+TEST(Target, JsonCoordinatesOutOfRangeAreRefusedWhateverTheirSize) {
+  for (const char* x : {"1048577", "-1048577", "9223372036854775807", "-9223372036854775808", "9223372036854775808",
+                        "18446744073709551615"})
+    EXPECT_NE(message_of([x] { parse_json_target(std::string(R"({"cells": [[)") + x + R"(, 0], [1, 0]]})", "j", "j.json"); })
+                  .find("out of range"),
+              std::string::npos)
+        << x;
+  EXPECT_EQ(parse_json_target(R"({"cells": [[1048576, 0], [1048575, 0], [1048574, 0]]})", "j", "j.json").size(), 3);
+}
+
 TEST(Target, ResolvesNamesAndFiles) {
   EXPECT_EQ(resolve_target("table").cells, builtin_target("table").cells);
   const Target ascii = resolve_target(temp_file("elbow.txt", "#.\n##\n"));

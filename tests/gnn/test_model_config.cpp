@@ -30,5 +30,24 @@ TEST(ModelConfig, RejectsBadConfigs) {
   EXPECT_THROW(ModelConfig::from_json({{"family", "cnn"}, {"kernel", "3"}, {"channels", {1, 2, 3}}}), std::invalid_argument);
 }
 
+// What a loader would have to allocate is bounded, and numbers are whole and read unwrapped
+// (tests/fuzz/regressions/model_dir, train_config).
+TEST(ModelConfig, RejectsSizesBeyondTheLimitsAndNumbersThatAreNotWhole) {
+  const auto bad = [](ModelConfig c) { EXPECT_THROW(c.validate(), std::invalid_argument) << c.to_json().dump(); };
+  bad({"cnn", ModelConfig::kMaxKernel + 2, {1, 8, 4}});
+  bad({"cnn", 3, {1, ModelConfig::kMaxChannels + 1, 4}});
+  bad({"cnn", 3, {1, 1 << 14, 1 << 14, 4}});  // 2.4 · 10^9 kernel weights
+  bad({"cnn", 3, std::vector<std::int64_t>(ModelConfig::kMaxLayers + 2, 1)});
+  EXPECT_NO_THROW(ModelConfig({"cnn", 3, std::vector<std::int64_t>(ModelConfig::kMaxLayers + 1, 1)}).validate());
+  EXPECT_NO_THROW(ModelConfig({"mr", ModelConfig::kMaxKernel, {1, 64, 512, 32}}).validate());
+  for (const char* bad_json : {R"({"family": "cnn", "kernel": 3.5, "channels": [1, 8, 4]})",
+                               R"({"family": "cnn", "kernel": 1e300, "channels": [1, 8, 4]})",
+                               R"({"family": "cnn", "kernel": 4294967299, "channels": [1, 8, 4]})",
+                               R"({"family": "cnn", "kernel": 3, "channels": [1, 8.5, 4]})",
+                               R"({"family": "cnn", "kernel": 3, "channels": [1, 18446744073709551615, 4]})",
+                               R"({"family": "cnn", "kernel": 3, "channels": 8})"})
+    EXPECT_THROW(ModelConfig::from_json(nlohmann::json::parse(bad_json)), std::invalid_argument) << bad_json;
+}
+
 }  // namespace
 }  // namespace cubeswarm::gnn

@@ -62,5 +62,18 @@ TEST(TrainConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(validate(c), std::invalid_argument);
 }
 
+// Numbers that do not fit their field used to be read as other numbers (tests/fuzz/regressions/train_config).
+TEST(TrainConfig, RejectsNumbersThatDoNotFitTheirField) {
+  for (const char* bad : {R"({"n_steps": 2.5})", R"({"num_envs": 1e300})", R"({"n_steps": 4294967424})",
+                          R"({"seed": -1})", R"({"seed": 1.0})", R"({"total_steps": 18446744073709551615})",
+                          R"({"episode_steps": -2147483649})"})
+    EXPECT_THROW(train_config_from_json(nlohmann::json::parse(bad)), std::invalid_argument) << bad;
+  const TrainConfig big = train_config_from_json(nlohmann::json::parse(R"({"seed": 18446744073709551615, "learning_rate": 1,
+                                                                          "total_steps": 9223372036854775807})"));
+  EXPECT_EQ(big.seed, 18446744073709551615u);
+  EXPECT_EQ(big.learning_rate, 1.0);
+  EXPECT_EQ(big.total_steps, 9223372036854775807);
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo

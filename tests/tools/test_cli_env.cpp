@@ -59,24 +59,13 @@ TEST(CliLegal, BadLinesAreAnsweredWithErrorsAndLaterLinesStillAnswered) {
   EXPECT_TRUE(lines[8].contains("moves")) << lines[8];
 }
 
-// Every byte sequence gets its error line and the batch goes on, in every JSON-lines subcommand:
-// invalid UTF-8, NUL and control bytes, nesting deeper than any query, a huge line, numbers beyond double.
+// Every byte sequence gets its error line and the batch goes on, in every JSON-lines subcommand here
+// (policy: test_cli_gnn; cube_controller: test_cli_ppo).
 TEST(CliJsonLines, EveryLineGetsAnAnswerWhateverItsBytes) {
-  const std::string good = R"({"cells": [[0,0],[1,0],[2,0]]})";
-  const std::string input = std::string("\xff\xfe") + good + "\n" + std::string("{\"cells\": [[0,0]\0]}", 17) + "\n" +
-                            "\x01\x02\x7f\n" + std::string(100000, '[') + "\n" + "[" + std::string(500000, '1') + "]\n" +
-                            R"({"cells": [[1e400, 0]]})" "\n" + R"({"cells": [["\xc3\x28", 0]]})" "\n" + good + "\n";
+  const std::string input = hostile_json_lines(R"({"cells": [[0,0],[1,0],[2,0]]})");
   for (const std::string command : {"legal", "overlap --target line:3", "optimal --target line:3", "bound --target line:3",
-                                    "plan --target line:3"}) {
-    const Result r = run(command, input);
-    EXPECT_EQ(r.status, 2) << command;
-    std::vector<nlohmann::json> lines;
-    ASSERT_NO_THROW(lines = r.lines()) << command << ": output is not JSON lines";
-    ASSERT_EQ(lines.size(), 8u) << command;
-    for (std::size_t i = 0; i + 1 < lines.size(); ++i)
-      EXPECT_NE(error_of(lines[i]).find("line " + std::to_string(i + 1) + ":"), std::string::npos) << command << ": " << lines[i];
-    EXPECT_FALSE(lines.back().contains("error")) << command << ": " << lines.back();
-  }
+                                    "plan --target line:3"})
+    expect_every_line_answered(run(command, input), command);
 }
 
 TEST(CliLegal, UsageErrors) {

@@ -61,6 +61,12 @@ TEST(CliPolicy, OneReplyPerLineInInputOrder) {
   EXPECT_EQ(run("policy --model " + dir, "{\"cells\": [[0,0],[0,1]]}\n").status, 0);
 }
 
+TEST(CliPolicy, EveryLineGetsAnAnswerWhateverItsBytes) {
+  const std::string dir = model_dir("cnn", 3);
+  expect_every_line_answered(run("policy --model " + dir, hostile_json_lines(R"({"cells": [[0,0],[1,0],[2,0]]})")),
+                             "policy");
+}
+
 TEST(CliExportDense, WritesTheDenseFormatOrNothing) {
   const std::string dir = model_dir("cnn", 3), out = temp_path("dense.json");
   ASSERT_EQ(run("export-dense --model " + dir + " --out " + out).status, 0) << stderr_text();

@@ -231,7 +231,6 @@ TEST(CliSwarm, ControllerBinaryMatchesThePolicyWithoutLibTorch) {
   ASSERT_EQ(policy.status, 0);
   const nlohmann::json want = nlohmann::json::parse(policy.out)["logits"][0];
   for (int d = 0; d < 2; ++d) EXPECT_NEAR(mine["logits"][d].get<double>(), want[d].get<double>(), 1e-5);
-  EXPECT_LT(fs::file_size(CUBE_CONTROLLER_BINARY) + fs::file_size(weights), 10u << 20);
   FILE* nm = popen(("nm -C " + std::string(CUBE_CONTROLLER_BINARY) + " | grep -cE 'c10::|torch::|at::Tensor'").c_str(), "r");
   ASSERT_NE(nm, nullptr);
   char count[32] = {0};
@@ -242,7 +241,19 @@ TEST(CliSwarm, ControllerBinaryMatchesThePolicyWithoutLibTorch) {
   char kind[512] = {0};
   ASSERT_NE(fgets(kind, sizeof kind, ldd), nullptr);
   pclose(ldd);
+#ifndef CUBESWARM_SANITIZED  // the sanitizer runtimes need a dynamic, larger binary (tools/CMakeLists.txt)
   EXPECT_NE(std::string(kind).find("not a dynamic executable"), std::string::npos) << kind;
+  EXPECT_LT(fs::file_size(CUBE_CONTROLLER_BINARY) + fs::file_size(weights), 10u << 20);
+#endif
+}
+
+// cube_controller keeps the JSON-lines contract of the cubeswarm commands.
+TEST(CliSwarm, ControllerAnswersEveryLineWhateverItsBytes) {
+  const std::string model = temp_path("model"), weights = temp_path("controller.bin");
+  ASSERT_EQ(run("init-model --family cnn --channels 1,4,4 --out " + model).status, 0) << stderr_text();
+  ASSERT_EQ(run("export-dense --model " + model + " --format controller --out " + weights).status, 0) << stderr_text();
+  expect_every_line_answered(run_program(CUBE_CONTROLLER_BINARY, weights, hostile_json_lines(R"({"cells": [[1,0],[1,1]]})")),
+                             "cube_controller");
 }
 
 }  // namespace
