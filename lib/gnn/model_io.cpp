@@ -164,8 +164,11 @@ nlohmann::json export_dense(const PolicyNetImpl& net) {
           {"value_head", {{"weight", tensor_to_json(model.value_weight)}, {"bias", model.value_bias[0].item<double>()}}}};
 }
 
-DenseModel dense_model_from_json(const nlohmann::json& j, c10::ScalarType dtype) {
-  if (!j.is_object() || j.value("format", "") != kFormat)
+namespace {
+
+// The conversion; a value of the wrong JSON type throws nlohmann's type_error.
+DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
+  if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
     throw std::invalid_argument(std::string("not a ") + kFormat + " file (\"format\" missing or different)");
   DenseModel model;
   try {
@@ -210,6 +213,16 @@ DenseModel dense_model_from_json(const nlohmann::json& j, c10::ScalarType dtype)
   model.value_weight = tensor_from_json(value, "weight", {channels}, dtype, "value_head");
   model.value_bias = tensor_from_json(value, "bias", {}, dtype, "value_head").reshape({1});
   return model;
+}
+
+}  // namespace
+
+DenseModel dense_model_from_json(const nlohmann::json& j, c10::ScalarType dtype) {
+  try {
+    return convert_export(j, dtype);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string(kFormat) + " export: " + e.what());
+  }
 }
 
 }  // namespace cubeswarm::gnn

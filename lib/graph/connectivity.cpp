@@ -92,6 +92,13 @@ bool removable(const Ensemble& ensemble, int cube) {
 }
 
 bool locally_removable(const Ensemble& ensemble, int cube, int radius) {
+  if (radius < 1) {
+    // The window holds the cube alone, none of its neighbours: whether they stay connected without it
+    // cannot be seen, so only a cube with one neighbour is removable (and the search below would mark
+    // its neighbours outside the window's flags).
+    const auto& faces = ensemble.neighbours(cube);
+    return std::count_if(faces.begin(), faces.end(), [](int f) { return f != kNoCube; }) <= 1;
+  }
   const Cell centre = ensemble.position(cube);
   const int side = 2 * radius + 1;
   return neighbours_reach_each_other(

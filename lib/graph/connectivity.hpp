@@ -25,7 +25,8 @@ bool removable(const Ensemble& ensemble, int cube);
 
 /// The local connectivity check of SPEC §2: true iff all face neighbours of `cube` reach each other
 /// by a search that avoids `cube` and only visits cubes within Chebyshev distance `radius` of it.
-/// Never looser than the global check; O(radius²), no allocation after the first call on a thread.
+/// Never looser than the global check (radius 0 sees no neighbour: only a cube with one neighbour is
+/// removable); O(radius²), no allocation after the first call on a thread.
 bool locally_removable(const Ensemble& ensemble, int cube, int radius);
 
 /// Connected-component label of every cube (labels 0, 1, ... in order of the lowest cube index).

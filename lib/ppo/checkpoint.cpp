@@ -1,5 +1,6 @@
 #include "ppo/checkpoint.hpp"
 
+#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -52,29 +53,63 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
 
 bool has_checkpoint(const std::string& out_dir) { return fs::exists(fs::path(out_dir) / "checkpoints" / "latest"); }
 
+namespace {
+
+// state.json: {"update": u, "episode_start": [0 or 1, ...]}, read without letting a number wrap.
+TrainingState read_state_json(const fs::path& path) {
+  const nlohmann::json j = nlohmann::json::parse(read_text(path));
+  const auto bad = [&](const std::string& what) { return std::runtime_error(path.string() + ": " + what); };
+  if (!j.is_object() || !j.contains("update") || !j.contains("episode_start"))
+    throw bad("expected {\"update\": u, \"episode_start\": [...]}");
+  const nlohmann::json& update = j["update"];
+  if (!update.is_number_integer() || update.get<long long>() < 0 || update.get<long long>() > INT_MAX ||
+      (update.is_number_unsigned() && update.get<unsigned long long>() > INT_MAX))
+    throw bad("\"update\" must be a whole number >= 0, got " + update.dump());
+  TrainingState state;
+  state.update = update.get<int>();
+  if (!j["episode_start"].is_array()) throw bad("\"episode_start\" must be an array of 0 and 1");
+  for (const nlohmann::json& flag : j["episode_start"]) {
+    if (flag != 0 && flag != 1) throw bad("\"episode_start\" must be an array of 0 and 1, holds " + flag.dump());
+    state.episode_start.push_back(flag == 1);
+  }
+  return state;
+}
+
+}  // namespace
+
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
                                      torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator) {
   const fs::path root = fs::path(out_dir) / "checkpoints";
   std::string name = read_text(root / "latest");
   while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
   const fs::path dir = root / name;
-  const nlohmann::json j = nlohmann::json::parse(read_text(dir / "state.json"));
-  TrainingState state{j.at("update").get<int>(), j.at("episode_start").get<std::vector<std::uint8_t>>(),
-                      read_text(dir / "curriculum.txt"), read_text(dir / "greedy-environments.txt")};
-  if (int(state.episode_start.size()) != envs.num_envs())
-    throw std::runtime_error("checkpoint " + dir.string() + " holds " + std::to_string(state.episode_start.size()) +
-                             " environments, the config asks for " + std::to_string(envs.num_envs()));
-  {
-    torch::serialize::InputArchive archive;
-    archive.load_from((dir / "model.pt").string());
-    net.load(archive);
+  // The parsers below throw their own exception types (JSON, LibTorch's c10::Error, invalid_argument);
+  // a damaged checkpoint is one std::runtime_error naming the checkpoint.
+  try {
+    TrainingState state = read_state_json(dir / "state.json");
+    state.curriculum = read_text(dir / "curriculum.txt");
+    state.greedy_environments = read_text(dir / "greedy-environments.txt");
+    if (int(state.episode_start.size()) != envs.num_envs())
+      throw std::runtime_error("checkpoint " + dir.string() + " holds " + std::to_string(state.episode_start.size()) +
+                               " environments, the config asks for " + std::to_string(envs.num_envs()));
+    {
+      torch::serialize::InputArchive archive;
+      archive.load_from((dir / "model.pt").string());
+      net.load(archive);
+    }
+    torch::load(optimizer, (dir / "optimizer.pt").string());
+    torch::Tensor generator_state;
+    torch::load(generator_state, (dir / "generator.pt").string());
+    generator.set_state(generator_state);
+    envs.load_state(read_text(dir / "environments.txt"));
+    return state;
+  } catch (const std::runtime_error&) {
+    throw;
+  } catch (const c10::Error& e) {
+    throw std::runtime_error("checkpoint " + dir.string() + " is damaged: " + e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    throw std::runtime_error("checkpoint " + dir.string() + " is damaged: " + e.what());
   }
-  torch::load(optimizer, (dir / "optimizer.pt").string());
-  torch::Tensor generator_state;
-  torch::load(generator_state, (dir / "generator.pt").string());
-  generator.set_state(generator_state);
-  envs.load_state(read_text(dir / "environments.txt"));
-  return state;
 }
 
 std::string trained_model_dir(const std::string& out_dir) { return (fs::path(out_dir) / "model").string(); }

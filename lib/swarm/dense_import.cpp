@@ -22,6 +22,15 @@ const nlohmann::json& array_of(const nlohmann::json& j, std::size_t size, const 
   return j;
 }
 
+// Checks that `kernel` is [outputs][inputs][k][k] numbers before anything is allocated for it (a few
+// bytes of JSON would otherwise ask for a matrix of gigabytes).
+void check_kernel_shape(const nlohmann::json& kernel, int outputs, int inputs, int k, const std::string& where) {
+  for (const nlohmann::json& per_out : array_of(kernel, std::size_t(outputs), where))
+    for (const nlohmann::json& rows : array_of(per_out, std::size_t(inputs), where))
+      for (const nlohmann::json& row : array_of(rows, std::size_t(k), where))
+        for (const nlohmann::json& value : array_of(row, std::size_t(k), where)) number(value, where);
+}
+
 // Kernel [out][in][k][k] into columns `first` + (r·k + c)·in + i of `matrix`, scaled.
 void put_kernel(const nlohmann::json& kernel, int outputs, int inputs, int k, float scale, Eigen::Index first,
                 Eigen::MatrixXf& matrix, const std::string& where) {
@@ -38,10 +47,9 @@ void put_kernel(const nlohmann::json& kernel, int outputs, int inputs, int k, fl
   }
 }
 
-}  // namespace
-
-ControllerWeights weights_from_dense_export(const nlohmann::json& j) {
-  if (!j.is_object() || j.value("format", "") != "cubeswarm-dense-v1")
+// The conversion; a value of the wrong JSON type throws nlohmann's type_error.
+ControllerWeights convert_export(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("format") || j["format"] != "cubeswarm-dense-v1")
     throw std::invalid_argument("not a cubeswarm-dense-v1 export (\"format\" missing or different)");
   ControllerWeights w;
   w.family = field(j, "family", "export").get<std::string>();
@@ -66,7 +74,9 @@ ControllerWeights weights_from_dense_export(const nlohmann::json& j) {
     layer.inputs = int(first[0].size());
     layer.kernel = int(first[0][0].size());
     if (layer.inputs != channels) throw std::invalid_argument(where + ": takes " + std::to_string(layer.inputs) + " inputs, expected " + std::to_string(channels));
-    const Eigen::Index width = Eigen::Index(layer.kernel * layer.kernel * layer.inputs);
+    check_kernel_shape(first, layer.outputs, layer.inputs, layer.kernel, where);
+    if (pair) check_kernel_shape(field(src, "weight1", where), layer.outputs, layer.inputs, layer.kernel, where);
+    const Eigen::Index width = Eigen::Index(layer.kernel) * layer.kernel * layer.inputs;
     layer.matrix.resize(layer.outputs, (pair ? 2 : 1) * width);
     put_kernel(first, layer.outputs, layer.inputs, layer.kernel, pair ? 0.5f : 1.0f, 0, layer.matrix, where);
     if (pair) put_kernel(field(src, "weight1", where), layer.outputs, layer.inputs, layer.kernel, 0.5f, width, layer.matrix, where);
@@ -97,6 +107,16 @@ ControllerWeights weights_from_dense_export(const nlohmann::json& j) {
   }
   w.validate();
   return w;
+}
+
+}  // namespace
+
+ControllerWeights weights_from_dense_export(const nlohmann::json& j) {
+  try {
+    return convert_export(j);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("cubeswarm-dense-v1 export: ") + e.what());
+  }
 }
 
 }  // namespace cubeswarm::swarm

@@ -1,7 +1,7 @@
 // Checkpoints (train --resume): ppo::load_latest_checkpoint and what the trainer reads back with it
 // (StartCurriculum::load_state, the greedy shadow VecEnv::load_state, read_metrics_csv). A real
 // checkpoint of a small line run is saved at start-up; the first byte picks the file the rest replaces
-// (by value mod 9: '0' latest, '1' state.json, '2' environments.txt, '3' curriculum.txt,
+// ((byte - '0') mod 9: '0' latest, '1' state.json, '2' environments.txt, '3' curriculum.txt,
 // '4' greedy-environments.txt, '5' model.pt, '6' optimizer.pt, '7' generator.pt, '8' metrics.csv).
 // Contract: std::runtime_error (checkpoint, metrics) or std::invalid_argument (VecEnv, curriculum
 // state). Checked for every accepted checkpoint: the restored environments step on.
@@ -105,7 +105,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   Run& r = run();
-  const std::size_t which = data[0] % std::size(kFiles);
+  const std::size_t which = std::uint8_t(data[0] - '0') % std::size(kFiles);  // '0'..'8' as listed above
   write_bytes(r.file(which), fuzz::as_text(data + 1, size - 1));
   fuzz::documented_errors_only<std::runtime_error, std::invalid_argument>([&] { resume(r); });
   write_bytes(r.file(which), r.originals[which]);

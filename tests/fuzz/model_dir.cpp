@@ -2,8 +2,8 @@
 // gnn::load_model reading model.json and model.pt. The first byte picks the file the rest replaces in a
 // real model directory ('0' model.json, '1' model.pt, by value mod 2); the other file stays the real
 // one (a small cnn made with gnn::create_model at start-up). Contract: std::invalid_argument naming the
-// file. Checked for every accepted directory: the metadata describes the architecture that loads, and
-// the policy answers a query with one logit pair per cube.
+// file. Checked for every accepted directory: the metadata describes the architecture model.json names
+// and that loads, and the policy answers a query with one logit pair per cube.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -51,6 +51,10 @@ const ModelDir& model_dir() {
 void check(const ModelDir& m) {
   const nlohmann::json info = gnn::model_info(m.dir.string());
   const gnn::ModelConfig config = gnn::ModelConfig::from_json(info);
+  // The architecture is the one model.json names (no number read as another).
+  const nlohmann::json given = nlohmann::json::parse(read_bytes(m.dir / "model.json"));
+  for (const char* key : {"family", "kernel", "channels"})
+    require(info.at(key) == given.at(key), std::string(key) + " " + given.at(key).dump() + " loaded as " + info.at(key).dump());
   require(info["parameters"].is_number_integer() && info["parameters"].get<long long>() > 0, "no parameters: " + info.dump());
   require(info["radius"] == config.receptive_radius(), "radius does not fit the architecture: " + info.dump());
   const gnn::PolicyEvaluator policy(m.dir.string());

@@ -97,6 +97,17 @@ TEST(LocallyRemovable, RingNeedsRadiusTwo) {
   EXPECT_FALSE(locally_removable(ring, 1, 1));
 }
 
+// Radius 0 (a network of 1×1 layers sees no neighbour) used to mark the neighbours outside the
+// window's flags, a heap overflow (tests/fuzz/regressions/dense_export): now only a leaf is removable.
+TEST(LocallyRemovable, RadiusZeroSeesNoNeighbourSoOnlyLeavesAreRemovable) {
+  const Ensemble bent({{0, 0}, {1, 0}, {2, 0}, {2, 1}});
+  EXPECT_TRUE(locally_removable(bent, 0, 0));
+  EXPECT_FALSE(locally_removable(bent, 1, 0));
+  EXPECT_FALSE(locally_removable(bent, 2, 0));
+  EXPECT_TRUE(locally_removable(bent, 3, 0));
+  EXPECT_TRUE(locally_removable(Ensemble({{0, 0}}), 0, 0));
+}
+
 TEST(ConnectedComponents, LabelsInOrderOfLowestIndex) {
   Ensemble e({{5, 5}, {0, 0}, {6, 5}, {1, 0}, {9, 9}});
   EXPECT_EQ(connected_components(e), (std::vector<int>{0, 1, 0, 1, 2}));

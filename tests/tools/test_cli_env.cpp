@@ -38,6 +38,13 @@ TEST(CliLegal, LocalRadiusIsStricter) {
   for (const auto& m : local) EXPECT_NE(std::find(global.begin(), global.end(), m), global.end());
 }
 
+// Radius 0 sees no neighbour: only the ends of a line may move (it used to overflow a buffer).
+TEST(CliLegal, RadiusZeroMovesOnlyLeaves) {
+  const Result r = run("legal --radius 0", R"({"cells": [[0, 0], [1, 0], [2, 0]]})" "\n");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_EQ(r.lines().at(0)["moves"], nlohmann::json::parse("[[0,0,1,-1],[0,1,1,1],[2,0,1,1],[2,1,1,-1]]"));
+}
+
 // Every bad-input case of the contract, each answered in place, the good lines after it still answered.
 TEST(CliLegal, BadLinesAreAnsweredWithErrorsAndLaterLinesStillAnswered) {
   const std::string input = std::string("not json\n") + R"({"cell": [[0,0]]})" "\n" +
