@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "ppo/plot.hpp"
 #include "graph/file_io.hpp"
@@ -14,14 +16,26 @@
 namespace cubeswarm::ppo {
 namespace {
 
+// `v` into a field of the log; false when a counter's value is not a whole number it can hold (converting
+// 1e300 or NaN to an integer is undefined).
+template <class Field>
+bool assign(Field& field, double v) {
+  if constexpr (std::is_integral_v<Field>) {
+    const double limit = std::ldexp(1.0, std::numeric_limits<Field>::digits);  // max + 1, exact in a double
+    if (!(v >= double(std::numeric_limits<Field>::min()) && v < limit) || v != std::trunc(v)) return false;
+  }
+  field = Field(v);
+  return true;
+}
+
 // One table of columns serves writing and reading.
 struct Column {
   std::string name;
   std::function<double(const UpdateLog&)> get;
-  std::function<void(UpdateLog&, double)> set;
+  std::function<bool(UpdateLog&, double)> set;  // false: out of the field's range
 };
 #define CUBESWARM_COLUMN(field) \
-  Column { #field, [](const UpdateLog& r) { return double(r.field); }, [](UpdateLog& r, double v) { r.field = decltype(r.field)(v); } }
+  Column { #field, [](const UpdateLog& r) { return double(r.field); }, [](UpdateLog& r, double v) { return assign(r.field, v); } }
 const std::vector<Column>& columns() {
   static const std::vector<Column> table = {
       CUBESWARM_COLUMN(update),         CUBESWARM_COLUMN(steps),
@@ -46,12 +60,12 @@ const std::vector<Column>& columns() {
     for (int k = 0; k < kLoggedLevels; ++k) {  // start_share_m1, …, start_share_m64, then success_m1, …
       all.push_back({"start_share_m" + std::to_string(1 << k),
                      [k](const UpdateLog& r) { return r.start_share[k]; },
-                     [k](UpdateLog& r, double v) { r.start_share[k] = v; }});
+                     [k](UpdateLog& r, double v) { return assign(r.start_share[k], v); }});
     }
     for (int k = 0; k < kLoggedLevels; ++k) {
       all.push_back({"success_m" + std::to_string(1 << k),
                      [k](const UpdateLog& r) { return r.level_success[k]; },
-                     [k](UpdateLog& r, double v) { r.level_success[k] = v; }});
+                     [k](UpdateLog& r, double v) { return assign(r.level_success[k], v); }});
     }
     return all;
   }();
@@ -101,7 +115,9 @@ std::vector<UpdateLog> read_metrics_csv(const std::string& path, int up_to_updat
       if (cell.empty() || *end != '\0')
         throw std::runtime_error(path + ":" + std::to_string(number) + ": column " + std::to_string(c + 1) +
                                  " is not a number");
-      if (layout[c]) layout[c]->set(row, v);
+      if (layout[c] && !layout[c]->set(row, v))
+        throw std::runtime_error(path + ":" + std::to_string(number) + ": column " + std::to_string(c + 1) + " (" +
+                                 layout[c]->name + ") = " + cell + " is not a count");
     }
     if (c != layout.size())
       throw std::runtime_error(path + ":" + std::to_string(number) + ": expected " + std::to_string(layout.size()) +

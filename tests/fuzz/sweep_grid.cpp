@@ -4,6 +4,7 @@
 // passes validate (a grid that parses never fails later at training time for its config).
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -47,6 +48,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const std::filesystem::path empty = std::filesystem::temp_directory_path() / ("fuzz_sweep_grid." + std::to_string(::getpid()));
   std::filesystem::create_directories(empty);
   std::filesystem::current_path(empty);
+  std::atexit([] { std::error_code ignored; std::filesystem::remove_all(std::filesystem::current_path(), ignored); });
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -66,6 +67,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const std::filesystem::path empty = std::filesystem::temp_directory_path() / ("fuzz_target_file." + std::to_string(::getpid()));
   std::filesystem::create_directories(empty);
   std::filesystem::current_path(empty);
+  std::atexit([] { std::error_code ignored; std::filesystem::remove_all(std::filesystem::current_path(), ignored); });
   return 0;
 }
 

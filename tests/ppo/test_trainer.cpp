@@ -89,6 +89,22 @@ TEST(Train, FirstMinibatchRatioIsOneAndStatisticsAreLogged) {
   fs::remove_all(dir);
 }
 
+// A counter column holding a number no integer can hold used to be converted anyway (undefined
+// behaviour; tests/fuzz/regressions/checkpoint): it is a malformed row now.
+TEST(Metrics, CounterColumnsRefuseValuesTheyCannotHold) {
+  const std::string path = fresh_dir("metrics") + "/metrics.csv";
+  fs::create_directories(fs::path(path).parent_path());
+  for (const char* row : {"1e300,5,1", "1,9.3e18,1", "1,5,nan", "2.5,5,1", "-3e9,5,1"}) {
+    std::ofstream(path) << "update,steps,episodes\n" << row << "\n";
+    EXPECT_THROW(read_metrics_csv(path, 1000), std::runtime_error) << row;
+  }
+  std::ofstream(path) << "update,steps,episodes,success_rate\n3,4096,7,nan\n";
+  const std::vector<UpdateLog> log = read_metrics_csv(path, 1000);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].steps, 4096);
+  EXPECT_TRUE(std::isnan(log[0].success_rate));
+}
+
 // The tiny run on several sizes at once: every episode draws one of line:5 … line:9.
 TrainConfig tiny_config_of_sizes() {
   TrainConfig c = tiny_config_with_demonstrations();
