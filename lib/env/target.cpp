@@ -163,7 +163,7 @@ Target parse_json_target(const std::string& text, const std::string& name, const
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw std::invalid_argument(source + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   if (!doc.is_object() || !doc.contains("cells") || !doc["cells"].is_array())

@@ -17,7 +17,9 @@
 // The move rules are env's (the same code as every other check; env has no LibTorch), the arithmetic
 // Eigen's.
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -35,12 +37,17 @@ struct Vote {
   float score = 0;
   int action = -1;  ///< −1: no legal move
   /// True when this vote wins over `other`: a legal move beats none, a higher score wins, and on equal
-  /// scores the lower action (the first maximum).
+  /// scores the lower action (the first maximum). A NaN score (logits that overflowed) ranks lowest:
+  /// compared as itself it would neither win nor lose, and the cubes' max-consensus would not agree.
   bool beats(const Vote& other) const {
     if (action < 0) return false;
     if (other.action < 0) return true;
-    return score > other.score || (score == other.score && action < other.action);
+    const float mine = ranked(score), theirs = ranked(other.score);
+    return mine > theirs || (mine == theirs && action < other.action);
   }
+
+ private:
+  static float ranked(float score) { return std::isnan(score) ? -std::numeric_limits<float>::infinity() : score; }
 };
 
 class CubeController {

@@ -94,6 +94,10 @@ TEST(Target, JsonCoordinatesOutOfRangeAreRefusedWhateverTheirSize) {
               std::string::npos)
         << x;
   EXPECT_EQ(parse_json_target(R"({"cells": [[1048576, 0], [1048575, 0], [1048574, 0]]})", "j", "j.json").size(), 3);
+  // Beyond double, nlohmann's parser throws out_of_range, not parse_error (it used to escape).
+  EXPECT_NE(message_of([] { parse_json_target(R"({"cells": [[18446e44073709551615, 0]]})", "j", "j.json"); })
+                .find("j.json: not valid JSON"),
+            std::string::npos);
 }
 
 TEST(Target, ResolvesNamesAndFiles) {

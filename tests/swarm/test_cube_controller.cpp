@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "env/moves.hpp"
@@ -11,6 +12,17 @@
 
 namespace cubeswarm::swarm {
 namespace {
+
+// Weights that overflow make NaN scores; compared as themselves they made max-consensus disagree
+// (tests/fuzz/regressions/controller_weights). They rank lowest: the order stays total.
+TEST(Vote, NanScoresRankLowestSoEveryCubeAgrees) {
+  const Vote nan{std::nanf(""), 0}, other_nan{std::nanf(""), 1}, low{-1e30f, 1}, none{};
+  EXPECT_TRUE(low.beats(nan));
+  EXPECT_FALSE(nan.beats(low));
+  EXPECT_TRUE(nan.beats(none));
+  EXPECT_TRUE(nan.beats(other_nan));
+  EXPECT_FALSE(other_nan.beats(nan));
+}
 
 const std::vector<gnn::ModelConfig>& families() {
   static const std::vector<gnn::ModelConfig> models = {{"cnn", 3, {1, 8, 16, 8}, "exact"},

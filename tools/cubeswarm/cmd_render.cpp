@@ -32,7 +32,7 @@ int run_render(int argc, char** argv) {
     const std::string where = "line " + std::to_string(number) + ": ";
     try {
       frames.push_back(cli::ensemble_from_json(nlohmann::json::parse(line)).positions());
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond double
       std::cerr << "cubeswarm render: error: " << where << "not valid JSON (" << e.what() << ")\n";
       return 2;
     } catch (const cli::InputError& e) {
