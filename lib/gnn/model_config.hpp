@@ -15,9 +15,8 @@ namespace cubeswarm::gnn {
 struct ModelConfig {
   /// Limits on what a config may ask for, so that a config file cannot make a loader allocate without
   /// bound: a cube's controller holds at most 64 layers reading 15×15 offsets and 2^16 channels
-  /// (swarm/controller_weights.hpp), and 2^28
-  /// dense kernel weights (1 GiB of floats) is far beyond any network of the study (the paper's
-  /// largest, mr 5×5 [1, 64, 512, 32], has 0.8 M).
+  /// (swarm/controller_weights.hpp), and 2^28 dense kernel weights (1 GiB of floats) is far beyond any
+  /// network of the study (the paper's largest, mr 5×5 [1, 64, 512, 32], has 0.8 M).
   static constexpr int kMaxKernel = 15;
   static constexpr int kMaxLayers = 64;  // k×k layers and the 1×1 layer
   static constexpr std::int64_t kMaxChannels = 1 << 16;
