@@ -17,3 +17,7 @@ cubeswarm_test(test_cli_slurm
 target_compile_definitions(test_cli_slurm PRIVATE CUBESWARM_BINARY="$<TARGET_FILE:cubeswarm>"
                                                   CUBESWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_cli_slurm cubeswarm)
+
+if(CUBESWARM_SANITIZE OR CUBESWARM_FUZZ)
+  target_compile_definitions(test_cli_ppo PRIVATE CUBESWARM_SANITIZED)
+endif()
