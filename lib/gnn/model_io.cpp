@@ -128,8 +128,12 @@ PolicyNet load_model(const std::string& dir) {
         throw std::invalid_argument(archive_path.string() + ": parameter " + params[i].key() + " has shape " +
                                     c10::str(params[i].value().sizes()) + ", the config in model.json needs " +
                                     c10::str(torch::IntArrayRef(shapes[i])));
+  } catch (const std::invalid_argument&) {
+    throw;
   } catch (const c10::Error& e) {
     throw std::invalid_argument(archive_path.string() + ": does not hold this model's parameters: " + e.what_without_backtrace());
+  } catch (const std::exception& e) {  // e.g. torch::jit::ErrorReport from a damaged archive
+    throw std::invalid_argument(archive_path.string() + ": is not a readable model archive: " + e.what());
   }
   return net;
 }
