@@ -172,8 +172,10 @@ TEST(CliTrain, ARankWhosePartnerStopsFailsWithAClearError) {
   const std::string config = data_parallel_config(root);
   const std::string port = std::to_string(20000 + ::getpid() % 20000);
   const std::string rank = " --world-size 2 --master-port " + port + " --rank-timeout 60 --quiet --config " + config;
-  const Result r = run("train --rank 1 --steps 128 --out " + root + "/one" + rank + " & " + CUBESWARM_BINARY +
-                       " train --rank 0 --out " + root + "/zero" + rank + "; status=$?; wait; exit $status");
+  // One brace group, so that the runner's stderr redirection takes both ranks, not only the last command.
+  const Result r = run_program("{ " + std::string(CUBESWARM_BINARY),
+                               "train --rank 1 --steps 128 --out " + root + "/one" + rank + " & " + CUBESWARM_BINARY +
+                                   " train --rank 0 --out " + root + "/zero" + rank + "; status=$?; wait; exit $status; }");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(stderr_text().find("rank 0 of 2"), std::string::npos) << stderr_text();
   EXPECT_NE(stderr_text().find("has one of them stopped?"), std::string::npos) << stderr_text();
