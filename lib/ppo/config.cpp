@@ -32,7 +32,9 @@ void validate(const TrainConfig& c) {
   require(c.num_envs > 0, "num_envs must be positive");
   require(c.path == "graph" || c.path == "dense", "path must be graph or dense, got '" + c.path + "'");
   require(c.n_steps > 0 && c.batch_size > 0 && c.n_epochs > 0, "n_steps, batch_size and n_epochs must be positive");
-  require(c.batch_size <= c.n_steps * c.num_envs, "batch_size must not exceed n_steps * num_envs");
+  const long long rollout = static_cast<long long>(c.n_steps) * c.num_envs;  // int would overflow
+  require(rollout <= (1LL << 24), "n_steps * num_envs must be at most 16777216 (the rollout is held in memory)");
+  require(c.batch_size <= rollout, "batch_size must not exceed n_steps * num_envs");
   require(c.learning_rate > 0 && c.adam_eps > 0, "learning_rate and adam_eps must be positive");
   require(c.gamma > 0 && c.gamma <= 1 && c.gae_lambda >= 0 && c.gae_lambda <= 1, "gamma in (0, 1], gae_lambda in [0, 1]");
   require(c.clip_range > 0, "clip_range must be positive");

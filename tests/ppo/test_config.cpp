@@ -60,6 +60,9 @@ TEST(TrainConfig, RejectsUnknownKeysAndBadValues) {
   c.model.family = "mr";
   c.model.kernel = 3;
   EXPECT_THROW(validate(c), std::invalid_argument);
+  c = TrainConfig{};  // n_steps · num_envs beyond int (found by the fuzzer: signed overflow)
+  c.n_steps = 1306452608;
+  EXPECT_THROW(validate(c), std::invalid_argument);
 }
 
 // Numbers that do not fit their field used to be read as other numbers (tests/fuzz/regressions/train_config).
