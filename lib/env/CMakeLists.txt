@@ -1,7 +1,9 @@
-# The pivoting-cube environment: move rules, overlap, targets, initial configurations, episodes,
+# The environments of the swarm models (pivot2d, slide2d): move rules, overlap, targets, initial configurations, episodes,
 # batched environments, the optimal solver and SVG rendering. No torch here.
 add_library(cubeswarm_env
   moves.cpp
+  swarm_model.cpp
+  slide2d.cpp
   overlap.cpp
   target.cpp
   initial.cpp

@@ -13,7 +13,8 @@ Environment::Environment(Target target, int max_steps)
       step_limit_(max_steps > 0 ? max_steps : target_.max_steps),
       max_steps_(step_limit_),
       ensemble_(target_.cells),
-      overlap_(target_.cells) {
+      overlap_(target_.cells),
+      legal_(*target_.swarm) {
   if (step_limit_ <= 0) throw std::invalid_argument("episode step limit must be positive");
   reset(target_.cells);
 }
@@ -66,8 +67,8 @@ StepResult Environment::step(int action) {
   const int previous = overlap();
   // One action's check (O(1) in the usual case) unless the whole mask is at hand.
   const std::optional<Move> move = global_mask_valid_
-                                       ? (global_mask_[action] ? std::optional(move_of_legal_action(ensemble_, action)) : std::nullopt)
-                                       : legal_move(ensemble_, action, Connectivity::global());
+                                       ? (global_mask_[action] ? std::optional(swarm().move_of_legal_action(ensemble_, action)) : std::nullopt)
+                                       : swarm().legal_move(ensemble_, action, Connectivity::global());
   result.legal = move.has_value();
   if (result.legal) {
     apply(ensemble_, *move);

@@ -1,5 +1,5 @@
 #pragma once
-// One episode of the pivoting-cube task (SPEC §3): the ensemble, its overlap with the target, the
+// One episode of the reconfiguration task (SPEC §3) for the target's swarm model: the ensemble, its overlap with the target, the
 // step counter, reward, termination (O = N) and truncation (S_max steps).
 #include <cstdint>
 #include <vector>
@@ -39,18 +39,19 @@ class Environment {
   /// limit `max_steps` (0: the configured S_max).
   void resume(const std::vector<graph::Cell>& cells, int steps, int max_steps = 0);
 
-  /// Action a in [0, 2N). Legal (global check): the move is made. Illegal: nothing changes, but it still
+  /// Action a in [0, A·N) (A: the swarm model's actions per cube). Legal (global check): the move is made. Illegal: nothing changes, but it still
   /// counts as a step and is rewarded with O(t) = O(t-1). Throws std::logic_error after the episode
   /// ended and std::invalid_argument for an out-of-range action.
   StepResult step(int action);
 
-  /// Legal-action mask over 2N actions. The global mask is cached until the next move.
+  /// Legal-action mask over A·N actions. The global mask is cached until the next move.
   const std::vector<std::uint8_t>& legal_mask(Connectivity connectivity = Connectivity::global());
 
   const graph::Ensemble& ensemble() const { return ensemble_; }
   const Target& target() const { return target_; }
   int num_cubes() const { return target_.size(); }
-  int num_actions() const { return 2 * target_.size(); }
+  int num_actions() const { return swarm().num_actions(target_.size()); }
+  const SwarmModel& swarm() const { return *target_.swarm; }
   int overlap() const { return overlap_.value(); }
   int steps() const { return steps_; }
   int max_steps() const { return max_steps_; }  ///< this episode's step limit

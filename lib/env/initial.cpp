@@ -52,8 +52,9 @@ std::vector<graph::Cell> random_growth(const Target& target, Rng& rng) {
 
 std::vector<graph::Cell> perturbed_target(const Target& target, int moves, Rng& rng) {
   graph::Ensemble ensemble(target.cells);
-  LegalMoves legal;
-  std::vector<std::uint8_t> mask(2 * std::size_t(ensemble.size()));
+  const SwarmModel& swarm = *target.swarm;
+  LegalMoves legal(swarm);
+  std::vector<std::uint8_t> mask(std::size_t(swarm.num_actions(ensemble.size())));
   std::vector<int> actions;
   for (int m = 0; m < moves; ++m) {
     legal.compute(ensemble, Connectivity::global(), mask.data());
@@ -63,7 +64,7 @@ std::vector<graph::Cell> perturbed_target(const Target& target, int moves, Rng& 
     if (actions.empty())
       throw std::runtime_error("perturbing target '" + target.name + "': no legal move in configuration " +
                                describe_cells(ensemble.positions()));
-    apply(ensemble, move_of_legal_action(ensemble, actions[uniform_below(rng, actions.size())]));
+    apply(ensemble, swarm.move_of_legal_action(ensemble, actions[uniform_below(rng, actions.size())]));
   }
   return ensemble.positions();
 }

@@ -1,5 +1,8 @@
 #include "env/moves.hpp"
 
+#include "env/swarm_model.hpp"
+
+#include <algorithm>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -37,27 +40,9 @@ const std::array<std::array<Manoeuvre, 8>, 2> kManoeuvres = {{
     }},
 }};
 
-constexpr bool fits(const Manoeuvre& m, std::uint32_t word) {
-  return (word & m.occupied) == m.occupied && (word & m.empty) == 0;
-}
-
-// True iff some manoeuvre of `direction` fits: the test of first_fitting_manoeuvre without early exit,
-// which the compiler turns into straight-line bit operations.
-inline bool any_fits(std::uint32_t word, int direction) {
-  bool any = false;
-  for (const Manoeuvre& m : kManoeuvres[direction]) any |= fits(m, word);
-  return any;
-}
-
-void check_action(const graph::Ensemble& ensemble, int action) {
-  if (action < 0 || action >= 2 * ensemble.size())
-    throw std::invalid_argument("action " + std::to_string(action) + " out of range [0, " +
-                                std::to_string(2 * ensemble.size()) + ")");
-}
-
 }  // namespace
 
-const std::array<Manoeuvre, 8>& manoeuvres(int direction) { return kManoeuvres[direction]; }
+const std::vector<Manoeuvre>& manoeuvres(int direction) { return pivot2d().manoeuvres(direction); }
 
 std::uint32_t surrounding_word(const graph::Ensemble& ensemble, int cube) {
   return surrounding_word_at(ensemble, ensemble.position(cube), cube);
@@ -77,69 +62,53 @@ std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell a
 }
 
 const Manoeuvre* first_fitting_manoeuvre(std::uint32_t word, int direction) {
-  for (const Manoeuvre& m : kManoeuvres[direction])
-    if (fits(m, word)) return &m;
-  return nullptr;
+  return pivot2d().first_fitting(word, direction);
+}
+
+const SwarmModel& pivot2d() {
+  // Rotations keep a pivot's sense, mirrors swap it (graph/cell.hpp).
+  static const SwarmModel model(
+      "pivot2d", {"ccw", "cw"}, {std::vector<Manoeuvre>(kManoeuvres[0].begin(), kManoeuvres[0].end()),
+                                 std::vector<Manoeuvre>(kManoeuvres[1].begin(), kManoeuvres[1].end())},
+      {{{0, 1}, {0, 1}, {0, 1}, {0, 1}, {1, 0}, {1, 0}, {1, 0}, {1, 0}}});
+  return model;
 }
 
 void LegalMoves::compute(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask) {
-  const int n = ensemble.size();
+  const int n = ensemble.size(), per_cube = model_->actions_per_cube();
   if (connectivity.is_global()) graph::cut_vertices(ensemble, cut_, scratch_);
   for (int i = 0; i < n; ++i) {
-    mask[2 * i] = mask[2 * i + 1] = 0;
+    std::uint8_t* cube_mask = mask + std::size_t(per_cube) * i;
+    std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
     if (connectivity.is_global() && cut_[i]) continue;
     const std::uint32_t word = surrounding_word(ensemble, i);
-    const bool ccw = any_fits(word, kCounterClockwise), cw = any_fits(word, kClockwise);
-    if (!(ccw || cw)) continue;
-    if (!connectivity.is_global() && !graph::locally_removable(ensemble, i, connectivity.radius)) continue;
-    mask[2 * i] = ccw;
-    mask[2 * i + 1] = cw;
+    bool any = false;
+    for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(word, k);
+    if (any && !connectivity.is_global() && !graph::locally_removable(ensemble, i, connectivity.radius))
+      std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
   }
 }
 
 std::vector<std::uint8_t> LegalMoves::compute(const graph::Ensemble& ensemble, Connectivity connectivity) {
-  std::vector<std::uint8_t> mask(2 * std::size_t(ensemble.size()));
+  std::vector<std::uint8_t> mask(std::size_t(model_->num_actions(ensemble.size())));
   compute(ensemble, connectivity, mask.data());
   return mask;
 }
 
 std::optional<Move> legal_move(const graph::Ensemble& ensemble, int action, Connectivity connectivity) {
-  check_action(ensemble, action);
-  const int cube = cube_of(action), direction = direction_of(action);
-  const Manoeuvre* m = first_fitting_manoeuvre(surrounding_word(ensemble, cube), direction);
-  if (!m) return std::nullopt;
-  // Global: a cube whose face neighbours meet within radius 2 is removable (the local check is never
-  // looser than the global one, SPEC §2), so only the rest need the O(N) search.
-  const bool connected = connectivity.is_global()
-                             ? graph::locally_removable(ensemble, cube, 2) || graph::removable(ensemble, cube)
-                             : graph::locally_removable(ensemble, cube, connectivity.radius);
-  if (!connected) return std::nullopt;
-  const graph::Cell from = ensemble.position(cube);
-  return Move{cube, direction, from, from + m->displacement};
+  return pivot2d().legal_move(ensemble, action, connectivity);
 }
 
 Move move_of_legal_action(const graph::Ensemble& ensemble, int action) {
-  check_action(ensemble, action);
-  const int cube = cube_of(action), direction = direction_of(action);
-  const Manoeuvre* m = first_fitting_manoeuvre(surrounding_word(ensemble, cube), direction);
-  if (!m) throw std::invalid_argument("action " + std::to_string(action) + " is not legal: no manoeuvre fits");
-  const graph::Cell from = ensemble.position(cube);
-  return Move{cube, direction, from, from + m->displacement};
+  return pivot2d().move_of_legal_action(ensemble, action);
 }
 
 std::optional<Move> move_back(const graph::Ensemble& ensemble, int cube, graph::Cell back_to) {
-  for (int d = 0; d < 2; ++d)
-    if (std::optional<Move> m = legal_move(ensemble, action_of(cube, d), Connectivity::global()); m && m->to == back_to) return m;
-  return std::nullopt;
+  return pivot2d().move_back(ensemble, cube, back_to);
 }
 
 std::vector<Move> legal_moves(const graph::Ensemble& ensemble, Connectivity connectivity) {
-  LegalMoves computer;
-  const std::vector<std::uint8_t> mask = computer.compute(ensemble, connectivity);
-  std::vector<Move> moves;
-  for (int a = 0; a < int(mask.size()); ++a)
-    if (mask[a]) moves.push_back(move_of_legal_action(ensemble, a));
-  return moves;
+  return pivot2d().legal_moves(ensemble, connectivity);
 }
 
 }  // namespace cubeswarm::env

@@ -1,7 +1,9 @@
 #pragma once
 // The move rules of SPEC §2: the 16 manoeuvres of the table (first fit wins), the connectivity
 // condition (global: cut vertices; local: search within a Chebyshev window of radius r), the
-// legal-action mask over all 2N actions, and applying a move.
+// legal-action mask over all A·N actions of a swarm model (env/swarm_model.hpp; pivot2d: A = 2), and
+// applying a move. The free functions below are pivot2d's; other models answer the same questions
+// through their SwarmModel.
 //
 // The 5×5 surrounding of a cube is a 24-bit word: bit k set iff surrounding cell k of SPEC §2 (row by
 // row from dy = +2, left to right, skipping the cube itself) is occupied. Each manoeuvre is then two bit
@@ -35,15 +37,15 @@ constexpr graph::Cell surrounding_offset(int bit) {
 }
 
 struct Manoeuvre {
-  int row;                    // the row number '#' of the SPEC §2 table
-  Direction direction;
+  int row;                    // pivot2d: the row number '#' of the SPEC §2 table; else its number
+  int direction;              // the cube's action it belongs to (pivot2d: a Direction)
   std::uint32_t occupied;     // surrounding bits that must be occupied
   std::uint32_t empty;        // surrounding bits that must be empty
   graph::Cell displacement;   // where the cube goes, relative to where it is
 };
 
 /// The manoeuvres of one direction in their order of trial (SPEC §2).
-const std::array<Manoeuvre, 8>& manoeuvres(int direction);
+const std::vector<Manoeuvre>& manoeuvres(int direction);
 
 /// The 24-bit occupancy word of the 5×5 surrounding of `cube`.
 std::uint32_t surrounding_word(const graph::Ensemble& ensemble, int cube);
@@ -63,22 +65,29 @@ struct Connectivity {
   bool is_global() const { return radius < 0; }
 };
 
+class SwarmModel;
+const SwarmModel& pivot2d();
+
 /// A move of `cube` from `from` to `to` (positions before and after).
 struct Move {
   int cube = 0;
-  int direction = 0;
+  int direction = 0;  // the cube's action (pivot2d: 0 ccw, 1 cw; see the swarm model)
   graph::Cell from, to;
 };
 
-/// Computes legal-action masks, reusing its scratch buffers between calls.
+/// Computes legal-action masks of one swarm model, reusing its scratch buffers between calls.
 class LegalMoves {
  public:
-  /// mask[a] = 1 iff action a is legal, for all a in [0, 2N); `mask` must hold 2N bytes.
+  explicit LegalMoves(const SwarmModel& model = pivot2d()) : model_(&model) {}
+
+  /// mask[a] = 1 iff action a is legal, for all a in [0, A·N); `mask` must hold A·N bytes.
   /// Global: O(N). Local radius r: O(N) plus O(r²) per cube whose manoeuvre fits.
   void compute(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask);
   std::vector<std::uint8_t> compute(const graph::Ensemble& ensemble, Connectivity connectivity);
+  const SwarmModel& model() const { return *model_; }
 
  private:
+  const SwarmModel* model_;
   std::vector<std::uint8_t> cut_;
   graph::CutVertexScratch scratch_;
 };

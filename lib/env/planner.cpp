@@ -50,11 +50,11 @@ struct Walk {
 // Could a cube pivot into the empty cell `hole` now: some manoeuvre, first to fit at its start cell
 // (empty, or held by the cube that would make it), ends there. Static: ignores whether a cube can get
 // to that start cell and the connectivity condition.
-bool enterable(const graph::Ensemble& ensemble, Cell hole) {
-  for (int direction = 0; direction < 2; ++direction)
-    for (const Manoeuvre& m : manoeuvres(direction)) {
+bool enterable(const SwarmModel& swarm, const graph::Ensemble& ensemble, Cell hole) {
+  for (int direction = 0; direction < swarm.actions_per_cube(); ++direction)
+    for (const Manoeuvre& m : swarm.manoeuvres(direction)) {
       const Cell from = hole - m.displacement;
-      if (first_fitting_manoeuvre(surrounding_word_at(ensemble, from, ensemble.cube_at(from)), direction) == &m)
+      if (swarm.first_fitting(surrounding_word_at(ensemble, from, ensemble.cube_at(from)), direction) == &m)
         return true;
     }
   return false;
@@ -63,7 +63,7 @@ bool enterable(const graph::Ensemble& ensemble, Cell hole) {
 // Every cell one cube reaches alone over the fixed rest, with the step that first reached it.
 class SoloWalks {
  public:
-  void explore(const graph::Ensemble& ensemble, int cube) {
+  void explore(const SwarmModel& swarm, const graph::Ensemble& ensemble, int cube) {
     cube_ = cube;
     start_ = ensemble.position(cube);
     came_from_.clear();
@@ -72,8 +72,8 @@ class SoloWalks {
     for (std::size_t next = 0; next < order_.size(); ++next) {
       const Cell at = order_[next];
       const std::uint32_t word = surrounding_word_at(ensemble, at, cube);
-      for (int direction = 0; direction < 2; ++direction) {
-        const Manoeuvre* m = first_fitting_manoeuvre(word, direction);
+      for (int direction = 0; direction < swarm.actions_per_cube(); ++direction) {
+        const Manoeuvre* m = swarm.first_fitting(word, direction);
         if (!m) continue;
         const Cell to = at + m->displacement;
         if (came_from_.emplace(to, Step{at, direction, came_from_[at].length + 1}).second) order_.push_back(to);
@@ -173,7 +173,9 @@ Plan Planner::via_line(const std::vector<Cell>& cells, const Placement& placemen
   line_options.search_cubes = 0;
   line_options.max_moves = max_moves;
   line_options.detour = false;  // one level: the line's own plans go direct
-  Planner liner(line_target(n), line_options);
+  Target line_shape = line_target(n);
+  line_shape.swarm = target_.swarm;
+  Planner liner(std::move(line_shape), line_options);
   const std::vector<Cell> placed = bound_.placed_cells(placement);
   auto end_of = [](const std::vector<Cell>& from, const Plan& p) {
     graph::Ensemble ensemble(from);
@@ -206,7 +208,7 @@ Plan Planner::via_line(const std::vector<Cell>& cells, const Placement& placemen
   if (!plan.reached) return plan;
   graph::Ensemble ensemble(end_of(cells, plan));
   for (auto m = unbuild.moves.rbegin(); m != unbuild.moves.rend(); ++m) {
-    const std::optional<Move> inverse = move_back(ensemble, ensemble.cube_at(m->to), m->from);
+    const std::optional<Move> inverse = target_.swarm->move_back(ensemble, ensemble.cube_at(m->to), m->from);
     if (!inverse) return {false, {}, "a move without a legal inverse"};
     apply(ensemble, *inverse);
     plan.moves.push_back(*inverse);
@@ -227,7 +229,7 @@ Plan Planner::search(const std::vector<Cell>& cells, long long max_moves) {
   using Entry = std::pair<double, int>;  // (f, node), smallest f first
   std::vector<Entry> open{{options_.search_weight * bound_(cells).moves, 0}};
   const auto later = [](const Entry& a, const Entry& b) { return a.first > b.first || (a.first == b.first && a.second > b.second); };
-  LegalMoves legal;
+  LegalMoves legal(*target_.swarm);
   Plan plan;
   plan.failure = "search: no plan within " + std::to_string(options_.search_expansions) + " expansions";
   for (int expanded = 0; !open.empty() && expanded < options_.search_expansions;) {
@@ -248,7 +250,7 @@ Plan Planner::search(const std::vector<Cell>& cells, long long max_moves) {
     const std::vector<std::uint8_t> mask = legal.compute(ensemble, Connectivity::global());
     for (int action = 0; action < int(mask.size()); ++action) {
       if (!mask[action]) continue;
-      const Move move = move_of_legal_action(ensemble, action);
+      const Move move = target_.swarm->move_of_legal_action(ensemble, action);
       std::vector<Cell> next = nodes[id].cells;
       next[move.cube] = move.to;
       const int moves = nodes[id].moves + 1;
@@ -301,10 +303,10 @@ Plan Planner::plan_for(const std::vector<Cell>& cells, const Placement& placemen
           std::min(graph::chebyshev(p, to), graph::chebyshev(p, start)) <= 4)
         near.push_back(p);
     int change = 0;
-    for (Cell p : near) change -= !enterable(ensemble, p);
+    for (Cell p : near) change -= !enterable(*target_.swarm, ensemble, p);
     ensemble.move(cube, to);
-    for (Cell p : near) change += !enterable(ensemble, p);
-    if (in_placement.count(start)) change += !enterable(ensemble, start);
+    for (Cell p : near) change += !enterable(*target_.swarm, ensemble, p);
+    if (in_placement.count(start)) change += !enterable(*target_.swarm, ensemble, start);
     ensemble.move(cube, start);
     return change;
   };
@@ -324,7 +326,7 @@ Plan Planner::plan_for(const std::vector<Cell>& cells, const Placement& placemen
       if (cut[cube]) continue;
       const Cell start = ensemble.position(cube);
       const int leaves = int(in_placement.count(start));
-      walks.explore(ensemble, cube);
+      walks.explore(*target_.swarm, ensemble, cube);
       for (Cell to : walks.reached()) {
         if (to == start || visited.count(here ^ cell_hash(start) ^ cell_hash(to))) continue;
         Walk w{cube, to, walks.length(to)};

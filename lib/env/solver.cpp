@@ -50,7 +50,8 @@ OptimalSolver::OptimalSolver(const Target& target) : target_(target) {
     const std::uint64_t key = canonical_key(image);
     if (distance_.emplace(key, 0).second) frontier.push_back(key);
   }
-  LegalMoves legal;
+  const SwarmModel& swarm = *target.swarm;
+  LegalMoves legal(swarm);
   std::vector<std::uint8_t> mask;
   for (int d = 1; !frontier.empty(); ++d) {
     if (d > std::numeric_limits<std::uint8_t>::max()) throw std::logic_error("optimal solver: distance overflow");
@@ -58,11 +59,11 @@ OptimalSolver::OptimalSolver(const Target& target) : target_(target) {
     for (std::uint64_t key : frontier) {
       std::vector<graph::Cell> cells = cells_of_key(key);
       const graph::Ensemble ensemble(cells);
-      mask.resize(2 * cells.size());
+      mask.resize(std::size_t(swarm.num_actions(int(cells.size()))));
       legal.compute(ensemble, Connectivity::global(), mask.data());
       for (int a = 0; a < int(mask.size()); ++a) {
         if (!mask[a]) continue;
-        const Move m = move_of_legal_action(ensemble, a);
+        const Move m = swarm.move_of_legal_action(ensemble, a);
         cells[m.cube] = m.to;
         const std::uint64_t neighbour = canonical_key(cells);
         cells[m.cube] = m.from;
@@ -100,7 +101,7 @@ std::vector<Move> OptimalSolver::optimal_path(const std::vector<graph::Cell>& ce
   std::vector<Move> path;
   for (int left = *total; left > 0; --left) {
     bool found = false;
-    for (const Move& m : legal_moves(ensemble, Connectivity::global())) {
+    for (const Move& m : target_.swarm->legal_moves(ensemble, Connectivity::global())) {
       std::vector<graph::Cell> next = ensemble.positions();
       next[m.cube] = m.to;
       if (lookup(next) == left - 1) {
@@ -118,13 +119,13 @@ std::vector<Move> OptimalSolver::optimal_path(const std::vector<graph::Cell>& ce
 void OptimalSolver::optimal_actions(const graph::Ensemble& ensemble, const std::uint8_t* legal,
                                     std::uint8_t* out) const {
   std::vector<graph::Cell> cells = ensemble.positions();
-  const int actions = 2 * int(cells.size());
+  const int actions = target_.swarm->num_actions(int(cells.size()));
   std::fill(out, out + actions, std::uint8_t(0));
   const std::optional<int> here = lookup(cells);
   if (!here || *here == 0) return;
   for (int a = 0; a < actions; ++a) {
     if (!legal[a]) continue;
-    const Move m = move_of_legal_action(ensemble, a);
+    const Move m = target_.swarm->move_of_legal_action(ensemble, a);
     cells[m.cube] = m.to;
     out[a] = lookup(cells) == *here - 1;
     cells[m.cube] = m.from;
@@ -134,10 +135,10 @@ void OptimalSolver::optimal_actions(const graph::Ensemble& ensemble, const std::
 std::shared_ptr<const OptimalSolver> cached_solver(const Target& target) {
   if (target.size() > kMaxSolverCubes) throw std::invalid_argument(too_many(target));
   static std::mutex mutex;
-  static std::map<std::uint64_t, std::shared_ptr<const OptimalSolver>> cache;
+  static std::map<std::pair<const SwarmModel*, std::uint64_t>, std::shared_ptr<const OptimalSolver>> cache;
   const std::uint64_t key = canonical_key(target.cells);
   std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[key];
+  auto& slot = cache[{target.swarm, key}];
   if (!slot) slot = std::make_shared<const OptimalSolver>(target);
   return slot;
 }

@@ -123,7 +123,9 @@ Target scaled_target(const Target& shape, int k) {
   for (graph::Cell c : shape.cells)
     for (int dy = k - 1; dy >= 0; --dy)
       for (int dx = 0; dx < k; ++dx) cells.push_back({c.x * k + dx, c.y * k + dy});
-  return with_default_budget(name, std::move(cells));
+  Target scaled = with_default_budget(name, std::move(cells));
+  scaled.swarm = shape.swarm;
+  return scaled;
 }
 
 Target parse_ascii_target(const std::string& text, const std::string& name, const std::string& source) {
@@ -159,7 +161,8 @@ Target parse_ascii_target(const std::string& text, const std::string& name, cons
   return with_default_budget(name, std::move(cells));
 }
 
-Target parse_json_target(const std::string& text, const std::string& name, const std::string& source) {
+Target parse_json_target(const std::string& text, const std::string& name, const std::string& source,
+                         const SwarmModel& swarm) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
@@ -183,7 +186,16 @@ Target parse_json_target(const std::string& text, const std::string& name, const
   }
   if (std::string err = graph::validate_cells(cells, true); !err.empty())
     throw std::invalid_argument(source + ": " + err);
-  return with_default_budget(name, std::move(cells));
+  if (doc.contains("swarm")) {
+    const nlohmann::json& recorded = doc["swarm"];
+    if (!recorded.is_string()) throw std::invalid_argument(source + ": \"swarm\" must be a string, got " + recorded.dump());
+    if (recorded.get<std::string>() != swarm.name())
+      throw std::invalid_argument(source + ": the target is for swarm '" + recorded.get<std::string>() + "', not '" +
+                                  swarm.name() + "' (pass --swarm " + recorded.get<std::string>() + ")");
+  }
+  Target t = with_default_budget(name, std::move(cells));
+  t.swarm = &swarm;
+  return t;
 }
 
 namespace {
@@ -197,16 +209,16 @@ std::optional<int> whole_number(const std::string& text, int limit = kMaxGenerat
   return int(value);
 }
 
-}  // namespace
 
-Target resolve_target(const std::string& name_or_file) {
+// resolve_target without setting the swarm (a JSON file's "swarm" is checked against it).
+Target resolve_shape(const std::string& name_or_file, const SwarmModel& swarm) {
   if (builtins().count(name_or_file)) return builtin_target(name_or_file);
   std::ifstream file(name_or_file, std::ios::binary);
   if (const std::size_t star = name_or_file.find_last_of('*'); !file && star != std::string::npos) {
     const std::optional<int> k = whole_number(name_or_file.substr(star + 1));
     if (!k || star == 0)
       throw std::invalid_argument("'" + name_or_file + "': expected SHAPE*k, e.g. table*2, with k a whole number");
-    return scaled_target(resolve_target(name_or_file.substr(0, star)), *k);
+    return scaled_target(resolve_shape(name_or_file.substr(0, star), swarm), *k);
   }
   if (!file && name_or_file.rfind("line:", 0) == 0) {
     const std::string size = name_or_file.substr(5);
@@ -237,18 +249,29 @@ Target resolve_target(const std::string& name_or_file) {
   const std::size_t dot = stem.find_last_of('.');
   const std::string extension = dot == std::string::npos ? "" : stem.substr(dot);
   if (dot != std::string::npos && dot > 0) stem = stem.substr(0, dot);
-  if (extension == ".json") return parse_json_target(text.str(), stem, name_or_file);
+  if (extension == ".json") return parse_json_target(text.str(), stem, name_or_file, swarm);
   return parse_ascii_target(text.str(), stem, name_or_file);
 }
 
-std::vector<Target> resolve_targets(const std::string& spec) {
+}  // namespace
+
+Target resolve_target(const std::string& name_or_file, const SwarmModel& swarm) {
+  Target t = resolve_shape(name_or_file, swarm);
+  t.swarm = &swarm;
+  return t;
+}
+
+std::vector<Target> resolve_targets(const std::string& spec, const SwarmModel& swarm) {
   const std::size_t dash = spec.find('-');
-  if (spec.rfind("line:", 0) != 0 || dash == std::string::npos) return {resolve_target(spec)};
+  if (spec.rfind("line:", 0) != 0 || dash == std::string::npos) return {resolve_target(spec, swarm)};
   const std::optional<int> low = whole_number(spec.substr(5, dash - 5)), high = whole_number(spec.substr(dash + 1));
   if (!low || !high || *low > *high || *high - *low >= 1000)
     throw std::invalid_argument("'" + spec + "': expected line:A-B with whole numbers A <= B, at most 1000 sizes");
   std::vector<Target> targets;
-  for (int n = *low; n <= *high; ++n) targets.push_back(line_target(n));
+  for (int n = *low; n <= *high; ++n) {
+    targets.push_back(line_target(n));
+    targets.back().swarm = &swarm;
+  }
   return targets;
 }
 

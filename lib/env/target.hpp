@@ -4,17 +4,21 @@
 #include <string>
 #include <vector>
 
+#include "env/swarm_model.hpp"
 #include "graph/cell.hpp"
 
 namespace cubeswarm::env {
 
 /// A connected, non-empty target shape, translated so that its cells have min x = min y = 0.
 /// Cell order is the reading order of the source (ASCII: row by row from the top; JSON: as listed).
+/// `swarm` is the kind of robot that builds it (env/swarm_model.hpp): every episode, mask, solver and
+/// evaluation on this target follows that model's rules.
 struct Target {
   std::string name;
   std::vector<graph::Cell> cells;
   int max_steps = 0;       // S_max of an episode
   long long train_steps = 0;  // the paper's training budget (environment steps)
+  const SwarmModel* swarm = &pivot2d();
   int size() const { return int(cells.size()); }
 };
 
@@ -49,18 +53,20 @@ Target scaled_target(const Target& shape, int k);
 /// source, line and column of the problem (unexpected character, no cubes, a cube not face-connected to
 /// the first one).
 Target parse_ascii_target(const std::string& text, const std::string& name, const std::string& source);
-/// Parses `{"cells": [[x, y], ...]}` (any translation); throws std::invalid_argument naming the source
-/// and the offending element.
-Target parse_json_target(const std::string& text, const std::string& name, const std::string& source);
+/// Parses `{"cells": [[x, y], ...]}` (any translation; an optional "swarm" names the model the shape is
+/// for and must equal `swarm`); throws std::invalid_argument naming the source and the offending element.
+Target parse_json_target(const std::string& text, const std::string& name, const std::string& source,
+                         const SwarmModel& swarm = pivot2d());
 
 /// A target by name, the name it gets: a built-in name; "line:N"; "rect:WxH"; "SPEC*k" (SPEC any of
 /// these or a file, scaled by k); else a file (*.json as JSON, anything else as ASCII art) whose stem
-/// becomes the name. Throws std::invalid_argument with a message saying which and why.
-Target resolve_target(const std::string& name_or_file);
+/// becomes the name. The target is for `swarm`. Throws std::invalid_argument with a message saying which
+/// and why.
+Target resolve_target(const std::string& name_or_file, const SwarmModel& swarm = pivot2d());
 
 /// What `train --target` takes: resolve_target's specs (one target) or a range of line sizes "line:A-B"
 /// (3 <= A <= B, at most 1000 sizes): line:A, …, line:B. Throws std::invalid_argument.
-std::vector<Target> resolve_targets(const std::string& spec);
+std::vector<Target> resolve_targets(const std::string& spec, const SwarmModel& swarm = pivot2d());
 
 /// The ASCII art of a set of cells (row 0 = largest y), as parse_ascii_target reads it.
 std::string to_ascii(const std::vector<graph::Cell>& cells);

@@ -73,6 +73,7 @@ DenseModel dense_model(const PolicyNetImpl& net) {
   model.family = net.config().family;
   model.variant = net.config().variant;
   model.kernel = net.config().kernel;
+  model.actions = net.config().actions;
   for (const StencilConv& layer : net.layers()) {
     const std::vector<torch::Tensor> kernels = layer->kernels();
     DenseLayer dense;
@@ -105,8 +106,9 @@ PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::E
     h = torch::conv2d(h, kernel, bias, 1, kernel.size(2) / 2).relu_() * images.mask;
   const std::int64_t rows = stacked.value_weight.size(0);
   PolicyOutput out;
-  const torch::Tensor logit_image = torch::conv2d(h, stacked.head_weight.reshape({2, rows, 1, 1}), stacked.head_bias);
-  out.logits = logit_image.permute({0, 2, 3, 1}).reshape({-1, 2}).index_select(0, images.pixels);
+  const std::int64_t actions = stacked.head_bias.size(0);
+  const torch::Tensor logit_image = torch::conv2d(h, stacked.head_weight.reshape({actions, rows, 1, 1}), stacked.head_bias);
+  out.logits = logit_image.permute({0, 2, 3, 1}).reshape({-1, actions}).index_select(0, images.pixels);
   const torch::Tensor value_image = torch::conv2d(h, stacked.value_weight.reshape({1, rows, 1, 1}));
   out.value = value_image.sum({1, 2, 3}) / images.sizes + stacked.value_bias;
   return out;

@@ -23,9 +23,10 @@ struct DenseModel {
   std::string family;            // cnn | rot | mr
   std::string variant = "exact"; // mr pair formula: exact (SPEC §5) or paper
   int kernel = 3;
+  int actions = 2;               // per cube: the swarm's (pivot2d 2; rot and mr only 2)
   std::vector<DenseLayer> layers;
-  at::Tensor policy_weight;  // [2, C]: rows (ccw, cw) for cnn/rot, rows (R0, R1) for mr
-  at::Tensor policy_bias;    // [2] for cnn/rot, [1] for mr
+  at::Tensor policy_weight;  // [K, C]: one row per action (pivot2d: ccw, cw) for cnn/rot, rows (R0, R1) for mr
+  at::Tensor policy_bias;    // [K] for cnn/rot, [1] for mr
   at::Tensor value_weight;   // [C]
   at::Tensor value_bias;     // [1]
 };

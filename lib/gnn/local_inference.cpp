@@ -63,10 +63,11 @@ void LocalInference::evaluate(const graph::Ensemble& ensemble, std::size_t l, co
 void LocalInference::evaluate_heads(int cube) {
   const int channels = layers_.back().outputs;
   const float* h = &activations_.back()[std::size_t(cube) * channels];
-  for (int k = 0; k < 2; ++k) {
+  const int actions = int(head_bias_.size());
+  for (int k = 0; k < actions; ++k) {
     float sum = head_bias_[k];
     for (int i = 0; i < channels; ++i) sum += head_weight_[std::size_t(k) * channels + i] * h[i];
-    logits_[2 * std::size_t(cube) + k] = sum;
+    logits_[std::size_t(actions) * cube + k] = sum;
   }
 }
 
@@ -80,7 +81,7 @@ void LocalInference::reset(const graph::Ensemble& ensemble) {
     activations_[l].assign(std::size_t(n) * layers_[l].outputs, 0);
     evaluate(ensemble, l, all_);
   }
-  logits_.assign(2 * std::size_t(n), 0);
+  logits_.assign(head_bias_.size() * n, 0);
   const int channels = layers_.back().outputs;
   feature_sum_.assign(channels, 0);
   for (int i = 0; i < n; ++i) {
@@ -125,7 +126,7 @@ void LocalInference::moved(const graph::Ensemble& ensemble, graph::Cell from, in
 }
 
 double LocalInference::value() const {
-  const int n = int(logits_.size() / 2);
+  const int n = int(logits_.size() / head_bias_.size());
   double sum = 0;
   for (std::size_t c = 0; c < feature_sum_.size(); ++c) sum += double(value_weight_[c]) * feature_sum_[c];
   return sum / n + value_bias_;

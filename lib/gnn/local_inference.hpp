@@ -25,7 +25,7 @@ class LocalInference {
   /// `cube` has moved from `from`; `ensemble` already holds it at its new cell.
   void moved(const graph::Ensemble& ensemble, graph::Cell from, int cube);
 
-  /// Logits (ccw, cw) per cube: 2N floats, cube i at 2i, 2i + 1.
+  /// Logits per cube (pivot2d: ccw, cw): K·N floats, cube i's at K·i … K·i + K − 1.
   const std::vector<float>& logits() const { return logits_; }
   double value() const;
   /// Cube-layer evaluations of the last reset() or moved() (its cost).
@@ -45,7 +45,7 @@ class LocalInference {
   const std::vector<int>& cubes_near(const graph::Ensemble& ensemble, graph::Cell a, graph::Cell b, int reach);
 
   std::vector<Layer> layers_;
-  std::vector<float> head_weight_, head_bias_, value_weight_;  // [2][C], [2], [C]
+  std::vector<float> head_weight_, head_bias_, value_weight_;  // [K][C], [K], [C] (K actions per cube)
   float value_bias_ = 0;
   std::vector<std::vector<float>> activations_;  // per layer [N][outputs]; layer "−1" is the constant 1
   std::vector<double> feature_sum_;              // Σ_i of the last layer's activations

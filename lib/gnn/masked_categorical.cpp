@@ -10,9 +10,11 @@ namespace cubeswarm::gnn {
 
 MaskedCategorical::MaskedCategorical(const at::Tensor& logits, const at::Tensor& mask, const GraphBatch& batch) {
   const std::int64_t n = batch.num_nodes(), graphs = batch.num_graphs();
-  if (logits.numel() != 2 * n || mask.numel() != 2 * n)
-    throw std::invalid_argument("MaskedCategorical: logits and mask need 2 entries per node (" + std::to_string(2 * n) +
-                                "), got " + std::to_string(logits.numel()) + " and " + std::to_string(mask.numel()));
+  const std::int64_t per_node = n > 0 && logits.numel() % n == 0 ? logits.numel() / n : 0;
+  if (per_node == 0 || mask.numel() != logits.numel())
+    throw std::invalid_argument("MaskedCategorical: logits and mask need the same whole number of entries per node (" +
+                                std::to_string(n) + " nodes), got " + std::to_string(logits.numel()) + " and " +
+                                std::to_string(mask.numel()));
   const at::Tensor flat_logits = logits.reshape({-1});
   const at::Tensor flat_mask = mask.reshape({-1}).to(at::kBool);
   at::Tensor padded_logits;
@@ -22,11 +24,11 @@ MaskedCategorical::MaskedCategorical(const at::Tensor& logits, const at::Tensor&
   } else {
     std::int64_t largest = 0;
     for (std::int64_t g = 0; g < graphs; ++g) largest = std::max(largest, batch.graph_size(g));
-    const std::int64_t width = 2 * largest;
-    at::Tensor slots = at::empty({2 * n}, at::kLong);  // padded position of each flat action
+    const std::int64_t width = per_node * largest;
+    at::Tensor slots = at::empty({per_node * n}, at::kLong);  // padded position of each flat action
     std::int64_t* s = slots.data_ptr<std::int64_t>();
     for (std::int64_t g = 0; g < graphs; ++g)
-      for (std::int64_t a = 0; a < 2 * batch.graph_size(g); ++a) *s++ = g * width + a;
+      for (std::int64_t a = 0; a < per_node * batch.graph_size(g); ++a) *s++ = g * width + a;
     padded_logits = at::zeros({graphs * width}, logits.options()).index_copy(0, slots, flat_logits).view({graphs, width});
     mask_ = at::zeros({graphs * width}, at::kBool).index_copy(0, slots, flat_mask).view({graphs, width});
   }

@@ -1,5 +1,5 @@
 #pragma once
-// One categorical distribution per ensemble over its 2N actions, illegal actions masked out (SPEC §6).
+// One categorical distribution per ensemble over its K·N actions (K per cube), illegal actions masked out (SPEC §6).
 #include <cstdint>
 #include <optional>
 
@@ -10,15 +10,15 @@
 
 namespace cubeswarm::gnn {
 
-/// Graph g's actions are a = 2i + d for its local cube i and direction d (0 = ccw, 1 = cw), i.e. its rows
-/// of logits [num_nodes, 2] flattened. With all graphs of equal size this is a view [B, 2N]; otherwise the
+/// Graph g's actions are a = K·i + d for its local cube i and the cube's action d (pivot2d: 0 = ccw, 1 = cw),
+/// i.e. its rows of logits [num_nodes, K] flattened. With all graphs of equal size this is a view [B, K·N]; otherwise the
 /// rows are padded to the largest graph, padding masked. Masked logits become -inf before log_softmax:
 ///   log p_g(a) = l_a - log Σ_{legal b} exp(l_b)   (legal a),   -inf (masked a)
 ///   H_g = -Σ_{legal a} p_g(a) log p_g(a)          (masked actions contribute exactly 0, no NaN, also in
 ///                                                  the gradient)
 class MaskedCategorical {
  public:
-  /// `mask`: bool or uint8 [num_nodes * 2] (or [num_nodes, 2]), true = legal. Throws std::invalid_argument
+  /// `mask`: bool or uint8 [num_nodes * K] (or [num_nodes, K]), true = legal. Throws std::invalid_argument
   /// naming the first graph without a legal action, or on shape mismatch.
   MaskedCategorical(const at::Tensor& logits, const at::Tensor& mask, const GraphBatch& batch);
 

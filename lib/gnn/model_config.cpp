@@ -36,6 +36,15 @@ void ModelConfig::validate() const {
     throw std::invalid_argument("variant must be exact or paper, got '" + variant + "'");
   if (variant == "paper" && family != "mr")
     throw std::invalid_argument("variant paper exists only for family mr (it is the paper's mr formula)");
+  if (swarm.empty()) throw std::invalid_argument("swarm must be named");
+  if (actions < 1 || actions > kMaxActions)
+    throw std::invalid_argument("actions per cube must be in [1, " + std::to_string(kMaxActions) + "], got " +
+                                std::to_string(actions));
+  if (swarm == "pivot2d" && actions != 2)
+    throw std::invalid_argument("swarm pivot2d has 2 actions per cube, got " + std::to_string(actions));
+  if (family != "cnn" && swarm != "pivot2d")
+    throw std::invalid_argument("family " + family + " ties the action head to pivot2d's rotation-invariant ccw/cw "
+                                "actions; swarm " + swarm + "'s actions turn with the lattice: use family cnn");
   if (family == "mr" && offset_orbits(kernel).mirror_symmetric())
     throw std::invalid_argument(
         "family mr needs kernel >= 5: a rotation-invariant " + std::to_string(kernel) + "x" +
@@ -46,7 +55,12 @@ void ModelConfig::validate() const {
 }
 
 nlohmann::json ModelConfig::to_json() const {
-  return {{"family", family}, {"kernel", kernel}, {"channels", channels}, {"variant", variant}};
+  nlohmann::json j = {{"family", family}, {"kernel", kernel}, {"channels", channels}, {"variant", variant}};
+  if (swarm != "pivot2d") {
+    j["swarm"] = swarm;
+    j["actions"] = actions;
+  }
+  return j;
 }
 
 ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
@@ -71,6 +85,16 @@ ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
     for (std::size_t i = 0; i < channels.size(); ++i)
       config.channels.push_back(whole(channels[i], "channels[" + std::to_string(i) + "]"));
     if (j.contains("variant")) config.variant = j.at("variant").get<std::string>();
+    if (j.contains("swarm") != j.contains("actions"))
+      throw std::invalid_argument("model config: \"swarm\" and \"actions\" go together");
+    if (j.contains("swarm")) {
+      config.swarm = j.at("swarm").get<std::string>();
+      const std::int64_t actions = whole(j.at("actions"), "actions");
+      if (actions < 1 || actions > kMaxActions)
+        throw std::invalid_argument("model config: actions must be in [1, " + std::to_string(kMaxActions) + "], got " +
+                                    std::to_string(actions));
+      config.actions = int(actions);
+    }
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("model config: ") + e.what());
   }

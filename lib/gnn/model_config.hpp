@@ -22,10 +22,17 @@ struct ModelConfig {
   static constexpr std::int64_t kMaxChannels = 1 << 16;
   static constexpr std::int64_t kMaxDenseWeights = std::int64_t(1) << 28;
 
+  static constexpr int kMaxActions = 64;  // actions per cube
+
   std::string family;  // "cnn" | "rot" | "mr"
   int kernel = 3;
   std::vector<std::int64_t> channels;
   std::string variant = "exact";
+  /// The swarm model the network acts for (env/swarm_model.hpp; not interpreted here) and its number of
+  /// actions per cube, the width of the action head. rot and mr tie the head to pivot2d's two actions,
+  /// which rotations keep and mirrors swap; other swarms' actions move with the lattice, so they take cnn.
+  std::string swarm = "pivot2d";
+  int actions = 2;
 
   int num_kxk_layers() const { return int(channels.size()) - 2; }
   /// L * (k / 2) with integer division (the 1×1 layer adds nothing).
@@ -33,7 +40,9 @@ struct ModelConfig {
   /// Throws std::invalid_argument saying what is wrong (e.g. why mr refuses k = 3).
   void validate() const;
 
-  nlohmann::json to_json() const;  // {"family", "kernel", "channels", "variant"}
+  /// {"family", "kernel", "channels", "variant"}, plus "swarm" and "actions" unless pivot2d (so that
+  /// pivot2d's files stay as they were).
+  nlohmann::json to_json() const;
   /// Parses and validates; throws std::invalid_argument naming the bad field.
   static ModelConfig from_json(const nlohmann::json& j);
 };

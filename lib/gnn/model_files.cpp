@@ -31,7 +31,8 @@ nlohmann::json PolicyEvaluator::evaluate(const graph::Ensemble& ensemble) const 
   const torch::Tensor logits = out.logits.to(torch::kDouble).contiguous();
   const double* l = logits.data_ptr<double>();
   nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < ensemble.size(); ++i) rows.push_back({l[2 * i], l[2 * i + 1]});
+  const std::int64_t actions = logits.size(1);
+  for (int i = 0; i < ensemble.size(); ++i) rows.push_back(std::vector<double>(l + actions * i, l + actions * (i + 1)));
   return {{"logits", rows}, {"value", out.value[0].item<double>()}};
 }
 

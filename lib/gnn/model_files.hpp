@@ -19,7 +19,8 @@ nlohmann::json model_info(const std::string& dir);
 /// export_dense of the model directory.
 nlohmann::json export_dense_file(const std::string& dir);
 
-/// Loads a model once and answers queries: {"logits": [[ccw, cw], ...] (input order), "value": v}.
+/// Loads a model once and answers queries: {"logits": [[ccw, cw], ...] (input order; one entry per action
+/// of the model's swarm), "value": v}.
 class PolicyEvaluator {
  public:
   explicit PolicyEvaluator(const std::string& dir);

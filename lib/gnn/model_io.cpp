@@ -1,10 +1,14 @@
 #include "gnn/model_io.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
+#include <caffe2/serialize/inline_container.h>
 #include <torch/torch.h>
 
 #include "graph/file_io.hpp"
@@ -54,6 +58,63 @@ std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("cannot read " + path.string());
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// model.pt is LibTorch's module archive (a zip of TorchScript code, a pickled module layout and one raw
+// record per tensor). LibTorch's reader parses that code and crashed on damaged code (a SEGV in
+// ScriptTypeParser, found by fuzz_model_dir), so the parameters are read from the tensor records alone:
+// which record holds which parameter is learnt from an archive of this config whose parameter i is
+// filled with i + 1; the file must hold the same tensor records, each as long as the reference's. Its
+// other records (code, layout; their names carry LibTorch's per-process type numbering) are not read.
+// Nothing in the file is parsed but the zip directory. Throws std::invalid_argument (c10::Error from the
+// zip reader).
+void read_parameters(const fs::path& archive_path, PolicyNetImpl& net) {
+  std::string reference_bytes;
+  {
+    torch::NoGradGuard no_grad;
+    PolicyNet marked(net.config());
+    const std::vector<torch::Tensor> params = marked->parameters();
+    for (std::size_t i = 0; i < params.size(); ++i) params[i].fill_(float(i + 1));
+    torch::serialize::OutputArchive reference;
+    marked->save(reference);
+    reference.save_to([&](const void* data, std::size_t size) {
+      reference_bytes.append(static_cast<const char*>(data), size);
+      return size;
+    });
+  }
+  std::istringstream reference_stream(reference_bytes);
+  caffe2::serialize::PyTorchStreamReader expected(&reference_stream), actual(archive_path.string());
+  auto tensor_records = [](caffe2::serialize::PyTorchStreamReader& reader) {
+    std::vector<std::string> names = reader.getAllRecords();
+    names.erase(std::remove_if(names.begin(), names.end(), [](const std::string& n) { return n.rfind("data/", 0) != 0; }),
+                names.end());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  const std::vector<std::string> names = tensor_records(expected);
+  if (tensor_records(actual) != names)
+    throw std::invalid_argument(archive_path.string() + ": holds other tensor records than the " +
+                                std::to_string(names.size()) + " of this config's model archive");
+  torch::NoGradGuard no_grad;
+  const std::vector<torch::Tensor> params = net.parameters();
+  std::vector<bool> filled(params.size(), false);
+  for (const std::string& name : names) {
+    const auto [want, want_size] = expected.getRecord(name);
+    const auto [got, got_size] = actual.getRecord(name);
+    if (got_size != want_size)
+      throw std::invalid_argument(archive_path.string() + ": record " + name + " has " + std::to_string(got_size) +
+                                  " bytes, this config's model archive " + std::to_string(want_size));
+    float marker = 0;
+    if (want_size >= sizeof marker) std::memcpy(&marker, want.get(), sizeof marker);
+    const std::size_t i = std::size_t(marker) - 1;
+    if (marker < 1 || i >= params.size() || float(i + 1) != marker || filled[i] ||
+        std::size_t(params[i].numel()) * sizeof(float) != want_size)
+      throw std::logic_error("model archive: record " + name + " matches no parameter of the reference");
+    std::memcpy(params[i].data_ptr<float>(), got.get(), want_size);
+    filled[i] = true;
+  }
+  if (std::find(filled.begin(), filled.end(), false) != filled.end())
+    throw std::logic_error("model archive: a parameter has no record in the reference");
 }
 
 }  // namespace
@@ -116,18 +177,7 @@ PolicyNet load_model(const std::string& dir) {
                                 std::to_string(net->parameter_count()));
   if (!fs::exists(archive_path)) throw std::invalid_argument("cannot read " + archive_path.string());
   try {
-    torch::serialize::InputArchive archive;
-    archive.load_from(archive_path.string());
-    // InputArchive replaces tensors whatever their shape, so compare with the config's shapes.
-    const auto params = net->named_parameters();
-    std::vector<std::vector<std::int64_t>> shapes;
-    for (const auto& p : params) shapes.push_back(p.value().sizes().vec());
-    net->load(archive);
-    for (std::size_t i = 0; i < params.size(); ++i)
-      if (params[i].value().sizes().vec() != shapes[i])
-        throw std::invalid_argument(archive_path.string() + ": parameter " + params[i].key() + " has shape " +
-                                    c10::str(params[i].value().sizes()) + ", the config in model.json needs " +
-                                    c10::str(torch::IntArrayRef(shapes[i])));
+    read_parameters(archive_path, *net);
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const c10::Error& e) {
@@ -159,13 +209,19 @@ nlohmann::json export_dense(const PolicyNetImpl& net) {
                    {"bias", model.policy_bias[0].item<double>()}};
   else
     policy_head = {{"weight", tensor_to_json(model.policy_weight)}, {"bias", tensor_to_json(model.policy_bias)}};
-  return {{"format", kFormat},
-          {"family", model.family},
-          {"kernel", model.kernel},
-          {"variant", model.variant},
-          {"layers", layers},
-          {"policy_head", policy_head},
-          {"value_head", {{"weight", tensor_to_json(model.value_weight)}, {"bias", model.value_bias[0].item<double>()}}}};
+  nlohmann::json exported = {
+      {"format", kFormat},
+      {"family", model.family},
+      {"kernel", model.kernel},
+      {"variant", model.variant},
+      {"layers", layers},
+      {"policy_head", policy_head},
+      {"value_head", {{"weight", tensor_to_json(model.value_weight)}, {"bias", model.value_bias[0].item<double>()}}}};
+  if (net.config().swarm != "pivot2d") {  // pivot2d's exports stay as SPEC §5 has them
+    exported["swarm"] = net.config().swarm;
+    exported["actions"] = net.config().actions;
+  }
+  return exported;
 }
 
 namespace {
@@ -179,11 +235,15 @@ DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
     model.family = j.at("family").get<std::string>();
     model.kernel = j.at("kernel").get<int>();
     model.variant = j.value("variant", "exact");
+    model.actions = j.value("actions", 2);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("dense model header: ") + e.what());
   }
   if (model.family != "cnn" && model.family != "rot" && model.family != "mr")
     throw std::invalid_argument("dense model: unknown family '" + model.family + "'");
+  if (model.actions < 1 || model.actions > ModelConfig::kMaxActions || (model.family != "cnn" && model.actions != 2))
+    throw std::invalid_argument("dense model: \"actions\" must be in [1, " + std::to_string(ModelConfig::kMaxActions) +
+                                "] (2 for rot and mr), got " + std::to_string(model.actions));
   if (!j.contains("layers") || !j["layers"].is_array() || j["layers"].empty())
     throw std::invalid_argument("dense model: \"layers\" must be a non-empty array");
   std::int64_t channels = 1;
@@ -210,8 +270,8 @@ DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
                                         tensor_from_json(head, "weight1", {channels}, dtype, "policy_head")});
     model.policy_bias = tensor_from_json(head, "bias", {}, dtype, "policy_head").reshape({1});
   } else {
-    model.policy_weight = tensor_from_json(head, "weight", {2, channels}, dtype, "policy_head");
-    model.policy_bias = tensor_from_json(head, "bias", {2}, dtype, "policy_head");
+    model.policy_weight = tensor_from_json(head, "weight", {model.actions, channels}, dtype, "policy_head");
+    model.policy_bias = tensor_from_json(head, "bias", {model.actions}, dtype, "policy_head");
   }
   const nlohmann::json value = j.value("value_head", nlohmann::json::object());
   model.value_weight = tensor_from_json(value, "weight", {channels}, dtype, "value_head");

@@ -31,8 +31,8 @@ PolicyNetImpl::PolicyNetImpl(const ModelConfig& config) : config_(config) {
   for (std::size_t l = 0; l < specs.size(); ++l)
     layers_.push_back(register_module("layer" + std::to_string(l), StencilConv(specs[l])));
   const std::int64_t c = config_.channels.back();
-  action_weight = register_parameter("action_weight", torch::zeros({c, 2}));
-  action_bias = register_parameter("action_bias", torch::zeros({mirror_blocks() ? 1 : 2}));
+  action_weight = register_parameter("action_weight", torch::zeros({c, std::int64_t(config_.actions)}));
+  action_bias = register_parameter("action_bias", torch::zeros({mirror_blocks() ? 1 : std::int64_t(config_.actions)}));
   value_weight = register_parameter("value_weight", torch::zeros({c}));
   value_bias = register_parameter("value_bias", torch::zeros({1}));
 }

@@ -13,14 +13,15 @@
 namespace cubeswarm::gnn {
 
 struct PolicyOutput {
-  torch::Tensor logits;  // [num_nodes, 2]: (ccw, cw) per cube, batch node order
+  torch::Tensor logits;  // [num_nodes, A]: the cube's actions (pivot2d: ccw, cw), batch node order
   torch::Tensor value;   // [num_graphs]
 };
 
 /// Extractor: L k×k StencilConv layers and one 1×1 layer, each followed by ReLU:
 ///   h^0 = 1 ([N, 1]),  h^{l+1} = ReLU(layer_l(h^l)),  h = h^{L+1}: [N, C] (mr: [2N, C], rows [x; y]).
-/// Heads (A: action_weight [C, 2], a: action_bias, v: value_weight [C], c: value_bias [1]):
-///   cnn/rot: logits_i = h_i A + a (a: [2], column 0 = ccw);      value_g = c + mean_{i in g} v·h_i
+/// Heads (A: action_weight [C, K] for the swarm's K actions per cube (pivot2d: 2), a: action_bias,
+/// v: value_weight [C], c: value_bias [1]):
+///   cnn/rot: logits_i = h_i A + a (a: [K], column 0 = ccw);      value_g = c + mean_{i in g} v·h_i
 ///   mr:      A = [R0 R1], a: [1],  ccw_i = ½(x_i·R0 + y_i·R1) + a, cw_i = ½(x_i·R1 + y_i·R0) + a,
 ///            value_g = c + mean_{i in g} v·½(x_i + y_i)
 /// Tyings per family: cnn kNone; rot kRotation; mr kMirrorSplit first, then kMirrorPair (variant

@@ -15,7 +15,7 @@ inline void from_json(const nlohmann::json& j, ModelConfig& m) { m = ModelConfig
 
 namespace cubeswarm::ppo {
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, target, episode_steps, total_steps, num_envs, model, path, n_steps, batch_size, n_epochs,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, episode_steps, total_steps, num_envs, model, path, n_steps, batch_size, n_epochs,
                                                 learning_rate, anneal_lr, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
@@ -29,6 +29,10 @@ void validate(const TrainConfig& c) {
   require(c.episode_steps >= 0, "episode_steps must be non-negative (0 = the target's)");
   require(c.total_steps >= 0, "total_steps must be non-negative (0 = the target's)");
   c.model.validate();
+  const env::SwarmModel& swarm = env::swarm_model(c.swarm);  // throws for an unknown name
+  require(c.model.swarm == c.swarm && c.model.actions == swarm.actions_per_cube(),
+          "the model is for swarm " + c.model.swarm + " with " + std::to_string(c.model.actions) +
+              " actions per cube, the run for " + c.swarm + " with " + std::to_string(swarm.actions_per_cube()));
   require(c.num_envs > 0, "num_envs must be positive");
   require(c.path == "graph" || c.path == "dense", "path must be graph or dense, got '" + c.path + "'");
   require(c.n_steps > 0 && c.batch_size > 0 && c.n_epochs > 0, "n_steps, batch_size and n_epochs must be positive");
@@ -71,9 +75,15 @@ TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target
   return config;
 }
 
+void set_swarm(TrainConfig& config, const std::string& swarm) {
+  config.model.actions = env::swarm_model(swarm).actions_per_cube();
+  config.swarm = config.model.swarm = swarm;
+}
+
 nlohmann::json to_json(const TrainConfig& config) {
   nlohmann::json j;
   to_json(j, config);
+  if (config.swarm == "pivot2d") j.erase("swarm");
   // Omitted exactly when 0, so the config.json of runs from before it existed (and grids that pin 0) stay
   // what sweeps plan; load_train_config reads a missing key back as 0.
   if (config.reversal_coef == 0) j.erase("reversal_coef");
@@ -113,6 +123,8 @@ TrainConfig train_config_from_json(const nlohmann::json& j) {
   } catch (const nlohmann::json::exception& e) {  // ModelConfig::from_json throws invalid_argument itself
     throw std::invalid_argument(std::string("training config has a value of the wrong type: ") + e.what());
   }
+  if (current.contains("swarm") && !(current.contains("model") && current["model"].contains("swarm")))
+    set_swarm(config, config.swarm);
   // A whole number that does not fit its field wraps (2^32 + 16 for an int reads as 16, -1 for the seed as
   // 2^64 - 1): what was read must be what was given.
   nlohmann::json read;

@@ -17,6 +17,7 @@ namespace cubeswarm::ppo {
 
 struct TrainConfig {
   // --- environment (SPEC §3) ---
+  std::string swarm = "pivot2d";  ///< the swarm model (env/swarm_model.hpp): pivot2d | slide2d; set with set_swarm
   std::string target = "line";  ///< built-in target name or a shape file (ASCII art or JSON)
   int episode_steps = 0;        ///< S_max; 0 = the target's (line 300, table/chair 800, sunshield 2000)
   long long total_steps = 0;    ///< environment steps; 0 = the target's (40 000 / 100 000 / 120 000)
@@ -77,8 +78,12 @@ struct TrainConfig {
   int checkpoint_every = 5;          ///< updates between checkpoints (0 = only at the end)
 };
 
-/// Checks ranges and names (and the model config); throws std::invalid_argument naming the field.
+/// Checks ranges and names (and the model config, which must be for the config's swarm); throws
+/// std::invalid_argument naming the field.
 void validate(const TrainConfig& config);
+/// Sets the swarm and the model's swarm and action count to match. Throws std::invalid_argument for an
+/// unknown name.
+void set_swarm(TrainConfig& config, const std::string& swarm);
 
 /// `config` with the budgets left at 0 (episode_steps, total_steps) taken from `target`, and without
 /// demonstrations for targets beyond the exact solver (more than 11 cubes: imitation_coef and
@@ -88,7 +93,9 @@ TrainConfig with_target_budget(TrainConfig config, const env::Target& target);
 /// 0 so that every size keeps its own S_max; no imitation (the labels come from one target's solver).
 TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target>& targets);
 
-/// JSON with every field ("model" nested); from_json accepts a subset and rejects unknown keys.
+/// JSON with every field ("model" nested; "swarm" only when not pivot2d, so pivot2d's config.json stay as
+/// they were); from_json accepts a subset and rejects unknown keys, and a "swarm" without the model's
+/// own sets the model's too.
 nlohmann::json to_json(const TrainConfig& config);
 TrainConfig train_config_from_json(const nlohmann::json& j);
 

@@ -90,6 +90,10 @@ std::string to_string(ActionMode mode) {
 
 EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const EvalConfig& config) {
   if (config.episodes <= 0) throw std::invalid_argument("evaluation needs at least one episode");
+  const env::SwarmModel& swarm = *target.swarm;
+  if (net.config().swarm != swarm.name() || net.config().actions != swarm.actions_per_cube())
+    throw std::invalid_argument("the model is for swarm " + net.config().swarm + ", the target '" + target.name +
+                                "' for " + swarm.name() + " (pass --swarm " + net.config().swarm + ")");
   EvalSummary summary;
   summary.config = config;
   summary.num_cubes = target.size();
@@ -135,14 +139,14 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     else if (!result.frozen) running.push_back(i);
   }
   const int N = target.size();
-  std::vector<std::uint8_t> optimal(2 * N);
+  std::vector<std::uint8_t> optimal(std::size_t(swarm.num_actions(N)));
   // Executes `action` in episode i with its bookkeeping; true when the episode goes on.
   auto act = [&](int i, int action) {
     env::Environment& episode = episodes[i];
     EpisodeResult& result = summary.results[i];
     // The whole global mask only for the solver; one action's check otherwise (O(1) as a rule).
     const std::vector<std::uint8_t>* global_mask = solver ? &episode.legal_mask(env::Connectivity::global()) : nullptr;
-    if (global_mask ? !(*global_mask)[action] : !env::legal_move(episode.ensemble(), action, env::Connectivity::global()))
+    if (global_mask ? !(*global_mask)[action] : !swarm.legal_move(episode.ensemble(), action, env::Connectivity::global()))
       ++result.globally_illegal;
     if (solver) {
       solver->optimal_actions(episode.ensemble(), global_mask->data(), optimal.data());
@@ -180,7 +184,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
         int action = -1;  // the first maximum, as the batched path's arg-max
         for (std::size_t a = 0; a < mask->size(); ++a)
           if ((*mask)[a] && (action < 0 || logits[a] > logits[action])) action = int(a);
-        const int cube = env::cube_of(action);
+        const int cube = swarm.cube_of(action);
         const graph::Cell from = episodes[i].ensemble().position(cube);
         if (!act(i, action)) break;
         inference.moved(episodes[i].ensemble(), from, cube);
@@ -207,7 +211,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     const gnn::GraphBatch batch = gnn::make_batch(ensembles, net.config().kernel);
     const gnn::PolicyOutput out = net.forward(batch);
     const torch::Tensor mask_tensor =
-        torch::from_blob(masks.data(), {std::int64_t(acting.size()), 2 * N}, torch::kUInt8).to(torch::kBool);
+        torch::from_blob(masks.data(), {std::int64_t(acting.size()), std::int64_t(swarm.num_actions(N))}, torch::kUInt8).to(torch::kBool);
     const gnn::MaskedCategorical dist(out.logits, mask_tensor, batch);
     const torch::Tensor greedy = dist.mode().contiguous();
     const torch::Tensor sampled = config.mode == ActionMode::kGreedy ? greedy : dist.sample(generator).contiguous();

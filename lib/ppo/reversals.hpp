@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "env/swarm_model.hpp"
 #include "ppo/rollout_buffer.hpp"
 
 namespace cubeswarm::ppo {
@@ -17,6 +18,6 @@ namespace cubeswarm::ppo {
 /// first step, an episode's first step) or moved nothing (an illegal action). Every legal move has such
 /// an inverse (test Moves.EveryLegalMoveIsReversible). Only the buffer is read, so a resumed run labels
 /// exactly as an uninterrupted one.
-void label_reversals(const RolloutBuffer& buffer, std::vector<std::int64_t>& reverse);
+void label_reversals(const RolloutBuffer& buffer, const env::SwarmModel& swarm, std::vector<std::int64_t>& reverse);
 
 }  // namespace cubeswarm::ppo

@@ -6,7 +6,7 @@
 
 namespace cubeswarm::ppo {
 
-RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int max_cubes)
+RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int max_cubes, int actions_per_cube)
     : actions(std::size_t(n_steps) * n_envs),
       rewards(actions.size()),
       values(actions.size()),
@@ -16,10 +16,11 @@ RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int max_cubes)
       returns(actions.size()),
       n_steps_(n_steps),
       n_envs_(n_envs),
+      per_cube_(std::size_t(actions_per_cube)),
       first_(actions.size() + 1, 0),
       cubes_(actions.size(), 0),
       positions_(actions.size() * max_cubes),
-      masks_(actions.size() * 2 * max_cubes),
+      masks_(actions.size() * per_cube_ * max_cubes),
       optimal_(masks_.size()) {}
 
 void RolloutBuffer::store_observation(int sample, const graph::Ensemble& ensemble, const std::uint8_t* mask,
@@ -31,7 +32,7 @@ void RolloutBuffer::store_observation(int sample, const graph::Ensemble& ensembl
   cubes_[sample] = n;
   first_[sample + 1] = first_[sample] + n;  // where the next sample goes
   std::copy(ensemble.positions().begin(), ensemble.positions().end(), positions_.begin() + std::ptrdiff_t(first_[sample]));
-  std::copy(mask, mask + 2 * n, masks_.begin() + std::ptrdiff_t(2 * first_[sample]));
+  std::copy(mask, mask + per_cube_ * n, masks_.begin() + std::ptrdiff_t(per_cube_ * first_[sample]));
   episode_starts[sample] = episode_start ? 1.f : 0.f;
 }
 

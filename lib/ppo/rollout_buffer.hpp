@@ -13,11 +13,13 @@ namespace cubeswarm::ppo {
 
 class RolloutBuffer {
  public:
-  RolloutBuffer(int n_steps, int n_envs, int max_cubes);
+  /// `actions_per_cube`: the swarm's (the width of a cube's mask).
+  RolloutBuffer(int n_steps, int n_envs, int max_cubes, int actions_per_cube);
 
   int n_steps() const { return n_steps_; }
   int n_envs() const { return n_envs_; }
   int size() const { return n_steps_ * n_envs_; }
+  int actions_per_cube() const { return per_cube_; }
 
   /// Sample index of (step, env): step * n_envs + env.
   int index(int step, int env) const { return step * n_envs_ + env; }
@@ -26,10 +28,10 @@ class RolloutBuffer {
   void store_observation(int sample, const graph::Ensemble& ensemble, const std::uint8_t* mask, bool episode_start);
   int num_cubes(int sample) const { return cubes_[sample]; }
   const graph::Cell* positions(int sample) const { return &positions_[first_[sample]]; }
-  const std::uint8_t* mask(int sample) const { return &masks_[2 * first_[sample]]; }
-  /// The 2N optimal-action labels of a sample (filled only when training with demonstrations).
-  std::uint8_t* optimal(int sample) { return &optimal_[2 * first_[sample]]; }
-  const std::uint8_t* optimal(int sample) const { return &optimal_[2 * first_[sample]]; }
+  const std::uint8_t* mask(int sample) const { return &masks_[per_cube_ * first_[sample]]; }
+  /// The A·N optimal-action labels of a sample (filled only when training with demonstrations).
+  std::uint8_t* optimal(int sample) { return &optimal_[per_cube_ * first_[sample]]; }
+  const std::uint8_t* optimal(int sample) const { return &optimal_[per_cube_ * first_[sample]]; }
 
   /// Flat [n_steps * n_envs] arrays, index(step, env).
   std::vector<std::int64_t> actions;
@@ -37,11 +39,12 @@ class RolloutBuffer {
 
  private:
   int n_steps_, n_envs_;
+  std::size_t per_cube_;
   std::vector<std::size_t> first_;       // [size] the sample's first cube in positions_
   std::vector<int> cubes_;               // [size] its N
   std::vector<graph::Cell> positions_;   // Σ N over samples (capacity size · max_cubes)
-  std::vector<std::uint8_t> masks_;      // Σ 2N
-  std::vector<std::uint8_t> optimal_;    // Σ 2N
+  std::vector<std::uint8_t> masks_;      // Σ A·N
+  std::vector<std::uint8_t> optimal_;    // Σ A·N
 };
 
 }  // namespace cubeswarm::ppo

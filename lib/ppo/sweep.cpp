@@ -165,13 +165,23 @@ SweepGrid sweep_grid_from_json(const json& j) {
   require_known_keys(j, "the grid", {"targets", "models", "seeds", "steps", "train", "eval", "repair"});
   SweepGrid grid;
   std::set<std::string> names;
+  // The grid's swarm is its train block's (every model of the grid is for it).
+  const env::SwarmModel* swarm = &env::pivot2d();
+  if (j.contains("train") && j["train"].is_object() && j["train"].contains("swarm")) {
+    require(j["train"]["swarm"].is_string(), "train.swarm must be a string");
+    try {
+      swarm = &env::swarm_model(j["train"]["swarm"].get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      require(false, std::string("train.swarm: ") + e.what());
+    }
+  }
   for (std::size_t i = 0; i < non_empty_array(j, "targets").size(); ++i) {
     const json& t = j["targets"][i];
     const std::string where = "targets[" + std::to_string(i) + "]";
     require(t.is_string(), where + " must be a string (a built-in name or a shape file)");
     std::string name;
     try {
-      const std::vector<env::Target> sizes = env::resolve_targets(t.get<std::string>());
+      const std::vector<env::Target> sizes = env::resolve_targets(t.get<std::string>(), *swarm);
       name = sizes.size() == 1 ? sizes.front().name : t.get<std::string>();
     } catch (const std::invalid_argument& e) {
       require(false, where + ": " + e.what());
@@ -268,7 +278,7 @@ std::vector<SweepRun> plan_sweep(const std::vector<SweepGrid>& grids, const std:
     const auto grid = std::make_shared<const SweepGrid>(grids[g]);
     const TrainConfig base = train_config_from_json(grid->train);
     for (const std::string& target_spec : grid->targets) {
-      const std::vector<env::Target> sizes = env::resolve_targets(target_spec);
+      const std::vector<env::Target> sizes = env::resolve_targets(target_spec, env::swarm_model(base.swarm));
       const std::string target_name = sizes.size() == 1 ? sizes.front().name : target_spec;
       for (const gnn::ModelConfig& model : grid->models)
         for (std::uint64_t seed : grid->seeds) {
@@ -279,6 +289,7 @@ std::vector<SweepRun> plan_sweep(const std::vector<SweepGrid>& grids, const std:
           run.config = base;
           run.config.target = target_spec;
           run.config.model = model;
+          set_swarm(run.config, base.swarm);
           run.config.seed = seed;
           const auto steps = grid->steps.find(target_name);
           run.config.total_steps = steps == grid->steps.end() ? 0 : steps->second;

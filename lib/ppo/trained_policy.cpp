@@ -17,7 +17,7 @@ struct TrainedPolicy::Impl {
 TrainedPolicy::TrainedPolicy(const std::string& dir) {
   TrainConfig config = load_train_config(dir);
   // A model trained on a range of sizes opens with its largest (eval --target picks any other).
-  std::vector<env::Target> sizes = env::resolve_targets(config.target);
+  std::vector<env::Target> sizes = env::resolve_targets(config.target, env::swarm_model(config.swarm));
   env::Target target = std::move(*std::max_element(
       sizes.begin(), sizes.end(), [](const env::Target& a, const env::Target& b) { return a.size() < b.size(); }));
   impl_ = std::make_unique<Impl>(Impl{std::move(config), std::move(target), gnn::load_model(trained_model_dir(dir))});

@@ -138,8 +138,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     throw std::invalid_argument(
         "training on several ranks supports neither resuming nor imitation_greedy_rows (the greedy shadow "
         "environment); train on one rank for those");
-  const std::vector<env::Target> targets = env::resolve_targets(config.target);
+  const env::SwarmModel& swarm = env::swarm_model(config.swarm);
+  const std::vector<env::Target> targets = env::resolve_targets(config.target, swarm);
   const env::Target& target = targets.front();
+  const int per_cube = swarm.actions_per_cube();
   config = with_target_budget(std::move(config), targets);
   const int num_envs = config.num_envs, n_steps = config.n_steps;
   const long long steps_per_update = 1LL * n_steps * num_envs;
@@ -163,12 +165,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   gnn::orthogonal_init(*policy.net, config.seed);
   torch::optim::Adam optimizer(policy.net->parameters(),
                                torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps));
-  RolloutBuffer buffer(n_steps, share.count, envs.max_cubes());
+  RolloutBuffer buffer(n_steps, share.count, envs.max_cubes(), per_cube);
   // Greedy shadow environment: the deployed (arg-max) policy's states, labelled for the imitation loss.
   const int greedy_rows = labeller ? config.imitation_greedy_rows : 0;
   env::VecEnv greedy_envs(target, 1, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
                           envs.start_distribution());
-  RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, target.size());
+  RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, target.size(), per_cube);
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
   std::vector<std::uint8_t> episode_start(share.count, 1);
   std::vector<std::int64_t> reverse;  // per rollout sample: the move straight back (−1: none)
@@ -222,7 +224,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         whole_rollout(ranks, {&buffer.values, &buffer.returns, &buffer.advantages}, n_steps, num_envs);
     const std::vector<float>& rollout_advantages = whole[2];
     log.explained_variance = explained_variance(whole[0], whole[1]);
-    label_reversals(buffer, reverse);
+    label_reversals(buffer, swarm, reverse);
     double reversals = 0;  // summed over the ranks with the other counts after the update
     for (int i = 0; i < buffer.size(); ++i) reversals += buffer.actions[i] == reverse[i];
 
@@ -276,8 +278,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           const int n = buffer.num_cubes(i);
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(buffer.positions(i), buffer.positions(i) + n));
-          masks.insert(masks.end(), buffer.mask(i), buffer.mask(i) + 2 * n);
-          if (labeller) optimal.insert(optimal.end(), buffer.optimal(i), buffer.optimal(i) + 2 * n);
+          masks.insert(masks.end(), buffer.mask(i), buffer.mask(i) + per_cube * n);
+          if (labeller) optimal.insert(optimal.end(), buffer.optimal(i), buffer.optimal(i) + per_cube * n);
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
           reverse_actions.data_ptr<std::int64_t>()[b] = reverse[i];
           old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
@@ -288,8 +290,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           const int n = greedy_buffer.num_cubes(i);
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + n));
-          masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + 2 * n);
-          optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + 2 * n);
+          masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + per_cube * n);
+          optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + per_cube * n);
         }
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
 
@@ -316,7 +318,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           torch::Tensor imitation_loss;
           if (labeller) {
             // One target when labelled (with_target_budget): rows of equal width, as dist.log_probs().
-            const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, 2 * target.size()).logical_not();
+            const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, per_cube * target.size()).logical_not();
             imitation_loss =
                 -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean() * share_of_minibatch;
             loss = loss + imitation_coef * imitation_loss;

@@ -51,6 +51,8 @@ void put_kernel(const nlohmann::json& kernel, int outputs, int inputs, int k, fl
 ControllerWeights convert_export(const nlohmann::json& j) {
   if (!j.is_object() || !j.contains("format") || j["format"] != "cubeswarm-dense-v1")
     throw std::invalid_argument("not a cubeswarm-dense-v1 export (\"format\" missing or different)");
+  if (const std::string swarm = j.value("swarm", std::string("pivot2d")); swarm != "pivot2d")
+    throw std::invalid_argument("export is for swarm '" + swarm + "': the cube controller runs pivot2d models only");
   ControllerWeights w;
   w.family = field(j, "family", "export").get<std::string>();
   w.paper_variant = j.value("variant", "exact") == "paper";

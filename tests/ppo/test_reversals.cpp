@@ -15,7 +15,7 @@ using graph::Ensemble;
 // episode, nothing after the illegal action, nothing at an episode's or the rollout's first step.
 TEST(Reversals, LabelTheMoveStraightBackWithinAnEpisode) {
   const std::vector<Cell> line = {{0, 0}, {1, 0}, {2, 0}};
-  RolloutBuffer buffer(5, 1, 3);
+  RolloutBuffer buffer(5, 1, 3, 2);
   std::vector<std::uint8_t> mask(6, 1);
   Ensemble state(line);
   const std::vector<env::Move> moves = env::legal_moves(state, env::Connectivity::global());
@@ -44,7 +44,7 @@ TEST(Reversals, LabelTheMoveStraightBackWithinAnEpisode) {
   store(4, 0, true);
 
   std::vector<std::int64_t> reverse;
-  label_reversals(buffer, reverse);
+  label_reversals(buffer, env::pivot2d(), reverse);
   ASSERT_EQ(reverse.size(), 5u);
   EXPECT_EQ(reverse[0], -1) << "the rollout's first step";
   EXPECT_EQ(reverse[1], back_action);

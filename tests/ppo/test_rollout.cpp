@@ -27,7 +27,7 @@ TEST(CollectRollout, BootstrapsTruncatedStepsOnly) {
   env::VecEnv envs(target, n_envs, 11, max_steps);
   envs.reset();
   ActorCritic policy = small_policy();
-  RolloutBuffer buffer(n_steps, n_envs, target.size());
+  RolloutBuffer buffer(n_steps, n_envs, target.size(), 2);
   std::vector<std::uint8_t> episode_start(n_envs, 1);
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(5);
   const RolloutResult result = collect_rollout(policy, envs, buffer, episode_start, generator, gamma);
@@ -73,12 +73,12 @@ TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
   env::VecEnv envs(target, n_envs, 2, 40, env::StartDistribution{0.5, {1, 4}, {1, 1}});
   envs.reset();
   ActorCritic policy = small_policy();
-  RolloutBuffer buffer(n_steps, n_envs, target.size());
+  RolloutBuffer buffer(n_steps, n_envs, target.size(), 2);
   std::vector<std::uint8_t> episode_start(n_envs, 1);
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(9);
   env::VecEnv greedy(target, 1, 77, 40);
   greedy.reset();
-  RolloutBuffer greedy_buffer(n_steps, 1, target.size());
+  RolloutBuffer greedy_buffer(n_steps, 1, target.size(), 2);
   const RolloutResult result = collect_rollout(policy, envs, buffer, episode_start, generator, 0.99f,
                                                Demonstrations{solver.get(), &greedy, &greedy_buffer});
 

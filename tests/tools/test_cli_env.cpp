@@ -21,6 +21,15 @@ TEST(CliLegal, ListsMovesSortedWithDestinations) {
   EXPECT_EQ(lines[0]["moves"], nlohmann::json::parse("[[0,0,1,-1],[0,1,1,1],[2,0,1,1],[2,1,1,-1]]"));
 }
 
+TEST(CliLegal, SlidingSquaresAnswerWithTheirEightActions) {
+  // A row of three: each end turns around its neighbour's corner, NE (4) or SE (7) from the left end.
+  const Result r = run("legal --swarm slide2d", R"({"cells": [[0, 0], [1, 0], [2, 0]]})" "\n");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(r.lines()[0]["moves"], nlohmann::json::parse("[[0,4,1,1],[0,7,1,-1],[2,5,1,1],[2,6,1,-1]]"));
+  EXPECT_EQ(run("legal --swarm hexagons", "").status, 2);
+  EXPECT_NE(stderr_text().find("slide2d"), std::string::npos) << stderr_text();
+}
+
 TEST(CliLegal, LocalRadiusIsStricter) {
   // The middle of the bottom side of a 5×5 ring can move under the global check but not within radius 1.
   std::string ring = R"({"cells": [)";
@@ -110,6 +119,18 @@ TEST(CliOverlap, TargetsFromFilesAndBadTargets) {
   EXPECT_EQ(run("overlap --target nosuchthing", "").status, 2);
   EXPECT_NE(stderr_text().find("unknown target 'nosuchthing'"), std::string::npos);
   EXPECT_EQ(run("overlap", "").status, 2);  // --target is required
+}
+
+TEST(CliOptimal, SlidingSquaresHaveTheirOwnOptimum) {
+  // The bent line is one convex transition from the line (its last square turns around (7, 0)'s corner).
+  // A JSON target that records its swarm refuses another.
+  const Result r = run("optimal --target line --swarm slide2d", kBentLine + "\n");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(r.lines()[0]["moves"], 1);
+  const std::string json_target = ::testing::TempDir() + "cubeswarm_slide_target.json";
+  std::ofstream(json_target) << R"({"cells": [[0,0],[1,0],[2,0]], "swarm": "slide2d"})";
+  EXPECT_EQ(run("optimal --target " + json_target, "").status, 2);  // recorded for slide2d, asked for pivot2d
+  EXPECT_NE(stderr_text().find("--swarm slide2d"), std::string::npos) << stderr_text();
 }
 
 TEST(CliOptimal, DistancesAndUnreachable) {

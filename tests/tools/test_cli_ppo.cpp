@@ -232,6 +232,29 @@ TEST(CliEval, BadInputSaysWhat) {
   EXPECT_EQ(run("eval --model " + trained_dir() + " --episodes 0").status, 2);
 }
 
+TEST(CliTrain, SlidingSquaresTrainAndEvaluateAndKeepTheirSwarm) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_slide_" + std::to_string(::getpid());
+  fs::remove_all(root);
+  const Result r = run("train --swarm slide2d --target line:4 --channels 1,8,16,8 --n-steps 64 --envs 2 --steps 256 "
+                       "--threads 1 --quiet --out " + root);
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  std::ifstream config(root + "/config.json");
+  EXPECT_EQ(nlohmann::json::parse(config)["swarm"], "slide2d");
+  std::ifstream model(root + "/model/model.json");
+  const nlohmann::json metadata = nlohmann::json::parse(model);
+  EXPECT_EQ(metadata["swarm"], "slide2d");
+  EXPECT_EQ(metadata["actions"], 8);
+  const Result eval = run("eval --model " + root + " --episodes 5 --radius global");
+  ASSERT_EQ(eval.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(eval.out)["globally_illegal_moves"], 0);
+  EXPECT_EQ(run("eval --model " + root + " --swarm pivot2d --episodes 2").status, 2);
+  EXPECT_NE(stderr_text().find("slide2d"), std::string::npos) << stderr_text();
+  // rot ties its head to pivot2d's two actions: refused with the reason.
+  EXPECT_EQ(run("train --swarm slide2d --family rot --target line:4 --steps 64 --quiet --out " + root + "-rot").status, 2);
+  EXPECT_NE(stderr_text().find("use family cnn"), std::string::npos) << stderr_text();
+  EXPECT_FALSE(fs::exists(root + "-rot"));
+}
+
 TEST(CliRepair, OneRowPerPerturbation) {
   const Result r = run("repair --model " + trained_dir() + " --perturb 1,3 --episodes 10");
   ASSERT_EQ(r.status, 0) << stderr_text();

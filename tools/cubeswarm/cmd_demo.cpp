@@ -17,10 +17,11 @@ int run_demo(int argc, char** argv) {
                       "solves it optimally (exact breadth-first search, targets of at most 11 cubes), prints the\n"
                       "number of moves and writes an animated SVG of the optimal path.",
                       {{"target", "NAME|FILE", cli::kTargetHelp, "chair"},
+                       cli::swarm_option(),
                        {"seed", "N", "random seed", "1"},
                        {"out", "FILE.svg", "where to write the animation", "demo.svg"}});
   if (!args.parse(argc, argv)) return 0;
-  const env::Target target = cli::target_from_option(args.get("target"));
+  const env::Target target = cli::target_from_option(args.get("target"), cli::swarm_from_option(args));
   if (target.size() > env::kMaxSolverCubes)
     throw cli::UsageError("target '" + target.name + "' has " + std::to_string(target.size()) +
                           " cubes; the optimal solver handles at most " + std::to_string(env::kMaxSolverCubes));

@@ -26,6 +26,7 @@ int run_eval(int argc, char** argv) {
         std::vector<cli::Option> options = {
             {"model", "DIR", "trained model directory"},
             {"target", "NAME|FILE", "evaluate on this target instead of the model's (line:N, rect:WxH, SHAPE*k, ...)"},
+            {"swarm", "NAME", "the model's swarm (default; another is refused with an error)"},
             {"planner-episodes", "K", "starts also solved by the planner, above 11 cubes", "50"},
             {"end-loops", "", "greedy: end an episode as failed when it returns to a configuration it had"},
             {"incremental", "", "greedy: recompute after each move only what it changed (large N; episodes one by one)"},
@@ -37,7 +38,11 @@ int run_eval(int argc, char** argv) {
       }());
   if (!args.parse(argc, argv)) return 0;
   const ppo::TrainedPolicy model(args.get("model"));
-  const env::Target target = args.has("target") ? cli::target_from_option(args.get("target")) : model.target();
+  const env::SwarmModel& swarm = *model.target().swarm;
+  if (args.has("swarm") && args.get("swarm") != swarm.name())
+    throw cli::UsageError("--swarm " + args.get("swarm") + ": the model " + args.get("model") + " is for swarm " +
+                          swarm.name());
+  const env::Target target = args.has("target") ? cli::target_from_option(args.get("target"), swarm) : model.target();
 
   ppo::EvalConfig config = cli::eval_config_from_args(args, model.receptive_radius());
   config.episodes = int(args.get_int("episodes"));

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cubeswarm/cli.hpp"
+#include "cubeswarm/target_option.hpp"
 #include "env/moves.hpp"
 
 namespace cubeswarm {
@@ -10,11 +11,14 @@ namespace {
 int run_legal(int argc, char** argv) {
   cli::ArgParser args("legal",
                       "Reads JSON lines {\"cells\": [[x, y], ...]} on stdin and writes one line per input line:\n"
-                      "{\"moves\": [[i, d, x, y], ...]}, every legal move sorted by cube index i then direction d\n"
-                      "(0 ccw, 1 cw) with its destination (x, y), or {\"error\": \"line L: ...\"}. Exit status 0\n"
-                      "when every line was answered, 2 when any was rejected.",
-                      {{"radius", "R", "local connectivity check within Chebyshev radius R (default: global check)"}});
+                      "{\"moves\": [[i, d, x, y], ...]}, every legal move sorted by cube index i then action d\n"
+                      "(pivot2d: 0 ccw, 1 cw; slide2d: 0-3 slide E, N, W, S, 4-7 convex NE, NW, SW, SE) with\n"
+                      "its destination (x, y), or {\"error\": \"line L: ...\"}. Exit status 0 when every line\n"
+                      "was answered, 2 when any was rejected.",
+                      {{"radius", "R", "local connectivity check within Chebyshev radius R (default: global check)"},
+                       cli::swarm_option()});
   if (!args.parse(argc, argv)) return 0;
+  const env::SwarmModel& swarm = cli::swarm_from_option(args);
   env::Connectivity connectivity = env::Connectivity::global();
   if (args.has("radius")) {
     const long long r = args.get_int("radius");
@@ -24,7 +28,7 @@ int run_legal(int argc, char** argv) {
   return cli::answer_json_lines(std::cin, std::cout, [&](const nlohmann::json& query) {
     const graph::Ensemble ensemble = cli::ensemble_from_json(query);
     nlohmann::json moves = nlohmann::json::array();
-    for (const env::Move& m : env::legal_moves(ensemble, connectivity))
+    for (const env::Move& m : swarm.legal_moves(ensemble, connectivity))
       moves.push_back({m.cube, m.direction, m.to.x, m.to.y});
     return nlohmann::json{{"moves", moves}};
   });

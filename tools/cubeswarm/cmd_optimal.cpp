@@ -15,9 +15,9 @@ int run_optimal(int argc, char** argv) {
                       "{\"error\": \"line L: ...\"}. Targets of at most 11 cubes: the whole state space is\n"
                       "searched once (statistics on stderr). Exit status 0 when every line was answered, 2 when\n"
                       "any was rejected.",
-                      {{"target", "NAME|FILE", cli::kTargetHelp}});
+                      {{"target", "NAME|FILE", cli::kTargetHelp}, cli::swarm_option()});
   if (!args.parse(argc, argv)) return 0;
-  const env::Target target = cli::target_from_option(args.get("target"));
+  const env::Target target = cli::target_from_option(args.get("target"), cli::swarm_from_option(args));
   if (target.size() > env::kMaxSolverCubes)
     throw cli::UsageError("target '" + target.name + "' has " + std::to_string(target.size()) +
                           " cubes; the optimal solver handles at most " + std::to_string(env::kMaxSolverCubes));

@@ -12,16 +12,18 @@ int run_plan(int argc, char** argv) {
   cli::ArgParser args(
       "plan",
       "Reads JSON lines {\"cells\": [[x, y], ...]} on stdin and writes one line per input line:\n"
-      "{\"moves\": [[i, d], ...], \"length\": L}, moves (cube index in the input's order, d = 0 ccw, 1 cw) that,\n"
+      "{\"moves\": [[i, d], ...], \"length\": L}, moves (cube index in the input's order, d the cube's action as\n"
+      "in `legal`: pivot2d 0 ccw, 1 cw) that,\n"
       "applied in sequence, are legal and reach the target, or {\"error\": \"line L: ...\"} where the planner\n"
       "fails (it says why). The planner walks one cube at a time over the others into the target's best\n"
       "placements; up to --search-cubes cubes a bounded A* search competes (env/planner.hpp). Exit status 0\n"
       "when every line was answered, 2 when any was not.",
       {{"target", "NAME|FILE", cli::kTargetHelp},
+       cli::swarm_option(),
        {"search-cubes", "N", "largest ensemble also planned by A* search", "16"},
        {"max-moves", "M", "give up beyond M moves (0: 4·S_max of the target)", "0"}});
   if (!args.parse(argc, argv)) return 0;
-  const env::Target target = cli::target_from_option(args.get("target"));
+  const env::Target target = cli::target_from_option(args.get("target"), cli::swarm_from_option(args));
   env::PlannerOptions options;
   options.search_cubes = int(std::min<long long>(args.get_int("search-cubes"), env::kMaxGeneratedCubes));
   options.max_moves = args.get_int("max-moves");

@@ -72,7 +72,8 @@ int run_train(int argc, char** argv) {
       [] {
         std::vector<cli::Option> options = {
             {"config", "FILE.json", "training config (keys as in DIR/config.json of a previous run)"},
-            {"target", "NAME|FILE", "built-in target, line:N, rect:WxH, SHAPE*k, a shape file, or line:A-B (every episode draws a size)", "line"}};
+            {"target", "NAME|FILE", "built-in target, line:N, rect:WxH, SHAPE*k, a shape file, or line:A-B (every episode draws a size)", "line"},
+            {"swarm", "NAME", "swarm model: pivot2d (SPEC's pivoting cubes) or slide2d (sliding squares; family cnn); default: the config's, else pivot2d"}};
         for (cli::Option& o : cli::model_options(ppo::TrainConfig{}.model)) options.push_back(o);
         for (cli::Option& o : std::vector<cli::Option>{
        {"path", "graph|dense", "forward on the graph (message passing) or the dense conv2d reference"},
@@ -112,6 +113,11 @@ int run_train(int argc, char** argv) {
   }
   if (args.has("target") || !args.has("config")) config.target = args.get("target");
   config.model = cli::model_config_from_args(args, config.model);
+  try {
+    ppo::set_swarm(config, args.has("swarm") ? args.get("swarm") : config.swarm);
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(std::string("--swarm: ") + e.what());
+  }
   if (args.has("path")) config.path = args.get("path");
   if (args.has("steps")) config.total_steps = args.get_int("steps");
   if (args.has("episode")) config.episode_steps = int(args.get_int("episode"));

@@ -1,5 +1,5 @@
 #pragma once
-// The --target NAME|FILE option shared by the environment subcommands.
+// The --target NAME|FILE and --swarm NAME options shared by the environment subcommands.
 #include <string>
 
 #include "cubeswarm/cli.hpp"
@@ -9,10 +9,24 @@ namespace cubeswarm::cli {
 
 inline const char* kTargetHelp = "built-in target (line, table, chair, sunshield) or an ASCII-art / JSON file";
 
-/// Resolves the option's value; a bad name or file is a usage error (exit status 2) with the reason.
-inline env::Target target_from_option(const std::string& value) {
+inline Option swarm_option() {
+  return {"swarm", "NAME", "swarm model: pivot2d (SPEC's pivoting cubes) or slide2d (sliding squares)", "pivot2d"};
+}
+
+/// The --swarm option's model (an unknown name is a usage error).
+inline const env::SwarmModel& swarm_from_option(const ArgParser& args) {
   try {
-    return env::resolve_target(value);
+    return env::swarm_model(args.get("swarm"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--swarm: ") + e.what());
+  }
+}
+
+/// Resolves the option's value for `swarm`; a bad name or file is a usage error (exit status 2) with the
+/// reason.
+inline env::Target target_from_option(const std::string& value, const env::SwarmModel& swarm = env::pivot2d()) {
+  try {
+    return env::resolve_target(value, swarm);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--target: ") + e.what());
   }
