@@ -47,6 +47,15 @@ torch::Tensor tensor_from_json(const nlohmann::json& parent, const std::string& 
   return torch::tensor(values, torch::kDouble).reshape(shape).to(dtype);
 }
 
+// A whole number in [low, high] (get<int>() of 1e300 is undefined, of 3.5 quietly 3).
+int small_int(const nlohmann::json& v, const std::string& what, int low, int high) {
+  if (!v.is_number_integer() || (v.is_number_unsigned() ? v.get<std::uint64_t>() > std::uint64_t(high)
+                                                        : v.get<std::int64_t>() < low || v.get<std::int64_t>() > high))
+    throw std::invalid_argument("dense model: \"" + what + "\" must be a whole number in [" + std::to_string(low) + ", " +
+                                std::to_string(high) + "], got " + v.dump());
+  return int(v.get<std::int64_t>());
+}
+
 // Shape of a nested array (first element at each depth), for reading kernels of unknown size.
 std::vector<std::int64_t> shape_of(const nlohmann::json& j) {
   std::vector<std::int64_t> shape;
@@ -233,17 +242,17 @@ DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
   DenseModel model;
   try {
     model.family = j.at("family").get<std::string>();
-    model.kernel = j.at("kernel").get<int>();
+    model.kernel = small_int(j.at("kernel"), "kernel", 1, ModelConfig::kMaxKernel);
     model.variant = j.value("variant", "exact");
-    model.actions = j.value("actions", 2);
+    model.actions = j.contains("actions") ? small_int(j["actions"], "actions", 1, ModelConfig::kMaxActions) : 2;
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("dense model header: ") + e.what());
   }
   if (model.family != "cnn" && model.family != "rot" && model.family != "mr")
     throw std::invalid_argument("dense model: unknown family '" + model.family + "'");
-  if (model.actions < 1 || model.actions > ModelConfig::kMaxActions || (model.family != "cnn" && model.actions != 2))
-    throw std::invalid_argument("dense model: \"actions\" must be in [1, " + std::to_string(ModelConfig::kMaxActions) +
-                                "] (2 for rot and mr), got " + std::to_string(model.actions));
+  if (model.family != "cnn" && model.actions != 2)
+    throw std::invalid_argument("dense model: family " + model.family + " has 2 actions per cube, got " +
+                                std::to_string(model.actions));
   if (!j.contains("layers") || !j["layers"].is_array() || j["layers"].empty())
     throw std::invalid_argument("dense model: \"layers\" must be a non-empty array");
   std::int64_t channels = 1;

@@ -49,6 +49,11 @@ TEST(ModelIo, BrokenModelsAreReported) {
   EXPECT_THROW(load_model(dir), std::invalid_argument);  // archive does not fit the config
   std::ofstream(fs::path(dir) / "model.json") << "{";
   EXPECT_THROW(load_model(dir), std::invalid_argument);
+  // model.pt is read from its tensor records only: one cut short is refused, and so is a file that is not
+  // an archive (LibTorch's own reader crashed on damaged TorchScript code: fuzz_model_dir).
+  create_model({"cnn", 3, {1, 3, 4}}, 1, dir);
+  std::ofstream(fs::path(dir) / "model.pt", std::ios::binary | std::ios::trunc) << "PK\x03\x04 not a zip";
+  EXPECT_THROW(load_model(dir), std::invalid_argument);
   const fs::path file = tmp.path / "plain";
   std::ofstream(file) << "x";
   EXPECT_THROW(create_model({"cnn", 3, {1, 3, 4}}, 1, file.string()), std::runtime_error);
@@ -92,6 +97,14 @@ TEST(ModelIo, ExportShapesFollowSpec) {
   EXPECT_THROW(dense_model_from_json(broken), std::invalid_argument);
   broken = j;
   broken["format"] = "other";
+  EXPECT_THROW(dense_model_from_json(broken), std::invalid_argument);
+  for (const nlohmann::json& kernel : {nlohmann::json(1e300), nlohmann::json(3.5), nlohmann::json(-3), nlohmann::json(99)}) {
+    broken = j;
+    broken["kernel"] = kernel;  // 1e300 as int was undefined behaviour (fuzz_dense_export)
+    EXPECT_THROW(dense_model_from_json(broken), std::invalid_argument) << kernel;
+  }
+  broken = j;
+  broken["actions"] = 8;  // mr has pivot2d's two actions
   EXPECT_THROW(dense_model_from_json(broken), std::invalid_argument);
 }
 
