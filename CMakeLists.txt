@@ -41,6 +41,7 @@ add_subdirectory(lib/graph)
 add_subdirectory(lib/env)
 add_subdirectory(lib/gnn)
 add_subdirectory(lib/ppo)
+add_subdirectory(lib/study)
 add_subdirectory(lib/swarm)
 add_subdirectory(tools)
 

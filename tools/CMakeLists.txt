@@ -6,7 +6,7 @@ target_link_libraries(cubeswarm_cli PUBLIC cubeswarm_graph nlohmann_json::nlohma
 # Each cmd_*.cpp registers one subcommand with the dispatcher in main.cpp.
 file(GLOB CUBESWARM_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cubeswarm/cmd_*.cpp)
 add_executable(cubeswarm cubeswarm/main.cpp cubeswarm/local_ranks.cpp ${CUBESWARM_COMMANDS})
-target_link_libraries(cubeswarm PRIVATE cubeswarm_cli cubeswarm_env cubeswarm_gnn cubeswarm_ppo cubeswarm_swarm)
+target_link_libraries(cubeswarm PRIVATE cubeswarm_cli cubeswarm_env cubeswarm_gnn cubeswarm_ppo cubeswarm_study cubeswarm_swarm)
 
 # One cube's program, linked statically and without LibTorch: its size is the onboard footprint.
 add_executable(cube_controller controller/main.cpp)

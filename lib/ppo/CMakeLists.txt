@@ -1,5 +1,5 @@
-# Masked PPO (issue 4): rollout storage, GAE, the training loop, checkpoints, metrics and plots,
-# and the evaluation protocol of SPEC §7.
+# Masked PPO (issue 4): rollout storage, GAE, the training loop, checkpoints, metrics and the training
+# curve, and the evaluation protocol of SPEC §7. The study (sweeps, figures) is lib/study, above it.
 add_library(cubeswarm_ppo
   config.cpp
   gae.cpp
@@ -14,9 +14,6 @@ add_library(cubeswarm_ppo
   trainer.cpp
   evaluate.cpp
   trained_policy.cpp
-  sweep.cpp
-  morph.cpp
-  study_figures.cpp
   communicator.cpp
   gloo_communicator.cpp
 )

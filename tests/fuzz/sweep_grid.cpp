@@ -1,4 +1,4 @@
-// Sweep grids (sweep --grid): ppo::sweep_grid_from_json and the plan made from it (ppo::plan_sweep).
+// Sweep grids (sweep --grid): study::sweep_grid_from_json and the plan made from it (study::plan_sweep).
 // Contract: std::invalid_argument naming the field. Checked for every accepted grid: it plans one run
 // per target × model × seed, each in its own directory, and every planned run's training config
 // passes validate (a grid that parses never fails later at training time for its config).
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "fuzz/fuzz_support.hpp"
-#include "ppo/sweep.hpp"
+#include "study/sweep.hpp"
 
 namespace {
 using namespace cubeswarm;
@@ -27,12 +27,12 @@ bool names_a_path(const nlohmann::json& grid) {
 }
 
 void check(const nlohmann::json& j) {
-  const ppo::SweepGrid grid = ppo::sweep_grid_from_json(j);
-  const std::vector<ppo::SweepRun> runs = ppo::plan_sweep({grid}, "out");
+  const study::SweepGrid grid = study::sweep_grid_from_json(j);
+  const std::vector<study::SweepRun> runs = study::plan_sweep({grid}, "out");
   require(runs.size() == grid.targets.size() * grid.models.size() * grid.seeds.size(),
           std::to_string(runs.size()) + " runs planned for the grid's targets × models × seeds");
   std::set<std::string> dirs;
-  for (const ppo::SweepRun& run : runs) {
+  for (const study::SweepRun& run : runs) {
     require(dirs.insert(run.dir).second, "two runs share the directory " + run.dir);
     try {
       ppo::validate(run.config);

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "cubeswarm/cli.hpp"
-#include "ppo/study_figures.hpp"
+#include "study/study_figures.hpp"
 
 namespace cubeswarm {
 namespace {
@@ -54,7 +54,7 @@ int run_figures(int argc, char** argv) {
     for (const std::string& path : paths) results.push_back(read_json(path, "--swarm file"));
     std::vector<std::string> written;
     try {
-      written = ppo::write_swarm_figures(results, args.get("out"));
+      written = study::write_swarm_figures(results, args.get("out"));
     } catch (const std::invalid_argument& e) {
       throw cli::InputError(std::string("--swarm: ") + e.what());
     }
@@ -75,7 +75,7 @@ int run_figures(int argc, char** argv) {
     }
     std::vector<std::string> written;
     try {
-      written = ppo::write_scaling_figures(rows, zero_shot, args.get("out"));
+      written = study::write_scaling_figures(rows, zero_shot, args.get("out"));
     } catch (const std::invalid_argument& e) {
       throw cli::InputError(std::string("--scaling: ") + e.what());
     }
@@ -85,7 +85,7 @@ int run_figures(int argc, char** argv) {
   const std::string results_path = args.get("results");
   const std::vector<nlohmann::json> rows = rows_of(results_path);
 
-  ppo::StudyFigureOptions options;
+  study::StudyFigureOptions options;
   options.out_dir = args.get("out");
   options.runs_dir = args.has("runs") ? args.get("runs") : std::filesystem::path(results_path).parent_path().string();
   if (options.runs_dir.empty()) options.runs_dir = ".";
@@ -103,7 +103,7 @@ int run_figures(int argc, char** argv) {
   }
   std::vector<std::string> written;
   try {
-    written = ppo::write_study_figures(rows, options);
+    written = study::write_study_figures(rows, options);
   } catch (const std::invalid_argument& e) {
     throw cli::InputError("--results " + results_path + ": " + e.what());
   }

@@ -7,7 +7,7 @@
 #include "cubeswarm/eval_options.hpp"
 #include "cubeswarm/target_option.hpp"
 #include "env/render.hpp"
-#include "ppo/morph.hpp"
+#include "study/morph.hpp"
 
 namespace cubeswarm {
 namespace {
@@ -39,9 +39,9 @@ int run_morph(int argc, char** argv) {
   const ppo::EvalConfig config = cli::eval_config_from_args(args, -1);
   std::optional<int> radius;
   if (args.has("radius")) radius = config.radius;
-  ppo::MorphResult morph;
+  study::MorphResult morph;
   try {
-    morph = ppo::morph_chain(from, dirs, config, radius);
+    morph = study::morph_chain(from, dirs, config, radius);
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(e.what());
   }
@@ -50,7 +50,7 @@ int run_morph(int argc, char** argv) {
   render.seconds_per_frame = 0.25;
   cli::write_file_atomically(out, env::render_animation_svg(morph.frames, render));
   nlohmann::json stages = nlohmann::json::array();
-  for (const ppo::MorphStage& s : morph.stages)
+  for (const study::MorphStage& s : morph.stages)
     stages.push_back({{"model", s.model_dir}, {"target", s.target}, {"success", s.success}, {"moves", s.moves}});
   std::cout << nlohmann::json{{"from", from.name}, {"stages", stages}, {"frames", morph.frames.size()}, {"out", out}}.dump()
             << "\n";

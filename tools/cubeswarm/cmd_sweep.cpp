@@ -17,7 +17,7 @@
 #include <sstream>
 
 #include "cubeswarm/cli.hpp"
-#include "ppo/sweep.hpp"
+#include "study/sweep.hpp"
 
 extern char** environ;
 
@@ -43,13 +43,13 @@ std::string format_minutes(double seconds) {
 // indices of the runs that failed.
 class SweepDriver {
  public:
-  SweepDriver(std::vector<ppo::SweepRun> runs, std::string out_dir, bool quiet)
+  SweepDriver(std::vector<study::SweepRun> runs, std::string out_dir, bool quiet)
       : runs_(std::move(runs)), out_dir_(std::move(out_dir)), quiet_(quiet) {}
 
   std::vector<int> run_all(int jobs, const std::vector<std::string>& child_command) {
     std::vector<int> pending;
-    for (const ppo::SweepRun& run : runs_)
-      if (!ppo::run_finished(run)) pending.push_back(run.index);
+    for (const study::SweepRun& run : runs_)
+      if (!study::run_finished(run)) pending.push_back(run.index);
     std::fprintf(stderr, "[sweep] %zu runs planned, %zu already finished, %zu to run with %d job%s\n", runs_.size(),
                  runs_.size() - pending.size(), pending.size(), jobs, jobs == 1 ? "" : "s");
     write_table();
@@ -59,7 +59,7 @@ class SweepDriver {
       for (int index : pending) {
         bool ok = true;
         try {
-          ppo::execute_run(runs_[index], !quiet_);
+          study::execute_run(runs_[index], !quiet_);
         } catch (const std::exception& e) {
           std::fprintf(stderr, "[sweep] run %d (%s) failed: %s\n", index, runs_[index].dir.c_str(), e.what());
           ok = false;
@@ -93,8 +93,8 @@ class SweepDriver {
   }
 
   void write_table() {
-    const std::vector<nlohmann::ordered_json> rows = ppo::collect_results(runs_);
-    ppo::write_results(out_dir_, rows, int(runs_.size()));
+    const std::vector<nlohmann::ordered_json> rows = study::collect_results(runs_);
+    study::write_results(out_dir_, rows, int(runs_.size()));
     finished_runs_ = rows.size();
   }
 
@@ -104,7 +104,7 @@ class SweepDriver {
  private:
   // `child_command --only INDEX`, its output appended to the run's sweep.log.
   pid_t spawn_child(const std::vector<std::string>& command, int index) {
-    const ppo::SweepRun& run = runs_[index];
+    const study::SweepRun& run = runs_[index];
     fs::create_directories(run.dir);
     const std::string log = run.dir + "/sweep.log";
     std::vector<std::string> args = command;
@@ -140,7 +140,7 @@ class SweepDriver {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     std::string outcome = "failed";
     const std::vector<nlohmann::ordered_json> rows =
-        ok ? ppo::collect_results({runs_[index]}) : std::vector<nlohmann::ordered_json>{};
+        ok ? study::collect_results({runs_[index]}) : std::vector<nlohmann::ordered_json>{};
     if (!rows.empty()) {
       const nlohmann::ordered_json& row = rows.front();
       char buf[160];
@@ -155,7 +155,7 @@ class SweepDriver {
                  index, runs_[index].dir.c_str(), outcome.c_str());
   }
 
-  std::vector<ppo::SweepRun> runs_;
+  std::vector<study::SweepRun> runs_;
   std::string out_dir_;
   bool quiet_;
   Clock::time_point start_;
@@ -187,12 +187,12 @@ int run_sweep(int argc, char** argv) {
   if (!args.parse(argc, argv)) return 0;
   const std::string grid_list = args.get("grid"), out_dir = args.get("out");
   std::vector<std::string> grid_paths;
-  std::vector<ppo::SweepGrid> grids;
+  std::vector<study::SweepGrid> grids;
   std::stringstream list(grid_list);
   for (std::string path; std::getline(list, path, ',');) {
     if (path.empty()) throw cli::UsageError("--grid " + grid_list + ": an empty file name in the list");
     try {
-      grids.push_back(ppo::sweep_grid_from_json(nlohmann::json::parse(cli::read_file(path))));
+      grids.push_back(study::sweep_grid_from_json(nlohmann::json::parse(cli::read_file(path))));
     } catch (const nlohmann::json::exception& e) {
       throw cli::UsageError("--grid " + path + " is not valid JSON: " + e.what());
     } catch (const std::invalid_argument& e) {
@@ -200,9 +200,9 @@ int run_sweep(int argc, char** argv) {
     }
     grid_paths.push_back(path);
   }
-  std::vector<ppo::SweepRun> runs;
+  std::vector<study::SweepRun> runs;
   try {
-    runs = ppo::plan_sweep(grids, out_dir);
+    runs = study::plan_sweep(grids, out_dir);
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError("--grid " + grid_list + ": " + e.what());
   }
@@ -213,7 +213,7 @@ int run_sweep(int argc, char** argv) {
     const long long index = args.get_int("only");
     if (index < 0 || index >= (long long)runs.size())
       throw cli::UsageError("--only " + *only + ": the grid has runs 0 to " + std::to_string(runs.size() - 1));
-    if (!ppo::run_finished(runs[index])) ppo::execute_run(runs[index], !args.has("quiet"));
+    if (!study::run_finished(runs[index])) study::execute_run(runs[index], !args.has("quiet"));
     std::cout << nlohmann::json{{"run", index}, {"dir", runs[index].dir}}.dump() << "\n";
     return 0;
   }
@@ -229,10 +229,10 @@ int run_sweep(int argc, char** argv) {
                                     std::string("--out"), fs::absolute(out_dir).string()})
       line += (line.empty() ? "" : " ") + shell_quoted(part);
     int threads = 1;  // the CPUs of the widest run
-    for (const ppo::SweepRun& run : runs) threads = std::max(threads, run.config.threads);
+    for (const study::SweepRun& run : runs) threads = std::max(threads, run.config.threads);
     fs::create_directories(out_dir + "/slurm");
     const std::string script = out_dir + "/sweep.slurm";
-    cli::write_file_atomically(script, ppo::slurm_script(line, fs::absolute(out_dir).string(), int(runs.size()), threads));
+    cli::write_file_atomically(script, study::slurm_script(line, fs::absolute(out_dir).string(), int(runs.size()), threads));
     std::cout << nlohmann::json{{"script", script}, {"runs", runs.size()}, {"submit", "sbatch " + script}}.dump() << "\n";
     return 0;
   }

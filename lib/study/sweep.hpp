@@ -14,7 +14,10 @@
 #include "ppo/config.hpp"
 #include "ppo/evaluate.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using ppo::ActionMode;
+using ppo::TrainConfig;
 
 /// The grid file, e.g.
 ///   {"targets": ["line", "table"], "seeds": [0, 1, 2],
@@ -83,4 +86,4 @@ void write_results(const std::string& out_dir, const std::vector<nlohmann::order
 /// with `threads` CPUs per task and logs in out_dir/slurm/.
 std::string slurm_script(const std::string& command, const std::string& out_dir, int runs, int threads);
 
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study

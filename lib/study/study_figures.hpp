@@ -14,7 +14,9 @@
 
 #include "ppo/evaluate.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using ppo::ActionMode;
 
 /// The paper's reported moves per cube of its best model (mr 5×5, two layers; paper.tex §3).
 double paper_moves_per_cube(const std::string& target);  // NaN for other targets
@@ -53,4 +55,4 @@ std::vector<std::string> write_scaling_figures(const std::vector<nlohmann::json>
 /// Throws std::invalid_argument when an object lacks those fields or there are none.
 std::vector<std::string> write_swarm_figures(const std::vector<nlohmann::json>& results, const std::string& out_dir);
 
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study

@@ -1,4 +1,4 @@
-#include "ppo/study_figures.hpp"
+#include "study/study_figures.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -8,10 +8,12 @@
 #include <gtest/gtest.h>
 
 #include "ppo/metrics.hpp"
-#include "ppo/sweep.hpp"
+#include "study/sweep.hpp"
 #include "support/text.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using namespace cubeswarm::ppo;  // the layer below: configs, training, evaluation
 namespace {
 
 namespace fs = std::filesystem;
@@ -192,4 +194,4 @@ TEST_F(StudyFixture, SwarmFiguresKeepFamiliesApart) {
 }
 
 }  // namespace
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study

@@ -1,4 +1,4 @@
-#include "ppo/sweep.hpp"
+#include "study/sweep.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -8,7 +8,9 @@
 
 #include "support/text.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using namespace cubeswarm::ppo;  // the layer below: configs, training, evaluation
 namespace {
 
 namespace fs = std::filesystem;
@@ -180,4 +182,4 @@ TEST(SweepSlurm, OneArrayTaskPerRun) {
 }
 
 }  // namespace
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study

@@ -1,4 +1,4 @@
-#include "ppo/study_figures.hpp"
+#include "study/study_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,11 +17,13 @@
 #include "gnn/model_files.hpp"
 #include "graph/file_io.hpp"
 #include "ppo/metrics.hpp"
-#include "ppo/morph.hpp"
+#include "study/morph.hpp"
 #include "ppo/plot.hpp"
-#include "ppo/sweep.hpp"
+#include "study/sweep.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using namespace cubeswarm::ppo;  // the layer below: configs, training, evaluation
 namespace {
 
 namespace fs = std::filesystem;
@@ -609,4 +611,4 @@ std::vector<std::string> write_swarm_figures(const std::vector<json>& results, c
                     line_charts_svg({parallel, success, makespan}, "Decentralised runtime against N (same model, same starts)"))};
 }
 
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study

@@ -1,10 +1,12 @@
-#include "ppo/morph.hpp"
+#include "study/morph.hpp"
 
 #include <stdexcept>
 
 #include "ppo/trained_policy.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using namespace cubeswarm::ppo;  // the layer below: configs, training, evaluation
 
 MorphResult morph_chain(const env::Target& from, const std::vector<std::string>& model_dirs, EvalConfig config,
                         std::optional<int> radius) {
@@ -31,4 +33,4 @@ MorphResult morph_chain(const env::Target& from, const std::vector<std::string>&
   return morph;
 }
 
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study

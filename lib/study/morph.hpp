@@ -9,7 +9,9 @@
 #include "graph/cell.hpp"
 #include "ppo/evaluate.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using ppo::EvalConfig;
 
 struct MorphStage {
   std::string model_dir, target;
@@ -29,4 +31,4 @@ struct MorphResult {
 MorphResult morph_chain(const env::Target& from, const std::vector<std::string>& model_dirs, EvalConfig config,
                         std::optional<int> radius);
 
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study

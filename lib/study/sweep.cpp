@@ -1,4 +1,4 @@
-#include "ppo/sweep.hpp"
+#include "study/sweep.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -20,7 +20,9 @@
 #include "ppo/trained_policy.hpp"
 #include "ppo/trainer.hpp"
 
-namespace cubeswarm::ppo {
+namespace cubeswarm::study {
+
+using namespace cubeswarm::ppo;  // the layer below: configs, training, evaluation
 namespace {
 
 namespace fs = std::filesystem;
@@ -444,4 +446,4 @@ std::string slurm_script(const std::string& command, const std::string& out_dir,
   return s.str();
 }
 
-}  // namespace cubeswarm::ppo
+}  // namespace cubeswarm::study
