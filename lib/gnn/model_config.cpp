@@ -72,14 +72,17 @@ ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
       throw std::invalid_argument("model config: " + what + " must be a whole number, got " + v.dump());
     return v.get<std::int64_t>();
   };
+  auto within = [&](const nlohmann::json& v, const std::string& what, int low, int high) {
+    const std::int64_t n = whole(v, what);
+    if (n < low || n > high)
+      throw std::invalid_argument("model config: " + what + " must be in [" + std::to_string(low) + ", " +
+                                  std::to_string(high) + "], got " + std::to_string(n));
+    return int(n);
+  };
   ModelConfig config;
   try {
     config.family = j.at("family").get<std::string>();
-    const std::int64_t kernel = whole(j.at("kernel"), "kernel");
-    if (kernel < 1 || kernel > kMaxKernel)
-      throw std::invalid_argument("model config: kernel must be in [1, " + std::to_string(kMaxKernel) + "], got " +
-                                  std::to_string(kernel));
-    config.kernel = int(kernel);
+    config.kernel = within(j.at("kernel"), "kernel", 1, kMaxKernel);
     const nlohmann::json& channels = j.at("channels");
     if (!channels.is_array()) throw std::invalid_argument("model config: channels must be an array, got " + channels.dump());
     for (std::size_t i = 0; i < channels.size(); ++i)
@@ -89,11 +92,7 @@ ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
       throw std::invalid_argument("model config: \"swarm\" and \"actions\" go together");
     if (j.contains("swarm")) {
       config.swarm = j.at("swarm").get<std::string>();
-      const std::int64_t actions = whole(j.at("actions"), "actions");
-      if (actions < 1 || actions > kMaxActions)
-        throw std::invalid_argument("model config: actions must be in [1, " + std::to_string(kMaxActions) + "], got " +
-                                    std::to_string(actions));
-      config.actions = int(actions);
+      config.actions = within(j.at("actions"), "actions", 1, kMaxActions);
     }
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("model config: ") + e.what());
