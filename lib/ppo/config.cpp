@@ -20,7 +20,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, epis
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, reversal_coef, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, reversal_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -84,6 +84,7 @@ nlohmann::json to_json(const TrainConfig& config) {
   nlohmann::json j;
   to_json(j, config);
   if (config.swarm == "pivot2d") j.erase("swarm");
+  if (config.init_model.empty()) j.erase("init_model");
   // Omitted exactly when 0, so the config.json of runs from before it existed (and grids that pin 0) stay
   // what sweeps plan; load_train_config reads a missing key back as 0.
   if (config.reversal_coef == 0) j.erase("reversal_coef");

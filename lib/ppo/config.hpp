@@ -73,6 +73,10 @@ struct TrainConfig {
   double reversal_coef = 1;
 
   // --- run ---
+  /// A trained run directory (or a model directory) whose weights start this run instead of the
+  /// orthogonal initialisation: fine-tuning, e.g. a line policy of 16 cubes continued at 25. Its
+  /// architecture and swarm must be this config's. "" = orthogonal init (a saved config.json omits it).
+  std::string init_model;
   std::uint64_t seed = 0;
   int threads = 2;                   ///< intra-op threads (results are reproducible per thread count)
   int checkpoint_every = 5;          ///< updates between checkpoints (0 = only at the end)

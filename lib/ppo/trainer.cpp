@@ -15,6 +15,7 @@
 #include "env/target.hpp"
 #include "env/vec_env.hpp"
 #include "gnn/masked_categorical.hpp"
+#include "gnn/model_io.hpp"
 #include "gnn/orthogonal_init.hpp"
 #include "gnn/policy_net.hpp"
 #include "ppo/checkpoint.hpp"
@@ -31,6 +32,8 @@
 
 namespace cubeswarm::ppo {
 namespace {
+
+namespace fs = std::filesystem;
 
 double explained_variance(const std::vector<float>& values, const std::vector<float>& returns) {
   double mean_r = 0, mean_d = 0;
@@ -119,6 +122,19 @@ std::vector<env::EpisodeStats> episodes_of_all_ranks(Communicator& ranks, const 
   return episodes;
 }
 
+// Copies the weights of a trained run's model (DIR/model) or of a model directory into `net`; the
+// architectures (and swarms) must be equal. Throws std::invalid_argument saying which differs.
+void start_from(gnn::PolicyNetImpl& net, const std::string& dir) {
+  const std::string model_dir = fs::exists(fs::path(dir) / "model.json") ? dir : trained_model_dir(dir);
+  const gnn::PolicyNet init = gnn::load_model(model_dir);
+  if (init->config().to_json() != net.config().to_json())
+    throw std::invalid_argument("init_model " + model_dir + " is " + init->config().to_json().dump() +
+                                ", this run trains " + net.config().to_json().dump());
+  torch::NoGradGuard no_grad;
+  const std::vector<torch::Tensor> from = init->parameters(), to = net.parameters();
+  for (std::size_t i = 0; i < to.size(); ++i) to[i].copy_(from[i]);
+}
+
 std::string format_duration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
@@ -163,6 +179,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       config.imitation_coef > 0 ? env::cached_solver(target) : nullptr;
   ActorCritic policy{gnn::PolicyNet(config.model), config.path == "dense"};
   gnn::orthogonal_init(*policy.net, config.seed);
+  if (!config.init_model.empty()) start_from(*policy.net, config.init_model);
   torch::optim::Adam optimizer(policy.net->parameters(),
                                torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps));
   RolloutBuffer buffer(n_steps, share.count, envs.max_cubes(), per_cube);

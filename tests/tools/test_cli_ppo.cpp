@@ -232,6 +232,37 @@ TEST(CliEval, BadInputSaysWhat) {
   EXPECT_EQ(run("eval --model " + trained_dir() + " --episodes 0").status, 2);
 }
 
+// Flattens every number of a JSON document, in order.
+void numbers_of(const nlohmann::json& j, std::vector<double>& out) {
+  if (j.is_number()) out.push_back(j.get<double>());
+  for (const auto& item : j) if (j.is_structured()) numbers_of(item, out);
+}
+
+TEST(CliTrain, InitStartsFromATrainedModelsWeights) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_init_" + std::to_string(::getpid());
+  fs::remove_all(root);
+  fs::create_directories(root);
+  std::ifstream trained_config(trained_dir() + "/config.json");
+  nlohmann::json config = nlohmann::json::parse(trained_config);
+  config["learning_rate"] = 1e-30;  // one update that cannot move the weights: the run ends where it starts
+  config["init_model"] = trained_dir();
+  std::ofstream(root + "/config.json") << config.dump();
+  ASSERT_EQ(run("train --config " + root + "/config.json --out " + root + "/run --quiet").status, 0) << stderr_text();
+  std::ifstream saved(root + "/run/config.json");
+  EXPECT_EQ(nlohmann::json::parse(saved)["init_model"], trained_dir());
+  std::vector<double> before, after;
+  ASSERT_EQ(run("export-dense --model " + trained_dir() + "/model --out " + root + "/before.json").status, 0);
+  ASSERT_EQ(run("export-dense --model " + root + "/run/model --out " + root + "/after.json").status, 0);
+  numbers_of(nlohmann::json::parse(cubeswarm::testing::file_text(root + "/before.json")), before);
+  numbers_of(nlohmann::json::parse(cubeswarm::testing::file_text(root + "/after.json")), after);
+  ASSERT_EQ(before.size(), after.size());
+  ASSERT_GT(before.size(), 100u);
+  for (std::size_t i = 0; i < before.size(); ++i) ASSERT_NEAR(after[i], before[i], 1e-20) << i;
+  // Another architecture is refused, naming the init model.
+  EXPECT_NE(run("train --config " + root + "/config.json --channels 1,8,8 --out " + root + "/other --quiet").status, 0);
+  EXPECT_NE(stderr_text().find("init_model"), std::string::npos) << stderr_text();
+}
+
 TEST(CliTrain, SlidingSquaresTrainAndEvaluateAndKeepTheirSwarm) {
   const std::string root = ::testing::TempDir() + "cubeswarm_cli_slide_" + std::to_string(::getpid());
   fs::remove_all(root);
