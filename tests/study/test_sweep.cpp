@@ -109,6 +109,22 @@ TEST(SweepPlan, TargetsOfAnySizeAndRangesOfSizes) {
   EXPECT_EQ(runs[8].config.episode_steps, 0) << "each size its own S_max";
 }
 
+TEST(SweepPlan, TheTrainBlocksSwarmIsEveryRunsAndItsModels) {
+  json g = minimal_grid();
+  g["models"] = {{{"family", "cnn"}, {"kernel", 3}, {"channels", {1, 8, 8}}}};
+  g["train"] = {{"swarm", "slide2d"}};
+  const std::vector<SweepRun> runs = plan_sweep({sweep_grid_from_json(g)}, "out");
+  ASSERT_EQ(runs.size(), 4u);
+  for (const SweepRun& run : runs) {
+    EXPECT_EQ(run.config.swarm, "slide2d");
+    EXPECT_EQ(run.config.model.swarm, "slide2d");
+    EXPECT_EQ(run.config.model.actions, 8);
+    EXPECT_NO_THROW(validate(run.config));
+  }
+  g["train"]["swarm"] = "hexagons";
+  EXPECT_NE(grid_error(g).find("train.swarm"), std::string::npos) << grid_error(g);
+}
+
 TEST(SweepPlan, SeveralGridsOneAfterTheOtherEachRunWithItsGrid) {
   json extension = minimal_grid();
   extension["models"] = {{{"family", "rot"}, {"kernel", 3}, {"channels", {1, 8192, 32}}}};
