@@ -108,7 +108,7 @@ std::vector<env::EpisodeStats> episodes_of_all_ranks(Communicator& ranks, const 
   for (const std::string& bytes : ranks.all_gather(std::string(reinterpret_cast<const char*>(mine.data()),
                                                                mine.size() * sizeof(double)))) {
     std::vector<double> fields(bytes.size() / sizeof(double));
-    std::memcpy(fields.data(), bytes.data(), bytes.size());
+    if (!bytes.empty()) std::memcpy(fields.data(), bytes.data(), bytes.size());  // data() of none is null
     for (std::size_t f = 0; f < fields.size(); f += kFields)
       all.push_back({int(fields[f]),
                      {int(fields[f + 1]), fields[f + 2], int(fields[f + 3]), fields[f + 4] != 0, int(fields[f + 5]),
