@@ -4,6 +4,7 @@ add_library(cubeswarm_env
   moves.cpp
   swarm_model.cpp
   slide2d.cpp
+  pivot3d.cpp
   overlap.cpp
   target.cpp
   initial.cpp

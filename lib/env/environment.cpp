@@ -13,7 +13,7 @@ Environment::Environment(Target target, int max_steps)
       step_limit_(max_steps > 0 ? max_steps : target_.max_steps),
       max_steps_(step_limit_),
       ensemble_(target_.cells),
-      overlap_(target_.cells),
+      overlap_(target_.cells, target_.swarm->lattice()),
       legal_(*target_.swarm) {
   if (step_limit_ <= 0) throw std::invalid_argument("episode step limit must be positive");
   reset(target_.cells);

@@ -12,7 +12,7 @@
 
 namespace cubeswarm::env {
 
-std::vector<graph::Cell> random_growth_cells(int n, Rng& rng) {
+std::vector<graph::Cell> random_growth_cells(int n, Rng& rng, const graph::Lattice& lattice) {
   if (n < 1) throw std::invalid_argument("random growth needs at least one cube, got " + std::to_string(n));
   std::vector<graph::Cell> cells;
   cells.reserve(n);
@@ -22,8 +22,8 @@ std::vector<graph::Cell> random_growth_cells(int n, Rng& rng) {
   auto occupy = [&](graph::Cell c) {
     cells.push_back(c);
     occupied.insert(c);
-    for (graph::Cell d : graph::kFaceOffsets) {
-      const graph::Cell v = c + d;
+    for (int f = 0; f < lattice.num_faces(); ++f) {
+      const graph::Cell v = c + graph::kFaceOffsets[f];
       if (!occupied.count(v) && frontier_slot.emplace(v, frontier.size()).second) frontier.push_back(v);
     }
   };
@@ -43,8 +43,9 @@ std::vector<graph::Cell> random_growth_cells(int n, Rng& rng) {
 std::vector<graph::Cell> random_growth(const Target& target, Rng& rng) {
   constexpr int kMaxRedraws = 1000;
   for (int attempt = 0; attempt <= kMaxRedraws; ++attempt) {
-    std::vector<graph::Cell> cells = random_growth_cells(target.size(), rng);
-    if (overlap(cells, target.cells) < target.size()) return cells;
+    const graph::Lattice& lattice = target.swarm->lattice();
+    std::vector<graph::Cell> cells = random_growth_cells(target.size(), rng, lattice);
+    if (overlap(cells, target.cells, lattice) < target.size()) return cells;
   }
   throw std::runtime_error("random growth: " + std::to_string(kMaxRedraws) + " draws of " +
                            std::to_string(target.size()) + " cubes all equal the target '" + target.name + "'");

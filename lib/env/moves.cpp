@@ -49,12 +49,16 @@ std::uint32_t surrounding_word(const graph::Ensemble& ensemble, int cube) {
 }
 
 std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent) {
+  return surrounding_word_at(ensemble, at, absent, ActionPlane{});
+}
+
+std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent, const ActionPlane& plane) {
   std::uint32_t word = 0;
   int bit = 0;
-  for (int dy = 2; dy >= -2; --dy)
-    for (int dx = -2; dx <= 2; ++dx) {
-      if (dx == 0 && dy == 0) continue;
-      const int there = ensemble.cube_at({at.x + dx, at.y + dy});
+  for (int dv = 2; dv >= -2; --dv)
+    for (int du = -2; du <= 2; ++du) {
+      if (du == 0 && dv == 0) continue;
+      const int there = ensemble.cube_at(at + plane.to_lattice({du, dv}));
       word |= std::uint32_t(there != graph::kNoCube && there != absent) << bit;
       ++bit;
     }
@@ -68,9 +72,10 @@ const Manoeuvre* first_fitting_manoeuvre(std::uint32_t word, int direction) {
 const SwarmModel& pivot2d() {
   // Rotations keep a pivot's sense, mirrors swap it (graph/cell.hpp).
   static const SwarmModel model(
-      "pivot2d", {"ccw", "cw"}, {std::vector<Manoeuvre>(kManoeuvres[0].begin(), kManoeuvres[0].end()),
-                                 std::vector<Manoeuvre>(kManoeuvres[1].begin(), kManoeuvres[1].end())},
-      {{{0, 1}, {0, 1}, {0, 1}, {0, 1}, {1, 0}, {1, 0}, {1, 0}, {1, 0}}});
+      "pivot2d", graph::Lattice::square(), {"ccw", "cw"},
+      {std::vector<Manoeuvre>(kManoeuvres[0].begin(), kManoeuvres[0].end()),
+       std::vector<Manoeuvre>(kManoeuvres[1].begin(), kManoeuvres[1].end())},
+      {}, {{0, 1}, {0, 1}, {0, 1}, {0, 1}, {1, 0}, {1, 0}, {1, 0}, {1, 0}});
   return model;
 }
 
@@ -81,9 +86,11 @@ void LegalMoves::compute(const graph::Ensemble& ensemble, Connectivity connectiv
     std::uint8_t* cube_mask = mask + std::size_t(per_cube) * i;
     std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
     if (connectivity.is_global() && cut_[i]) continue;
-    const std::uint32_t word = surrounding_word(ensemble, i);
+    const graph::Cell at = ensemble.position(i);
+    words_.resize(model_->planes().size());
+    for (std::size_t p = 0; p < words_.size(); ++p) words_[p] = surrounding_word_at(ensemble, at, i, model_->planes()[p]);
     bool any = false;
-    for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(word, k);
+    for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(words_[model_->plane_index(k)], k);
     if (any && !connectivity.is_global() && !graph::locally_removable(ensemble, i, connectivity.radius))
       std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
   }

@@ -47,11 +47,14 @@ struct Manoeuvre {
 /// The manoeuvres of one direction in their order of trial (SPEC §2).
 const std::vector<Manoeuvre>& manoeuvres(int direction);
 
-/// The 24-bit occupancy word of the 5×5 surrounding of `cube`.
+struct ActionPlane;
+
+/// The 24-bit occupancy word of the 5×5 surrounding of `cube` in the x-y plane.
 std::uint32_t surrounding_word(const graph::Ensemble& ensemble, int cube);
 /// The word of the surrounding of cell `at` with cube `absent` taken out (where that cube would see the
-/// others from `at`: a walk of one cube over the fixed rest).
+/// others from `at`: a walk of one cube over the fixed rest), in the x-y plane or in `plane`.
 std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent);
+std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent, const ActionPlane& plane);
 
 /// The first manoeuvre of `direction` that fits `word`, or nullptr.
 const Manoeuvre* first_fitting_manoeuvre(std::uint32_t word, int direction);
@@ -89,6 +92,7 @@ class LegalMoves {
  private:
   const SwarmModel* model_;
   std::vector<std::uint8_t> cut_;
+  std::vector<std::uint32_t> words_;  // one surrounding word per plane of the model
   graph::CutVertexScratch scratch_;
 };
 

@@ -108,7 +108,11 @@ class SoloWalks {
 }  // namespace
 
 Planner::Planner(Target target, PlannerOptions options)
-    : target_(std::move(target)), options_(options), bound_(target_.cells) {}
+    : target_(std::move(target)), options_(options), bound_(target_.cells) {
+  if (target_.swarm->lattice().dimension() != 2)
+    throw std::invalid_argument("the planner and its lower bound handle the square lattice only, not swarm " +
+                                target_.swarm->name());
+}
 
 Plan Planner::plan(const std::vector<Cell>& cells) {
   if (cells.size() != target_.cells.size())

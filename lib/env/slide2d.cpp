@@ -45,8 +45,8 @@ std::vector<std::vector<Manoeuvre>> sliding_manoeuvres() {
   return table;
 }
 
-std::array<std::vector<int>, graph::kNumSymmetries> destination_symmetries() {
-  std::array<std::vector<int>, graph::kNumSymmetries> maps;
+std::vector<std::vector<int>> destination_symmetries() {
+  std::vector<std::vector<int>> maps(graph::kNumSymmetries);
   for (int s = 0; s < graph::kNumSymmetries; ++s)
     for (graph::Cell d : kDestinations) maps[s].push_back(destination_index(graph::apply_symmetry(s, d)));
   return maps;
@@ -55,8 +55,8 @@ std::array<std::vector<int>, graph::kNumSymmetries> destination_symmetries() {
 }  // namespace
 
 const SwarmModel& slide2d() {
-  static const SwarmModel model("slide2d", {"E", "N", "W", "S", "NE", "NW", "SW", "SE"}, sliding_manoeuvres(),
-                                destination_symmetries());
+  static const SwarmModel model("slide2d", graph::Lattice::square(), {"E", "N", "W", "S", "NE", "NW", "SW", "SE"},
+                                sliding_manoeuvres(), {}, destination_symmetries());
   return model;
 }
 

@@ -12,41 +12,54 @@
 namespace cubeswarm::env {
 namespace {
 
-constexpr int kWidthShift = 48;
+constexpr int kWidthShift = 48, kHeightShift = 56;
 
 std::string too_many(const Target& target) {
-  return "the optimal solver handles at most " + std::to_string(kMaxSolverCubes) + " cubes; target '" + target.name +
-         "' has " + std::to_string(target.size()) + " (the state space grows roughly 4x per cube)";
+  return "the optimal solver handles at most " + std::to_string(max_solver_cubes(target)) + " cubes on the " +
+         target.swarm->lattice().name() + " lattice; target '" + target.name + "' has " +
+         std::to_string(target.size()) + " (the state space grows roughly " +
+         (target.swarm->lattice().dimension() == 3 ? "7" : "4") + "x per cube)";
 }
 
 }  // namespace
 
+int max_solver_cubes(const Target& target) {
+  return target.swarm->lattice().dimension() == 3 ? kMaxSolverCubes3d : kMaxSolverCubes;
+}
+
 std::uint64_t canonical_key(const std::vector<graph::Cell>& cells) {
   const graph::Bounds b = graph::bounds_of(cells);
-  const int w = b.width();
-  if (1LL * w * b.height() > kWidthShift || w >= 256)
+  const int w = b.width(), h = b.height(), d = b.depth();
+  if (1LL * w * h * d > kWidthShift || w >= 256 || h >= 256)
     throw std::invalid_argument("configuration too spread out for a canonical key (" + std::to_string(w) + " x " +
-                                std::to_string(b.height()) + ")");
-  std::uint64_t key = std::uint64_t(w) << kWidthShift;
-  for (graph::Cell c : cells) key |= std::uint64_t(1) << ((c.y - b.min_y) * w + (c.x - b.min_x));
+                                std::to_string(h) + (d > 1 ? " x " + std::to_string(d) : "") + ")");
+  std::uint64_t key = std::uint64_t(w) << kWidthShift | (d > 1 ? std::uint64_t(h) << kHeightShift : 0);
+  for (graph::Cell c : cells)
+    key |= std::uint64_t(1) << (((c.z - b.min_z) * h + (c.y - b.min_y)) * w + (c.x - b.min_x));
   return key;
 }
 
 std::vector<graph::Cell> cells_of_key(std::uint64_t key) {
-  const int w = int(key >> kWidthShift);
+  const int w = int(key >> kWidthShift & 0xff), h = int(key >> kHeightShift);  // h = 0: one layer
   std::vector<graph::Cell> cells;
   for (int bit = 0; bit < kWidthShift; ++bit)
-    if (key >> bit & 1) cells.push_back({bit % w, bit / w});
+    if (key >> bit & 1) {
+      if (h == 0)
+        cells.push_back({bit % w, bit / w});
+      else
+        cells.push_back({bit % w, bit / w % h, bit / w / h});
+    }
   return cells;
 }
 
 OptimalSolver::OptimalSolver(const Target& target) : target_(target) {
-  if (target.size() > kMaxSolverCubes) throw std::invalid_argument(too_many(target));
+  if (target.size() > max_solver_cubes(target)) throw std::invalid_argument(too_many(target));
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::uint64_t> frontier, next;
-  for (int s = 0; s < graph::kNumSymmetries; ++s) {
+  const graph::Lattice& lattice = target.swarm->lattice();
+  for (int s = 0; s < lattice.num_symmetries(); ++s) {
     std::vector<graph::Cell> image;
-    for (graph::Cell c : target.cells) image.push_back(graph::apply_symmetry(s, c));
+    for (graph::Cell c : target.cells) image.push_back(lattice.apply(s, c));
     const std::uint64_t key = canonical_key(image);
     if (distance_.emplace(key, 0).second) frontier.push_back(key);
   }
@@ -133,7 +146,7 @@ void OptimalSolver::optimal_actions(const graph::Ensemble& ensemble, const std::
 }
 
 std::shared_ptr<const OptimalSolver> cached_solver(const Target& target) {
-  if (target.size() > kMaxSolverCubes) throw std::invalid_argument(too_many(target));
+  if (target.size() > max_solver_cubes(target)) throw std::invalid_argument(too_many(target));
   static std::mutex mutex;
   static std::map<std::pair<const SwarmModel*, std::uint64_t>, std::shared_ptr<const OptimalSolver>> cache;
   const std::uint64_t key = canonical_key(target.cells);

@@ -1,7 +1,8 @@
 #pragma once
-// The optimal reference of SPEC §4: exact minimum numbers of moves to reach a target (in any of its 8
-// symmetric placements, any translation) for N <= 11, by one breadth-first search over the whole state
-// space of N-cube configurations up to translation, started from the target's placements.
+// The optimal reference of SPEC §4: exact minimum numbers of moves to reach a target (in any of its
+// symmetric placements: 8 on the square lattice, 48 on the cubic one; any translation) for N <= 11
+// (N <= 9 in 3D), by one breadth-first search over the whole state space of N-cube configurations up to
+// translation, started from the target's placements, with the target's swarm model's moves.
 //
 // The search expands states by forward moves. That equals the search over reversed moves because every
 // legal move has a legal inverse (the state graph is undirected; tests/env checks this for every state
@@ -21,12 +22,16 @@
 namespace cubeswarm::env {
 
 inline constexpr int kMaxSolverCubes = 11;
+inline constexpr int kMaxSolverCubes3d = 9;  // 1 152 870 states (the fixed 9-cubes)
+/// kMaxSolverCubes, or kMaxSolverCubes3d for a swarm on the cubic lattice.
+int max_solver_cubes(const Target& target);
 
-/// A configuration up to translation as a 64-bit key: the cells shifted to min x = min y = 0, as a
-/// bit grid of the bounding-box width w (bit y·w + x), with w in bits 48..55. Exact for N <= 11
-/// (w + h <= N + 1, so w·h <= 36 bits).
+/// A configuration up to translation as a 64-bit key: the cells shifted to min x = min y = min z = 0,
+/// as a bit grid of the bounding box w × h × d (bit (z·h + y)·w + x), with w in bits 48..55 and, when
+/// d > 1, h in bits 56..63. Exact for N <= 11 in 2D (w + h <= N + 1, so w·h <= 36 bits) and N <= 9 in 3D
+/// (w + h + d <= N + 2, so w·h·d <= 48).
 std::uint64_t canonical_key(const std::vector<graph::Cell>& cells);
-std::vector<graph::Cell> cells_of_key(std::uint64_t key);  // sorted by (y, x)
+std::vector<graph::Cell> cells_of_key(std::uint64_t key);  // sorted by (z, y, x)
 
 class OptimalSolver {
  public:

@@ -39,10 +39,23 @@ Svg& Svg::line(double x1, double y1, double x2, double y2, const std::string& at
   return *this;
 }
 
-Svg& Svg::polyline(const std::vector<std::pair<double, double>>& points, const std::string& attributes) {
+namespace {
+
+std::string points_text(const std::vector<std::pair<double, double>>& points) {
   std::string list;
   for (const auto& [x, y] : points) list += (list.empty() ? "" : " ") + svg_number(x) + "," + svg_number(y);
-  body_ += "<polyline points=\"" + list + "\" fill=\"none\" " + attributes + "/>\n";
+  return list;
+}
+
+}  // namespace
+
+Svg& Svg::polyline(const std::vector<std::pair<double, double>>& points, const std::string& attributes) {
+  body_ += "<polyline points=\"" + points_text(points) + "\" fill=\"none\" " + attributes + "/>\n";
+  return *this;
+}
+
+Svg& Svg::polygon(const std::vector<std::pair<double, double>>& points, const std::string& attributes) {
+  body_ += "<polygon points=\"" + points_text(points) + "\" " + attributes + "/>\n";
   return *this;
 }
 

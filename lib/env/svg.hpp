@@ -18,6 +18,8 @@ class Svg {
   Svg& rect(double x, double y, double w, double h, const std::string& attributes);
   Svg& line(double x1, double y1, double x2, double y2, const std::string& attributes);
   Svg& polyline(const std::vector<std::pair<double, double>>& points, const std::string& attributes);
+  /// A closed, filled shape (`attributes` set its fill).
+  Svg& polygon(const std::vector<std::pair<double, double>>& points, const std::string& attributes);
   Svg& circle(double cx, double cy, double r, const std::string& attributes);
   /// Text is escaped; anchored at its middle unless `attributes` say otherwise.
   Svg& text(double x, double y, const std::string& text, const std::string& attributes);
@@ -26,8 +28,9 @@ class Svg {
 
   double width() const { return width_; }
   double height() const { return height_; }
-  /// The complete document.
+  /// The complete document, and its elements alone (to nest them in a group).
   std::string str() const;
+  const std::string& body() const { return body_; }
 
  private:
   double width_, height_;

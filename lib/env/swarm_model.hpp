@@ -5,9 +5,12 @@
 //   pivot2d  the pivoting cubes of SPEC §2 (2 actions per cube: 0 = counter-clockwise, 1 = clockwise)
 //   slide2d  sliding squares (8 actions per cube, one per destination: 0..3 slide E, N, W, S;
 //            4..7 convex transition to NE, NW, SW, SE)
-// Both are tables of manoeuvres on the 5×5 surrounding word of env/moves.hpp: an action is legal when
-// one of its manoeuvres fits the cube's surrounding and the rest of the ensemble stays connected without
-// the cube (the connectivity condition of SPEC §2, global or local).
+//   pivot3d  ESA's 3D programmable cubes (6 actions per cube, as ESA's code numbers them: plane a / 2 =
+//            x-y, y-z, x-z, sense a % 2 = 0 counter-clockwise, 1 clockwise; docs/pivot3d-rules.md)
+// All are tables of manoeuvres on the 5×5 surrounding word of env/moves.hpp, read in the action's plane
+// (the x-y plane in 2D): an action is legal when one of its manoeuvres fits the cube's surrounding and
+// the rest of the ensemble stays connected without the cube (the connectivity condition of SPEC §2,
+// global or local).
 #include <array>
 #include <optional>
 #include <string>
@@ -16,21 +19,37 @@
 #include "env/moves.hpp"
 #include "graph/cell.hpp"
 #include "graph/ensemble.hpp"
+#include "graph/lattice.hpp"
 
 namespace cubeswarm::env {
+
+/// The plane an action's manoeuvres are read in: surrounding offset (du, dv) is the cell du·u + dv·v away
+/// (bits as env::surrounding_bit), and a displacement (du, dv) moves the cube by du·u + dv·v.
+struct ActionPlane {
+  graph::Cell u{1, 0, 0}, v{0, 1, 0};
+  graph::Cell to_lattice(graph::Cell in_plane) const { return in_plane.x * u + in_plane.y * v; }
+  friend bool operator==(const ActionPlane& a, const ActionPlane& b) { return a.u == b.u && a.v == b.v; }
+};
 
 class SwarmModel {
  public:
   /// `manoeuvres[k]`: the manoeuvres of action k in their order of trial (the first that fits decides the
-  /// move); `symmetry[s][k]`: the action that does what k does in the image under graph symmetry s.
-  SwarmModel(std::string name, std::vector<std::string> action_names, std::vector<std::vector<Manoeuvre>> manoeuvres,
-             std::array<std::vector<int>, graph::kNumSymmetries> symmetry);
+  /// move); `planes[k]`: the plane they are read in (empty: the x-y plane for every action);
+  /// `symmetry[s][k]`: the action that does what k does in the image under the lattice's symmetry s.
+  SwarmModel(std::string name, const graph::Lattice& lattice, std::vector<std::string> action_names,
+             std::vector<std::vector<Manoeuvre>> manoeuvres, std::vector<ActionPlane> planes,
+             std::vector<std::vector<int>> symmetry);
 
   const std::string& name() const { return name_; }
+  const graph::Lattice& lattice() const { return *lattice_; }
   int actions_per_cube() const { return int(manoeuvres_.size()); }
   const std::string& action_name(int k) const { return action_names_[k]; }
   const std::vector<Manoeuvre>& manoeuvres(int k) const { return manoeuvres_[k]; }
-  /// The action of the mirrored/rotated ensemble that corresponds to action k (graph::apply_symmetry).
+  const ActionPlane& plane(int k) const { return planes_[plane_of_action_[k]]; }
+  /// The distinct planes, and which one action k uses (LegalMoves reads one word per plane).
+  const std::vector<ActionPlane>& planes() const { return planes_; }
+  int plane_index(int k) const { return plane_of_action_[k]; }
+  /// The action of the mirrored/rotated ensemble that corresponds to action k (lattice().apply).
   int symmetric_action(int s, int k) const { return symmetry_[s][k]; }
 
   /// Action a in [0, A·N): cube a / A, the cube's action k = a % A (A = actions_per_cube()).
@@ -55,16 +74,22 @@ class SwarmModel {
 
  private:
   void check_action(const graph::Ensemble& ensemble, int action) const;
+  /// The manoeuvre that `action` makes, or nullptr (geometry only).
+  const Manoeuvre* fitting_manoeuvre(const graph::Ensemble& ensemble, int action) const;
 
   std::string name_;
+  const graph::Lattice* lattice_;
   std::vector<std::string> action_names_;
   std::vector<std::vector<Manoeuvre>> manoeuvres_;
-  std::array<std::vector<int>, graph::kNumSymmetries> symmetry_;
+  std::vector<ActionPlane> planes_;
+  std::vector<int> plane_of_action_;
+  std::vector<std::vector<int>> symmetry_;
 };
 
 const SwarmModel& pivot2d();  // defined with SPEC §2's table in moves.cpp
 const SwarmModel& slide2d();  // slide2d.cpp
-/// The names `--swarm` takes, in order: pivot2d, slide2d.
+const SwarmModel& pivot3d();  // pivot3d.cpp
+/// The names `--swarm` takes, in order: pivot2d, slide2d, pivot3d.
 const std::vector<std::string>& swarm_names();
 /// The model of that name; throws std::invalid_argument listing the names.
 const SwarmModel& swarm_model(const std::string& name);

@@ -68,7 +68,7 @@ Target with_default_budget(std::string name, std::vector<graph::Cell> cells) {
 
 std::vector<graph::Cell> normalised(std::vector<graph::Cell> cells) {
   const graph::Bounds b = graph::bounds_of(cells);
-  for (graph::Cell& c : cells) c = {c.x - b.min_x, c.y - b.min_y};
+  for (graph::Cell& c : cells) c = {c.x - b.min_x, c.y - b.min_y, c.z - b.min_z};
   return cells;
 }
 
@@ -92,7 +92,7 @@ Target builtin_target(const std::string& name) {
 
 int default_max_steps(const std::vector<graph::Cell>& cells) {
   const graph::Bounds b = graph::bounds_of(cells);
-  const long long n = (long long)cells.size(), side = std::max(b.width(), b.height());
+  const long long n = (long long)cells.size(), side = std::max({b.width(), b.height(), b.depth()});
   return int(std::min<long long>(std::max(100 * n, 4 * n * side), std::numeric_limits<int>::max()));
 }
 
@@ -115,14 +115,29 @@ Target rect_target(int w, int h) {
   return with_default_budget(name, std::move(cells));
 }
 
+Target box_target(int w, int h, int d) {
+  const std::string name = "box:" + std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(d);
+  if (w < 1 || h < 1 || d < 1 || (long long)w * h * d < 3 || (long long)w * h * d > kMaxGeneratedCubes)
+    throw std::invalid_argument(name + ": needs W, H, D >= 1 and 3 <= W·H·D <= " + std::to_string(kMaxGeneratedCubes));
+  std::vector<graph::Cell> cells;  // layer by layer from the top, each in reading order
+  for (int z = d - 1; z >= 0; --z)
+    for (int y = h - 1; y >= 0; --y)
+      for (int x = 0; x < w; ++x) cells.push_back({x, y, z});
+  Target box = with_default_budget(name, std::move(cells));
+  box.swarm = &pivot3d();
+  return box;
+}
+
 Target scaled_target(const Target& shape, int k) {
   const std::string name = shape.name + "*" + std::to_string(k);
-  if (k < 1 || (long long)shape.size() * k * k > kMaxGeneratedCubes)
+  const int layers = shape.swarm->lattice().dimension() == 3 ? k : 1;
+  if (k < 1 || (long long)shape.size() * k * k * layers > kMaxGeneratedCubes)
     throw std::invalid_argument(name + ": needs k >= 1 and at most " + std::to_string(kMaxGeneratedCubes) + " cubes");
   std::vector<graph::Cell> cells;
   for (graph::Cell c : shape.cells)
-    for (int dy = k - 1; dy >= 0; --dy)
-      for (int dx = 0; dx < k; ++dx) cells.push_back({c.x * k + dx, c.y * k + dy});
+    for (int dz = layers - 1; dz >= 0; --dz)
+      for (int dy = k - 1; dy >= 0; --dy)
+        for (int dx = 0; dx < k; ++dx) cells.push_back({c.x * k + dx, c.y * k + dy, c.z * layers + dz});
   Target scaled = with_default_budget(name, std::move(cells));
   scaled.swarm = shape.swarm;
   return scaled;
@@ -169,20 +184,27 @@ Target parse_json_target(const std::string& text, const std::string& name, const
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw std::invalid_argument(source + ": not valid JSON (" + std::string(e.what()) + ")");
   }
+  const bool three_d = swarm.lattice().dimension() == 3;
+  const std::string form = three_d ? "[x, y, z]" : "[x, y]";
   if (!doc.is_object() || !doc.contains("cells") || !doc["cells"].is_array())
-    throw std::invalid_argument(source + ": expected {\"cells\": [[x, y], ...]}");
+    throw std::invalid_argument(source + ": expected {\"cells\": [" + form + ", ...]}");
   std::vector<graph::Cell> cells;
   const auto& list = doc["cells"];
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const auto& pair = list[i];
+    const auto& cell = list[i];
     const std::string here = source + ": cells[" + std::to_string(i) + "]";
-    if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number_integer() || !pair[1].is_number_integer())
-      throw std::invalid_argument(here + " must be a pair of integers [x, y], got " + pair.dump());
-    const std::optional<int> x = coordinate(pair[0]), y = coordinate(pair[1]);
-    if (!x || !y)
-      throw std::invalid_argument(here + " = " + pair.dump() + " is out of range (|coordinate| <= " +
+    const bool integers = cell.is_array() && std::all_of(cell.begin(), cell.end(), [](const nlohmann::json& v) {
+                            return v.is_number_integer();
+                          });
+    if (!integers || cell.size() != (three_d ? 3 : 2))
+      throw std::invalid_argument(here + " must be " + (three_d ? "three integers " : "a pair of integers ") + form +
+                                  " for swarm " + swarm.name() + ", got " + cell.dump());
+    const std::optional<int> x = coordinate(cell[0]), y = coordinate(cell[1]);
+    const std::optional<int> z = three_d ? coordinate(cell[2]) : std::optional<int>(0);
+    if (!x || !y || !z)
+      throw std::invalid_argument(here + " = " + cell.dump() + " is out of range (|coordinate| <= " +
                                   std::to_string(graph::kMaxCoordinate) + ")");
-    cells.push_back({*x, *y});
+    cells.push_back({*x, *y, *z});
   }
   if (std::string err = graph::validate_cells(cells, true); !err.empty())
     throw std::invalid_argument(source + ": " + err);
@@ -236,11 +258,23 @@ Target resolve_shape(const std::string& name_or_file, const SwarmModel& swarm) {
     if (!w || !h) throw std::invalid_argument("'" + name_or_file + "': expected rect:WxH, e.g. rect:5x4");
     return rect_target(*w, *h);
   }
+  if (!file && name_or_file.rfind("box:", 0) == 0) {
+    const std::string sides = name_or_file.substr(4);
+    const std::size_t x1 = sides.find('x'), x2 = x1 == std::string::npos ? x1 : sides.find('x', x1 + 1);
+    const std::optional<int> w = x2 == std::string::npos ? std::nullopt : whole_number(sides.substr(0, x1));
+    const std::optional<int> h = x2 == std::string::npos ? std::nullopt : whole_number(sides.substr(x1 + 1, x2 - x1 - 1));
+    const std::optional<int> d = x2 == std::string::npos ? std::nullopt : whole_number(sides.substr(x2 + 1));
+    if (!w || !h || !d) throw std::invalid_argument("'" + name_or_file + "': expected box:WxHxD, e.g. box:2x2x2");
+    if (swarm.lattice().dimension() != 3)
+      throw std::invalid_argument("'" + name_or_file + "' is a 3D target; swarm " + swarm.name() +
+                                  " lives on the square lattice (use --swarm pivot3d, or rect:WxH)");
+    return box_target(*w, *h, *d);
+  }
   if (!file) {
     std::string names;
     for (const std::string& n : builtin_target_names()) names += (names.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown target '" + name_or_file + "': neither a built-in (" + names +
-                                "), line:N, rect:WxH, SHAPE*k nor a readable file");
+                                "), line:N, rect:WxH, box:WxHxD, SHAPE*k nor a readable file");
   }
   std::ostringstream text;
   text << file.rdbuf();
@@ -277,10 +311,14 @@ std::vector<Target> resolve_targets(const std::string& spec, const SwarmModel& s
 
 std::string to_ascii(const std::vector<graph::Cell>& cells) {
   const graph::Bounds b = graph::bounds_of(cells);
-  std::vector<std::string> rows(b.height(), std::string(b.width(), '.'));
-  for (graph::Cell c : cells) rows[b.max_y - c.y][c.x - b.min_x] = '#';
   std::string out;
-  for (const std::string& r : rows) out += r + "\n";
+  for (int z = b.max_z; z >= b.min_z; --z) {
+    std::vector<std::string> rows(b.height(), std::string(b.width(), '.'));
+    for (graph::Cell c : cells)
+      if (c.z == z) rows[b.max_y - c.y][c.x - b.min_x] = '#';
+    if (b.depth() > 1) out += "z = " + std::to_string(z) + "\n";
+    for (const std::string& r : rows) out += r + "\n";
+  }
   return out;
 }
 

@@ -8,7 +8,13 @@
 namespace cubeswarm::gnn {
 namespace {
 
-torch::Tensor mirror(const torch::Tensor& kernel) { return kernel.flip({3}); }
+torch::Tensor mirror(const torch::Tensor& kernel) { return kernel.flip({-1}); }  // dx -> -dx
+
+// conv2d or conv3d, by the kernel's rank; "same" padding.
+torch::Tensor convolve(const torch::Tensor& h, const torch::Tensor& kernel, const torch::Tensor& bias) {
+  const std::int64_t pad = kernel.size(-1) / 2;
+  return kernel.dim() == 5 ? torch::conv3d(h, kernel, bias, 1, pad) : torch::conv2d(h, kernel, bias, 1, pad);
+}
 
 // The conv2d kernel and bias of one layer with the x/y blocks stacked as channels.
 std::pair<torch::Tensor, torch::Tensor> stacked_kernel(const DenseLayer& layer, const std::string& variant) {
@@ -23,23 +29,26 @@ std::pair<torch::Tensor, torch::Tensor> stacked_kernel(const DenseLayer& layer, 
 }
 
 struct Images {
-  torch::Tensor mask;    // [B, 1, H, W]
-  torch::Tensor pixels;  // [num_cubes] flat index b*H*W + row*W + col of each cube
+  torch::Tensor mask;    // [B, 1, H, W] or [B, 1, D, H, W]
+  torch::Tensor pixels;  // [num_cubes] flat index ((b*D + depth)*H + row)*W + col of each cube (D = 1 in 2D)
   torch::Tensor sizes;   // [B]
 };
 
-Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid,
+Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid, int dimension,
                  const torch::TensorOptions& options) {
-  std::int64_t height = grid.fixed_size, width = grid.fixed_size, cubes = 0;
+  const bool three_d = dimension == 3;
+  std::int64_t height = grid.fixed_size, width = grid.fixed_size, depth = three_d ? grid.fixed_size : 1, cubes = 0;
   for (const graph::Ensemble* e : ensembles) {
     const graph::Bounds b = e->bounds();
-    if (grid.fixed_size > 0 && (b.width() > grid.fixed_size || b.height() > grid.fixed_size))
+    if (!three_d && b.depth() > 1) throw std::invalid_argument("a 3D ensemble cannot be drawn on a 2D image");
+    if (grid.fixed_size > 0 && (b.width() > grid.fixed_size || b.height() > grid.fixed_size || b.depth() > depth))
       throw std::invalid_argument("an ensemble of bounding box " + std::to_string(b.width()) + "x" +
-                                  std::to_string(b.height()) + " does not fit the fixed grid " +
-                                  std::to_string(grid.fixed_size));
+                                  std::to_string(b.height()) + (three_d ? "x" + std::to_string(b.depth()) : "") +
+                                  " does not fit the fixed grid " + std::to_string(grid.fixed_size));
     if (grid.fixed_size == 0) {
       height = std::max<std::int64_t>(height, b.height());
       width = std::max<std::int64_t>(width, b.width());
+      if (three_d) depth = std::max<std::int64_t>(depth, b.depth());
     }
     cubes += e->size();
   }
@@ -47,48 +56,70 @@ Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid
   Images images;
   images.pixels = torch::empty({cubes}, torch::kLong);
   images.sizes = torch::empty({batch}, options);
-  torch::Tensor mask = torch::zeros({batch * height * width}, torch::kDouble);
+  torch::Tensor mask = torch::zeros({batch * depth * height * width}, torch::kDouble);
   double* m = mask.data_ptr<double>();
   std::int64_t* pix = images.pixels.data_ptr<std::int64_t>();
   for (std::int64_t g = 0; g < batch; ++g) {
     const graph::Ensemble& e = *ensembles[g];
     const graph::Bounds b = e.bounds();
+    const std::int64_t front = grid.fixed_size && three_d ? (depth - b.depth()) / 2 : 0;
     const std::int64_t top = grid.fixed_size ? (height - b.height()) / 2 : 0;
     const std::int64_t left = grid.fixed_size ? (width - b.width()) / 2 : 0;
     for (const graph::Cell c : e.positions()) {
-      const std::int64_t at = (g * height + top + (b.max_y - c.y)) * width + left + (c.x - b.min_x);
+      const std::int64_t layer = g * depth + front + (b.max_z - c.z);
+      const std::int64_t at = (layer * height + top + (b.max_y - c.y)) * width + left + (c.x - b.min_x);
       m[at] = 1.0;
       *pix++ = at;
     }
     images.sizes[g] = double(e.size());
   }
-  images.mask = mask.to(options.dtype()).view({batch, 1, height, width});
+  images.mask = three_d ? mask.to(options.dtype()).view({batch, 1, depth, height, width})
+                        : mask.to(options.dtype()).view({batch, 1, height, width});
   return images;
 }
 
+// h^{L+1} on the image (masked to the cubes after every layer), channels [x; y] for the mr kinds.
+torch::Tensor run_layers(const std::vector<DenseLayer>& layers, const std::string& variant, const Images& images) {
+  torch::Tensor h = images.mask;
+  for (const DenseLayer& layer : layers) {
+    const auto [kernel, bias] = stacked_kernel(layer, variant);
+    h = convolve(h, kernel, bias).relu_() * images.mask;
+  }
+  return h;
+}
+
+// The values of image h at the cube pixels: [num_cubes, C].
+torch::Tensor at_cubes(const torch::Tensor& h, const Images& images) {
+  const std::int64_t channels = h.size(1);
+  return h.movedim(1, -1).reshape({-1, channels}).index_select(0, images.pixels);
+}
+
 }  // namespace
+
+DenseLayer dense_layer(const StencilConvImpl& layer) {
+  const std::vector<torch::Tensor> kernels = layer.kernels();
+  DenseLayer dense;
+  switch (layer.spec().tying) {
+    case Tying::kNone:
+    case Tying::kRotation: dense.kind = "single"; break;
+    case Tying::kMirrorSplit: dense.kind = "split"; break;
+    case Tying::kMirrorPair:
+    case Tying::kMirrorPairPaper: dense.kind = "pair"; break;
+  }
+  dense.weight0 = kernels[0];
+  if (kernels.size() > 1) dense.weight1 = kernels[1];
+  dense.bias = layer.bias;
+  return dense;
+}
 
 DenseModel dense_model(const PolicyNetImpl& net) {
   DenseModel model;
   model.family = net.config().family;
   model.variant = net.config().variant;
   model.kernel = net.config().kernel;
+  model.dimension = net.config().dimension;
   model.actions = net.config().actions;
-  for (const StencilConv& layer : net.layers()) {
-    const std::vector<torch::Tensor> kernels = layer->kernels();
-    DenseLayer dense;
-    switch (layer->spec().tying) {
-      case Tying::kNone:
-      case Tying::kRotation: dense.kind = "single"; break;
-      case Tying::kMirrorSplit: dense.kind = "split"; break;
-      case Tying::kMirrorPair:
-      case Tying::kMirrorPairPaper: dense.kind = "pair"; break;
-    }
-    dense.weight0 = kernels[0];
-    if (kernels.size() > 1) dense.weight1 = kernels[1];
-    dense.bias = layer->bias;
-    model.layers.push_back(dense);
-  }
+  for (const StencilConv& layer : net.layers()) model.layers.push_back(dense_layer(*layer));
   model.policy_weight = net.action_weight.t();
   model.policy_bias = net.action_bias;
   model.value_weight = net.value_weight;
@@ -99,19 +130,24 @@ DenseModel dense_model(const PolicyNetImpl& net) {
 PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::Ensemble*>& ensembles,
                        DenseGrid grid) {
   if (ensembles.empty()) throw std::invalid_argument("dense_run: no ensembles");
-  const Images images = rasterise(ensembles, grid, model.value_weight.options());
+  const Images images = rasterise(ensembles, grid, model.dimension, model.value_weight.options());
   const StackedModel stacked = stacked_model(model);
-  torch::Tensor h = images.mask;
-  for (const auto& [kernel, bias] : stacked.layers)
-    h = torch::conv2d(h, kernel, bias, 1, kernel.size(2) / 2).relu_() * images.mask;
-  const std::int64_t rows = stacked.value_weight.size(0);
+  const torch::Tensor h = run_layers(model.layers, model.variant, images);
+  // The heads are 1×1 convolutions: per pixel, a matrix product with the channels.
   PolicyOutput out;
-  const std::int64_t actions = stacked.head_bias.size(0);
-  const torch::Tensor logit_image = torch::conv2d(h, stacked.head_weight.reshape({actions, rows, 1, 1}), stacked.head_bias);
-  out.logits = logit_image.permute({0, 2, 3, 1}).reshape({-1, actions}).index_select(0, images.pixels);
-  const torch::Tensor value_image = torch::conv2d(h, stacked.value_weight.reshape({1, rows, 1, 1}));
-  out.value = value_image.sum({1, 2, 3}) / images.sizes + stacked.value_bias;
+  out.logits = torch::addmm(stacked.head_bias, at_cubes(h, images), stacked.head_weight.t());
+  std::vector<std::int64_t> channel_axis(std::size_t(h.dim()), 1);
+  channel_axis[1] = -1;
+  const torch::Tensor value_image = (h * stacked.value_weight.reshape(channel_axis)).sum(1);
+  out.value = value_image.flatten(1).sum(1) / images.sizes + stacked.value_bias;
   return out;
+}
+
+torch::Tensor dense_features(const std::vector<DenseLayer>& layers, const std::string& variant, int dimension,
+                             const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid) {
+  if (ensembles.empty() || layers.empty()) throw std::invalid_argument("dense_features: no ensembles or no layers");
+  const Images images = rasterise(ensembles, grid, dimension, layers.front().bias.options());
+  return at_cubes(run_layers(layers, variant, images), images);
 }
 
 StackedModel stacked_model(const DenseModel& model) {

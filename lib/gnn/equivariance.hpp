@@ -1,9 +1,13 @@
 #pragma once
-// Symmetry checks of a policy under the 8 symmetries of the square (as escnn's check_equivariance).
+// Symmetry checks of a policy under the 8 symmetries of the square, and of an extractor under any
+// lattice's symmetries (as escnn's check_equivariance).
 #include <array>
+#include <vector>
 
 #include "graph/cell.hpp"
 #include "graph/ensemble.hpp"
+#include "graph/lattice.hpp"
+#include "gnn/stencil_conv.hpp"
 
 namespace cubeswarm::gnn {
 
@@ -21,5 +25,14 @@ struct SymmetryErrors {
 /// the expected transformation: a rotation keeps every cube's (ccw, cw) logits; a mirror swaps them;
 /// the value is invariant. Exact (up to rounding) for rot and mr (mirrors only for mr, variant exact).
 SymmetryErrors check_equivariance(PolicyNetImpl& net, const graph::Ensemble& ensemble);
+
+/// Runs the extractor `layers` (gnn::extract_features, double precision as given by the layers) on the
+/// ensemble and on its images under every symmetry s of `lattice` (cube order kept, one batch) and
+/// returns, per s, max |h_s - expected_s| over cubes and channels, where expected_s is h for a rotation
+/// and, for a reflection, h with the two output blocks x, y exchanged (layers ending in a mirror-pair
+/// layer) or h itself (single-block layers). Exact (up to rounding) for rotation-tied layers under the
+/// rotations, and for mirror-alternating ones under all symmetries.
+std::vector<double> check_feature_equivariance(const std::vector<StencilConv>& layers, const graph::Ensemble& ensemble,
+                                               const graph::Lattice& lattice);
 
 }  // namespace cubeswarm::gnn

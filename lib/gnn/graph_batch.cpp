@@ -13,17 +13,18 @@ bool GraphBatch::uniform() const {
   return true;
 }
 
-GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int kernel) {
+GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int kernel, const graph::Lattice& lattice) {
   if (ensembles.empty()) throw std::invalid_argument("make_batch: no ensembles");
   graph::Stencil stencil;
   stencil.kernel = kernel;
+  stencil.dimension = lattice.dimension();
   std::vector<std::int64_t> sizes;
   sizes.reserve(ensembles.size());
   std::size_t total = 0;
   for (const graph::Ensemble* e : ensembles) total += std::size_t(e->size());
-  stencil.index.reserve(total * std::size_t(kernel) * kernel);
+  stencil.index.reserve(total * std::size_t(lattice.stencil_width(kernel)));
   for (const graph::Ensemble* e : ensembles) {
-    graph::append_stencil(*e, kernel, stencil.num_nodes, stencil);
+    graph::append_stencil(*e, kernel, stencil.num_nodes, stencil, lattice);
     sizes.push_back(e->size());
   }
   return make_batch(stencil, sizes);
@@ -33,6 +34,7 @@ GraphBatch make_batch(const graph::Stencil& union_stencil, const std::vector<std
   if (nodes_per_graph.empty()) throw std::invalid_argument("make_batch: no graphs");
   GraphBatch batch;
   batch.kernel = union_stencil.kernel;
+  batch.dimension = union_stencil.dimension;
   batch.graph_offsets.assign(1, 0);
   for (std::size_t g = 0; g < nodes_per_graph.size(); ++g) {
     if (nodes_per_graph[g] <= 0)

@@ -6,6 +6,7 @@
 #include <ATen/core/Tensor.h>
 
 #include "graph/ensemble.hpp"
+#include "graph/lattice.hpp"
 #include "graph/stencil.hpp"
 
 namespace cubeswarm::gnn {
@@ -14,7 +15,8 @@ namespace cubeswarm::gnn {
 /// in their ensemble's order. All tensors are CPU int64.
 struct GraphBatch {
   int kernel = 1;                      // stencil width k the neighbour index covers
-  at::Tensor neighbours;               // [num_nodes, k*k]: node at offset o of node i, or num_nodes (no cube)
+  int dimension = 2;                   // of the lattice: k^dimension offsets per node
+  at::Tensor neighbours;               // [num_nodes, k^dimension]: node at offset o of node i, or num_nodes (no cube)
   at::Tensor node_graph;               // [num_nodes]: graph of each node
   at::Tensor graph_sizes;              // [num_graphs]: nodes per graph
   std::vector<std::int64_t> graph_offsets;  // [num_graphs + 1]: first node of each graph, then num_nodes
@@ -24,11 +26,13 @@ struct GraphBatch {
   std::int64_t graph_size(std::int64_t g) const { return graph_offsets[g + 1] - graph_offsets[g]; }
   /// True when all graphs have the same number of nodes (then per-graph ops are plain reshapes).
   bool uniform() const;
+  const graph::Lattice& lattice() const { return dimension == 3 ? graph::Lattice::cubic() : graph::Lattice::square(); }
 };
 
-/// Builds the batch of `ensembles` with a k×k neighbour index. Throws std::invalid_argument for an
-/// empty list or a bad kernel.
-GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int kernel);
+/// Builds the batch of `ensembles` with a k-wide neighbour index on `lattice`. Throws
+/// std::invalid_argument for an empty list or a bad kernel.
+GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int kernel,
+                      const graph::Lattice& lattice = graph::Lattice::square());
 /// From the stencil of a disjoint union (graph::append_stencil with node offsets) and the node count of
 /// each graph (summing to union_stencil.num_nodes; checked).
 GraphBatch make_batch(const graph::Stencil& union_stencil, const std::vector<std::int64_t>& nodes_per_graph);

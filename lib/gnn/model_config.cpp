@@ -26,9 +26,11 @@ void ModelConfig::validate() const {
   if (channels.size() > std::size_t(kMaxLayers) + 1)
     throw std::invalid_argument("at most " + std::to_string(kMaxLayers) + " layers, got " +
                                 std::to_string(channels.size() - 1));
-  std::int64_t dense_weights = 0;  // at most 64 terms below 2^16 · 2^16 · 15²: no overflow
+  if (dimension != 2 && dimension != 3)
+    throw std::invalid_argument("dimension must be 2 or 3, got " + std::to_string(dimension));
+  std::int64_t dense_weights = 0;  // at most 64 terms below 2^16 · 2^16 · 15³: no overflow
   for (std::size_t i = 0; i + 1 < channels.size(); ++i)
-    dense_weights += channels[i] * channels[i + 1] * (i + 2 < channels.size() ? kernel * kernel : 1);
+    dense_weights += channels[i] * channels[i + 1] * (i + 2 < channels.size() ? lattice().stencil_width(kernel) : 1);
   if (dense_weights > kMaxDenseWeights)
     throw std::invalid_argument("channels ask for " + std::to_string(dense_weights) + " kernel weights, more than " +
                                 std::to_string(kMaxDenseWeights));
@@ -45,7 +47,8 @@ void ModelConfig::validate() const {
   if (family != "cnn" && swarm != "pivot2d")
     throw std::invalid_argument("family " + family + " ties the action head to pivot2d's rotation-invariant ccw/cw "
                                 "actions; swarm " + swarm + "'s actions turn with the lattice: use family cnn");
-  if (family == "mr" && offset_orbits(kernel).mirror_symmetric())
+  if (swarm == "pivot2d" && dimension != 2) throw std::invalid_argument("swarm pivot2d lives on the square lattice (dimension 2)");
+  if (family == "mr" && offset_orbits(kernel, lattice()).mirror_symmetric())
     throw std::invalid_argument(
         "family mr needs kernel >= 5: a rotation-invariant " + std::to_string(kernel) + "x" +
         std::to_string(kernel) +
@@ -60,6 +63,7 @@ nlohmann::json ModelConfig::to_json() const {
     j["swarm"] = swarm;
     j["actions"] = actions;
   }
+  if (dimension != 2) j["dimension"] = dimension;
   return j;
 }
 
@@ -94,6 +98,7 @@ ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
       config.swarm = j.at("swarm").get<std::string>();
       config.actions = within(j.at("actions"), "actions", 1, kMaxActions);
     }
+    if (j.contains("dimension")) config.dimension = within(j.at("dimension"), "dimension", 2, 3);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("model config: ") + e.what());
   }

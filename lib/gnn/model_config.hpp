@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graph/lattice.hpp"
+
 namespace cubeswarm::gnn {
 
 /// `channels = [1, c1, ..., cL, c_out]`: L k×k layers 1 -> c1 -> ... -> cL, then one 1×1 layer
@@ -33,15 +35,18 @@ struct ModelConfig {
   /// which rotations keep and mirrors swap; other swarms' actions move with the lattice, so they take cnn.
   std::string swarm = "pivot2d";
   int actions = 2;
+  /// The lattice's dimension: 2 (k×k layers on the square lattice) or 3 (k×k×k layers on the cubic one).
+  int dimension = 2;
 
   int num_kxk_layers() const { return int(channels.size()) - 2; }
   /// L * (k / 2) with integer division (the 1×1 layer adds nothing).
   int receptive_radius() const { return num_kxk_layers() * (kernel / 2); }
+  const graph::Lattice& lattice() const { return dimension == 3 ? graph::Lattice::cubic() : graph::Lattice::square(); }
   /// Throws std::invalid_argument saying what is wrong (e.g. why mr refuses k = 3).
   void validate() const;
 
-  /// {"family", "kernel", "channels", "variant"}, plus "swarm" and "actions" unless pivot2d (so that
-  /// pivot2d's files stay as they were).
+  /// {"family", "kernel", "channels", "variant"}, plus "swarm" and "actions" unless pivot2d and
+  /// "dimension" unless 2 (so that pivot2d's files stay as they were).
   nlohmann::json to_json() const;
   /// Parses and validates; throws std::invalid_argument naming the bad field.
   static ModelConfig from_json(const nlohmann::json& j);

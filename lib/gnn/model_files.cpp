@@ -27,7 +27,7 @@ PolicyEvaluator::~PolicyEvaluator() = default;
 
 nlohmann::json PolicyEvaluator::evaluate(const graph::Ensemble& ensemble) const {
   torch::NoGradGuard no_grad;
-  const PolicyOutput out = model_->net->forward(make_batch({&ensemble}, model_->net->config().kernel));
+  const PolicyOutput out = model_->net->forward(make_batch({&ensemble}, model_->net->config().kernel, model_->net->config().lattice()));
   const torch::Tensor logits = out.logits.to(torch::kDouble).contiguous();
   const double* l = logits.data_ptr<double>();
   nlohmann::json rows = nlohmann::json::array();

@@ -230,6 +230,7 @@ nlohmann::json export_dense(const PolicyNetImpl& net) {
     exported["swarm"] = net.config().swarm;
     exported["actions"] = net.config().actions;
   }
+  if (model.dimension != 2) exported["dimension"] = model.dimension;  // conv3d kernels [out][in][k][k][k]
   return exported;
 }
 
@@ -245,6 +246,7 @@ DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
     model.kernel = small_int(j.at("kernel"), "kernel", 1, ModelConfig::kMaxKernel);
     model.variant = j.value("variant", "exact");
     model.actions = j.contains("actions") ? small_int(j["actions"], "actions", 1, ModelConfig::kMaxActions) : 2;
+    model.dimension = j.contains("dimension") ? small_int(j["dimension"], "dimension", 2, 3) : 2;
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("dense model header: ") + e.what());
   }
@@ -265,8 +267,11 @@ DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
     if (layer.kind != (model.family == "mr" ? (l == 0 ? "split" : "pair") : "single"))
       throw std::invalid_argument(where + ": kind '" + layer.kind + "' does not fit family " + model.family);
     const std::vector<std::int64_t> shape = shape_of(src.value(pair ? "weight0" : "weight", nlohmann::json()));
-    if (shape.size() != 4 || shape[1] != channels || shape[2] != shape[3] || shape[2] % 2 == 0)
-      throw std::invalid_argument(where + ": weight must be [out][" + std::to_string(channels) + "][k][k], k odd");
+    const bool cubic_kernel = shape.size() == std::size_t(2 + model.dimension) &&
+                              std::all_of(shape.begin() + 2, shape.end(), [&](std::int64_t k) { return k == shape[2]; });
+    if (!cubic_kernel || shape[1] != channels || shape[2] % 2 == 0)
+      throw std::invalid_argument(where + ": weight must be [out][" + std::to_string(channels) + "][k][k]" +
+                                  (model.dimension == 3 ? "[k]" : "") + ", k odd");
     layer.weight0 = tensor_from_json(src, pair ? "weight0" : "weight", shape, dtype, where);
     if (pair) layer.weight1 = tensor_from_json(src, "weight1", shape, dtype, where);
     layer.bias = tensor_from_json(src, "bias", {shape[0]}, dtype, where);

@@ -4,7 +4,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "graph/stencil.hpp"
 
 namespace cubeswarm::gnn {
 namespace {
@@ -14,11 +13,11 @@ void check_kernel(int kernel) {
     throw std::invalid_argument("kernel must be a positive odd number, got " + std::to_string(kernel));
 }
 
-std::vector<int> mirror_offsets(int kernel) {
-  std::vector<int> mirror(kernel * kernel);
-  for (int o = 0; o < kernel * kernel; ++o) {
-    const graph::Cell d = graph::stencil_offset(kernel, o);
-    mirror[o] = graph::stencil_index(kernel, {-d.x, d.y});
+std::vector<int> mirror_offsets(int kernel, const graph::Lattice& lattice) {
+  std::vector<int> mirror(lattice.stencil_width(kernel));
+  for (int o = 0; o < int(mirror.size()); ++o) {
+    const graph::Cell d = lattice.stencil_offset(kernel, o);
+    mirror[o] = lattice.stencil_index(kernel, {-d.x, d.y, d.z});
   }
   return mirror;
 }
@@ -37,18 +36,18 @@ bool OffsetOrbits::mirror_symmetric() const {
   return true;
 }
 
-OffsetOrbits offset_orbits(int kernel) {
+OffsetOrbits offset_orbits(int kernel, const graph::Lattice& lattice) {
   check_kernel(kernel);
   OffsetOrbits orbits;
   orbits.kernel = kernel;
-  orbits.orbit_of_offset.assign(kernel * kernel, -1);
-  for (int o = 0; o < kernel * kernel; ++o) {
+  orbits.orbit_of_offset.assign(lattice.stencil_width(kernel), -1);
+  for (int o = 0; o < int(orbits.orbit_of_offset.size()); ++o) {
     if (orbits.orbit_of_offset[o] >= 0) continue;
     const int t = orbits.num_orbits();
     orbits.members.emplace_back();
-    graph::Cell d = graph::stencil_offset(kernel, o);
-    for (int r = 0; r < 4; ++r, d = graph::Cell{-d.y, d.x}) {
-      const int member = graph::stencil_index(kernel, d);
+    const graph::Cell d = lattice.stencil_offset(kernel, o);
+    for (int r = 0; r < lattice.num_rotations(); ++r) {
+      const int member = lattice.stencil_index(kernel, lattice.apply(r, d));
       if (orbits.orbit_of_offset[member] < 0) {
         orbits.orbit_of_offset[member] = t;
         orbits.members[t].push_back(member);
@@ -56,20 +55,20 @@ OffsetOrbits offset_orbits(int kernel) {
     }
     std::sort(orbits.members[t].begin(), orbits.members[t].end());
   }
-  orbits.mirror_offset = mirror_offsets(kernel);
+  orbits.mirror_offset = mirror_offsets(kernel, lattice);
   fill_mirror_orbits(orbits);
   return orbits;
 }
 
-OffsetOrbits singleton_groups(int kernel) {
+OffsetOrbits singleton_groups(int kernel, const graph::Lattice& lattice) {
   check_kernel(kernel);
   OffsetOrbits groups;
   groups.kernel = kernel;
-  for (int o = 0; o < kernel * kernel; ++o) {
+  for (int o = 0; o < lattice.stencil_width(kernel); ++o) {
     groups.orbit_of_offset.push_back(o);
     groups.members.push_back({o});
   }
-  groups.mirror_offset = mirror_offsets(kernel);
+  groups.mirror_offset = mirror_offsets(kernel, lattice);
   fill_mirror_orbits(groups);
   return groups;
 }

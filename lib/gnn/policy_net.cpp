@@ -8,7 +8,6 @@
 #include <torch/torch.h>
 
 namespace cubeswarm::gnn {
-namespace {
 
 std::vector<LayerSpec> layer_specs(const ModelConfig& config) {
   const Tying pair = config.variant == "paper" ? Tying::kMirrorPairPaper : Tying::kMirrorPair;
@@ -18,12 +17,23 @@ std::vector<LayerSpec> layer_specs(const ModelConfig& config) {
     Tying tying = Tying::kNone;
     if (config.family == "rot") tying = Tying::kRotation;
     if (config.family == "mr") tying = l == 0 ? Tying::kMirrorSplit : pair;
-    specs.push_back({tying, l + 1 < layers ? config.kernel : 1, config.channels[l], config.channels[l + 1]});
+    specs.push_back({tying, l + 1 < layers ? config.kernel : 1, config.channels[l], config.channels[l + 1], &config.lattice()});
   }
   return specs;
 }
 
-}  // namespace
+torch::Tensor extract_features(const std::vector<StencilConv>& layers, const GraphBatch& batch,
+                               const torch::TensorOptions& options) {
+  std::map<std::pair<Tying, int>, GatherTable> tables;
+  torch::Tensor h = torch::ones({batch.num_nodes(), 1}, options);
+  for (const StencilConv& layer : layers) {
+    const LayerSpec& spec = layer->spec();
+    const auto key = std::make_pair(spec.tying, spec.kernel);
+    if (!layer->plain_matmul() && !tables.count(key)) tables.emplace(key, make_gather_table(spec, batch));
+    h = layer->forward(h, layer->plain_matmul() ? GatherTable{} : tables.at(key)).relu_();
+  }
+  return h;
+}
 
 PolicyNetImpl::PolicyNetImpl(const ModelConfig& config) : config_(config) {
   config_.validate();
@@ -51,15 +61,7 @@ torch::Tensor graph_mean(const torch::Tensor& u, const GraphBatch& batch) {
 
 PolicyOutput PolicyNetImpl::forward(const GraphBatch& batch) {
   const std::int64_t n = batch.num_nodes();
-  // Layers with equal (tying, kernel) gather along the same table.
-  std::map<std::pair<Tying, int>, GatherTable> tables;
-  torch::Tensor h = torch::ones({n, 1}, action_weight.options());
-  for (const StencilConv& layer : layers_) {
-    const LayerSpec& spec = layer->spec();
-    const auto key = std::make_pair(spec.tying, spec.kernel);
-    if (!layer->plain_matmul() && !tables.count(key)) tables.emplace(key, make_gather_table(spec, batch));
-    h = layer->forward(h, layer->plain_matmul() ? GatherTable{} : tables.at(key)).relu_();
-  }
+  const torch::Tensor h = extract_features(layers_, batch, action_weight.options());
   PolicyOutput out;
   if (!mirror_blocks()) {
     out.logits = torch::addmm(action_bias, h, action_weight);

@@ -31,7 +31,7 @@ class PolicyNetImpl : public torch::nn::Module {
  public:
   explicit PolicyNetImpl(const ModelConfig& config);  // validates; parameters zero until initialised
 
-  /// `batch.kernel` must be at least the model's kernel.
+  /// `batch.kernel` must be at least the model's kernel, on the model's lattice.
   PolicyOutput forward(const GraphBatch& batch);
 
   int receptive_radius() const { return config_.receptive_radius(); }
@@ -48,6 +48,14 @@ class PolicyNetImpl : public torch::nn::Module {
   std::vector<StencilConv> layers_;
 };
 TORCH_MODULE(PolicyNet);
+
+/// The layers of the extractor of `config`, in order (tyings as above, on the config's lattice).
+std::vector<LayerSpec> layer_specs(const ModelConfig& config);
+
+/// The extractor: h^0 = 1 ([N, 1]), h^{l+1} = ReLU(layer_l(h^l)); returns h^{L+1} ([N or 2N, C]).
+/// Layers of equal (tying, kernel) gather along one table. `options` gives h's dtype.
+torch::Tensor extract_features(const std::vector<StencilConv>& layers, const GraphBatch& batch,
+                               const torch::TensorOptions& options);
 
 /// Mean of per-node values per graph: out[g] = mean_{i in g} u[i]   (u: [num_nodes] -> [num_graphs]).
 torch::Tensor graph_mean(const torch::Tensor& u, const GraphBatch& batch);

@@ -5,7 +5,6 @@
 
 #include <torch/torch.h>
 
-#include "graph/stencil.hpp"
 
 namespace cubeswarm::gnn {
 
@@ -14,7 +13,7 @@ int LayerSpec::input_blocks() const {
 }
 int LayerSpec::output_blocks() const { return tying == Tying::kNone || tying == Tying::kRotation ? 1 : 2; }
 OffsetOrbits LayerSpec::groups() const {
-  return tying == Tying::kNone ? singleton_groups(kernel) : offset_orbits(kernel);
+  return tying == Tying::kNone ? singleton_groups(kernel, *lattice) : offset_orbits(kernel, *lattice);
 }
 
 GatherTable make_gather_table(const LayerSpec& spec, const GraphBatch& batch) {
@@ -22,12 +21,16 @@ GatherTable make_gather_table(const LayerSpec& spec, const GraphBatch& batch) {
     throw std::invalid_argument("a " + std::to_string(spec.kernel) + "x" + std::to_string(spec.kernel) +
                                 " layer needs a batch built with kernel >= " + std::to_string(spec.kernel) +
                                 ", got " + std::to_string(batch.kernel));
+  if (spec.lattice->dimension() != batch.dimension)
+    throw std::invalid_argument("a layer on the " + spec.lattice->name() + " lattice needs a batch of that lattice, got a " +
+                                std::to_string(batch.dimension) + "D one");
+  const graph::Lattice& lattice = *spec.lattice;
   const OffsetOrbits groups = spec.groups();
   const int k = spec.kernel, blocks_in = spec.input_blocks(), blocks_out = spec.output_blocks();
   const std::int64_t n = batch.num_nodes(), width = batch.neighbours.size(1);
   // Column of the batch's neighbour index holding each layer offset (the batch may have a wider stencil).
-  std::vector<std::int64_t> column(k * k);
-  for (int o = 0; o < k * k; ++o) column[o] = graph::stencil_index(batch.kernel, graph::stencil_offset(k, o));
+  std::vector<std::int64_t> column(lattice.stencil_width(k));
+  for (int o = 0; o < int(column.size()); ++o) column[o] = lattice.stencil_index(batch.kernel, lattice.stencil_offset(k, o));
 
   GatherTable table;
   table.input_rows = blocks_in * n;
@@ -79,10 +82,11 @@ std::vector<torch::Tensor> StencilConvImpl::kernels() const {
   const std::int64_t k = spec_.kernel, blocks = spec_.input_blocks();
   const torch::Tensor per_orbit = weight.view({-1, blocks, spec_.in_channels, spec_.out_channels});
   const torch::Tensor expand = torch::tensor(orbit_of_offset_, torch::kLong);
+  std::vector<std::int64_t> shape = {spec_.out_channels, spec_.in_channels};
+  for (int d = 0; d < spec_.lattice->dimension(); ++d) shape.push_back(k);
   std::vector<torch::Tensor> result;
   for (std::int64_t s = 0; s < blocks; ++s)
-    result.push_back(per_orbit.select(1, s).index_select(0, expand).permute({2, 1, 0}).reshape(
-        {spec_.out_channels, spec_.in_channels, k, k}));
+    result.push_back(per_orbit.select(1, s).index_select(0, expand).permute({2, 1, 0}).reshape(shape));
   return result;
 }
 

@@ -9,6 +9,7 @@
 #include "gnn/gather_sum.hpp"
 #include "gnn/graph_batch.hpp"
 #include "gnn/offset_orbits.hpp"
+#include "graph/lattice.hpp"
 
 namespace cubeswarm::gnn {
 
@@ -25,6 +26,7 @@ struct LayerSpec {
   Tying tying = Tying::kNone;
   int kernel = 3;
   std::int64_t in_channels = 1, out_channels = 1;  // per block for the mr tyings
+  const graph::Lattice* lattice = &graph::Lattice::square();  // k×k (square) or k×k×k (cubic) offsets
 
   int input_blocks() const;   // 2 for the mr pair tyings (x, y), else 1
   int output_blocks() const;  // 2 for all mr tyings, else 1
@@ -32,11 +34,13 @@ struct LayerSpec {
   OffsetOrbits groups() const;
 };
 
-/// The gather table of a layer of this spec on `batch` (batch.kernel must be >= spec.kernel). Rows and
-/// slots as in StencilConvImpl; layers of equal (tying, kernel) share one table.
+/// The gather table of a layer of this spec on `batch` (batch.kernel must be >= spec.kernel, and the
+/// lattices agree). Rows and slots as in StencilConvImpl; layers of equal (tying, kernel) share one table.
 GatherTable make_gather_table(const LayerSpec& spec, const GraphBatch& batch);
 
-/// A k×k layer as message passing over stencil offsets o = (dx, dy), |dx|, |dy| <= k/2, o = (0,0) included:
+/// A k×k layer as message passing over stencil offsets o = (dx, dy), |dx|, |dy| <= k/2, o = (0,0) included
+/// (on the cubic lattice a k×k×k layer, o = (dx, dy, dz); the formulas are the same with 3D offsets, the
+/// rotation orbits of the cube's 24 rotations and the mirror (-dx, dy, dz)):
 ///
 ///   h'_i = b + Σ_o W_{τ(o)} h_{j(i,o)}        j(i, o) = the cube at p_i + o (terms without a cube vanish)
 ///
@@ -63,7 +67,8 @@ class StencilConvImpl : public torch::nn::Module {
 
   /// The layer's full conv2d kernels derived (differentiably) from the tied coefficients: one
   /// [C_out, C_in, k, k] tensor per input block (W, or W0 and W1), entry [o][i][r][c] weighting the
-  /// input at (dx, dy) = (c - k/2, k/2 - r).
+  /// input at (dx, dy) = (c - k/2, k/2 - r); on the cubic lattice conv3d kernels [C_out, C_in, k, k, k],
+  /// entry [o][i][d][r][c] at (dx, dy, dz) = (c - k/2, k/2 - r, k/2 - d).
   std::vector<torch::Tensor> kernels() const;
 
   const LayerSpec& spec() const { return spec_; }

@@ -2,6 +2,7 @@ add_library(cubeswarm_graph
   ensemble.cpp
   connectivity.cpp
   stencil.cpp
+  lattice.cpp
   file_io.cpp
   allocator.cpp
 )

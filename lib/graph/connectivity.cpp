@@ -20,7 +20,7 @@ void cut_vertices(const Ensemble& ensemble, std::vector<std::uint8_t>& result, C
     s.stack.push_back(root);
     while (!s.stack.empty()) {
       const int v = s.stack.back();
-      if (s.next_face[v] < 4) {
+      if (s.next_face[v] < kNumFaces) {
         const int w = ensemble.neighbour(v, s.next_face[v]++);
         if (w == kNoCube) continue;
         if (s.discovery[w] < 0) {
@@ -100,10 +100,12 @@ bool locally_removable(const Ensemble& ensemble, int cube, int radius) {
     return std::count_if(faces.begin(), faces.end(), [](int f) { return f != kNoCube; }) <= 1;
   }
   const Cell centre = ensemble.position(cube);
-  const int side = 2 * radius + 1;
+  const int side = 2 * radius + 1, layers = ensemble.spans_depth() ? side : 1, z_radius = layers / 2;
   return neighbours_reach_each_other(
-      ensemble, cube, std::size_t(side) * side, [&](Cell c) { return chebyshev(c, centre) <= radius; },
-      [&](Cell c) { return std::size_t(c.y - centre.y + radius) * side + (c.x - centre.x + radius); });
+      ensemble, cube, std::size_t(side) * side * layers, [&](Cell c) { return chebyshev(c, centre) <= radius; },
+      [&](Cell c) {
+        return (std::size_t(c.z - centre.z + z_radius) * side + (c.y - centre.y + radius)) * side + (c.x - centre.x + radius);
+      });
 }
 
 std::vector<int> connected_components(const Ensemble& ensemble) {

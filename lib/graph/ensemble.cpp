@@ -13,7 +13,7 @@ constexpr long long kMaxGridCells = 1LL << 26;
 constexpr int kMinMargin = 4;
 
 std::string cell_text(Cell c) {
-  return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+  return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + (c.z != 0 ? ", " + std::to_string(c.z) : "") + ")";
 }
 
 }  // namespace
@@ -21,12 +21,14 @@ std::string cell_text(Cell c) {
 Bounds bounds_of(const std::vector<Cell>& cells) {
   Bounds b;
   if (cells.empty()) return b;
-  b = {cells[0].x, cells[0].y, cells[0].x, cells[0].y};
+  b = {cells[0].x, cells[0].y, cells[0].x, cells[0].y, cells[0].z, cells[0].z};
   for (Cell c : cells) {
     b.min_x = std::min(b.min_x, c.x);
     b.max_x = std::max(b.max_x, c.x);
     b.min_y = std::min(b.min_y, c.y);
     b.max_y = std::max(b.max_y, c.y);
+    b.min_z = std::min(b.min_z, c.z);
+    b.max_z = std::max(b.max_z, c.z);
   }
   return b;
 }
@@ -35,9 +37,9 @@ std::string validate_cells(const std::vector<Cell>& cells, bool require_connecte
   if (cells.empty()) return "empty ensemble: at least one cell is needed";
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const Cell c = cells[i];
-    if (std::abs(c.x) > kMaxCoordinate || std::abs(c.y) > kMaxCoordinate)
+    if (std::abs(c.x) > kMaxCoordinate || std::abs(c.y) > kMaxCoordinate || std::abs(c.z) > kMaxCoordinate)
       return "coordinate out of range at index " + std::to_string(i) + ": " + cell_text(c) +
-             " (|x|, |y| must be at most " + std::to_string(kMaxCoordinate) + ")";
+             " (|x|, |y|, |z| must be at most " + std::to_string(kMaxCoordinate) + ")";
   }
   std::vector<int> order(cells.size());
   std::iota(order.begin(), order.end(), 0);
@@ -78,10 +80,12 @@ std::string validate_cells(const std::vector<Cell>& cells, bool require_connecte
 Ensemble::Ensemble(const std::vector<Cell>& cells) : positions_(cells), neighbours_(cells.size()) {
   if (std::string err = validate_cells(cells, false); !err.empty()) throw std::invalid_argument(err);
   const Bounds b = bounds_of(cells);
-  if (1LL * b.width() * b.height() > kMaxGridCells)
+  if (1LL * b.width() * b.height() * b.depth() > kMaxGridCells)
     throw std::invalid_argument("cells span " + std::to_string(b.width()) + " x " + std::to_string(b.height()) +
+                                " x " + std::to_string(b.depth()) +
                                 " grid cells, more than the occupancy grid allows (" +
                                 std::to_string(kMaxGridCells) + ")");
+  spans_depth_ = b.min_z != 0 || b.max_z != 0;
   rebuild_grid(b);
 }
 
@@ -94,35 +98,32 @@ int Ensemble::degree(int cube) const {
 void Ensemble::rebuild_grid(Bounds b) {
   // A margin proportional to each side keeps regrowth amortised O(1) per move.
   const int margin_x = std::max(kMinMargin, b.width() / 4), margin_y = std::max(kMinMargin, b.height() / 4);
-  origin_ = {b.min_x - margin_x, b.min_y - margin_y};
+  const int margin_z = spans_depth_ ? std::max(kMinMargin, b.depth() / 4) : 0;
+  origin_ = {b.min_x - margin_x, b.min_y - margin_y, b.min_z - margin_z};
   width_ = b.width() + 2 * margin_x;
   height_ = b.height() + 2 * margin_y;
-  grid_.assign(std::size_t(width_) * height_, kNoCube);
-  for (int i = 0; i < size(); ++i) {
-    const Cell c = positions_[i] - origin_;
-    grid_[std::size_t(c.y) * width_ + c.x] = i;
-  }
+  depth_ = b.depth() + 2 * margin_z;
+  grid_.assign(std::size_t(width_) * height_ * depth_, kNoCube);
+  for (int i = 0; i < size(); ++i) grid_[grid_index(positions_[i])] = i;
   for (int i = 0; i < size(); ++i)
-    for (int f = 0; f < 4; ++f) neighbours_[i][f] = cube_at(positions_[i] + kFaceOffsets[f]);
+    for (int f = 0; f < kNumFaces; ++f) neighbours_[i][f] = cube_at(positions_[i] + kFaceOffsets[f]);
 }
 
 void Ensemble::unlink(int cube) {
-  for (int f = 0; f < 4; ++f) {
+  for (int f = 0; f < kNumFaces; ++f) {
     const int n = neighbours_[cube][f];
-    if (n != kNoCube) neighbours_[n][(f + 2) % 4] = kNoCube;
+    if (n != kNoCube) neighbours_[n][opposite_face(f)] = kNoCube;
     neighbours_[cube][f] = kNoCube;
   }
-  const Cell c = positions_[cube] - origin_;
-  grid_[std::size_t(c.y) * width_ + c.x] = kNoCube;
+  grid_[grid_index(positions_[cube])] = kNoCube;
 }
 
 void Ensemble::link(int cube) {
-  const Cell c = positions_[cube] - origin_;
-  grid_[std::size_t(c.y) * width_ + c.x] = cube;
-  for (int f = 0; f < 4; ++f) {
+  grid_[grid_index(positions_[cube])] = cube;
+  for (int f = 0; f < kNumFaces; ++f) {
     const int n = cube_at(positions_[cube] + kFaceOffsets[f]);
     neighbours_[cube][f] = n;
-    if (n != kNoCube) neighbours_[n][(f + 2) % 4] = cube;
+    if (n != kNoCube) neighbours_[n][opposite_face(f)] = cube;
   }
 }
 
@@ -131,8 +132,10 @@ void Ensemble::move(int cube, Cell to) {
     throw std::invalid_argument("cannot move cube " + std::to_string(cube) + " to occupied cell " + cell_text(to));
   unlink(cube);
   positions_[cube] = to;
-  const int gx = to.x - origin_.x, gy = to.y - origin_.y;
-  if (unsigned(gx) >= unsigned(width_) || unsigned(gy) >= unsigned(height_)) {  // left the window: regrow
+  const int gx = to.x - origin_.x, gy = to.y - origin_.y, gz = to.z - origin_.z;
+  if (unsigned(gx) >= unsigned(width_) || unsigned(gy) >= unsigned(height_) || unsigned(gz) >= unsigned(depth_)) {
+    // Left the window: regrow (with a margin in z from the first move off the plane z = 0).
+    spans_depth_ |= to.z != 0;
     rebuild_grid(bounds());
     return;
   }

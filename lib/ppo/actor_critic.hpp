@@ -18,7 +18,7 @@ struct ActorCritic {
 
   /// Fills `batch` (needed for the masked distribution) and returns logits [num_cubes, 2], value [B].
   gnn::PolicyOutput evaluate(const std::vector<const graph::Ensemble*>& ensembles, gnn::GraphBatch& batch) {
-    batch = gnn::make_batch(ensembles, net->config().kernel);
+    batch = gnn::make_batch(ensembles, net->config().kernel, net->config().lattice());
     return dense ? gnn::dense_forward(*net, ensembles) : net->forward(batch);
   }
 };

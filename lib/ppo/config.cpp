@@ -62,7 +62,7 @@ void validate(const TrainConfig& c) {
 TrainConfig with_target_budget(TrainConfig config, const env::Target& target) {
   if (config.episode_steps == 0) config.episode_steps = target.max_steps;
   if (config.total_steps == 0) config.total_steps = target.train_steps;
-  if (target.size() > env::kMaxSolverCubes) config.imitation_coef = 0, config.imitation_greedy_rows = 0;
+  if (target.size() > env::max_solver_cubes(target)) config.imitation_coef = 0, config.imitation_greedy_rows = 0;
   return config;
 }
 
@@ -77,6 +77,7 @@ TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target
 
 void set_swarm(TrainConfig& config, const std::string& swarm) {
   config.model.actions = env::swarm_model(swarm).actions_per_cube();
+  config.model.dimension = env::swarm_model(swarm).lattice().dimension();
   config.swarm = config.model.swarm = swarm;
 }
 

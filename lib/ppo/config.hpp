@@ -17,7 +17,7 @@ namespace cubeswarm::ppo {
 
 struct TrainConfig {
   // --- environment (SPEC §3) ---
-  std::string swarm = "pivot2d";  ///< the swarm model (env/swarm_model.hpp): pivot2d | slide2d; set with set_swarm
+  std::string swarm = "pivot2d";  ///< the swarm model (env/swarm_model.hpp): pivot2d | slide2d | pivot3d; set with set_swarm
   std::string target = "line";  ///< built-in target name or a shape file (ASCII art or JSON)
   int episode_steps = 0;        ///< S_max; 0 = the target's (line 300, table/chair 800, sunshield 2000)
   long long total_steps = 0;    ///< environment steps; 0 = the target's (40 000 / 100 000 / 120 000)

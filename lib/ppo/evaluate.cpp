@@ -30,8 +30,10 @@ class VisitedConfigurations {
   /// Records the configuration; false when it was already recorded.
   bool insert(const graph::Ensemble& ensemble) {
     std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-    for (const graph::Cell& c : ensemble.positions())
+    for (const graph::Cell& c : ensemble.positions()) {
       h = mix(h ^ (std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)));
+      if (c.z != 0) h = mix(h ^ std::uint32_t(c.z));  // 2D configurations hash as they always did
+    }
     if (h == 0) h = 1;  // 0 marks an empty slot
     if (2 * (size_ + 1) > slots_.size()) grow();  // load factor at most 1/2; doubling, so rarely
     return place(h);
@@ -102,7 +104,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   const env::Connectivity connectivity =
       config.radius < 0 ? env::Connectivity::global() : env::Connectivity::local(config.radius);
   const std::shared_ptr<const env::OptimalSolver> solver =
-      config.optimal && target.size() <= env::kMaxSolverCubes ? env::cached_solver(target) : nullptr;
+      config.optimal && target.size() <= env::max_solver_cubes(target) ? env::cached_solver(target) : nullptr;
 
   std::vector<env::Environment> episodes;
   std::vector<env::Rng> rngs;
@@ -111,7 +113,8 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   std::vector<VisitedConfigurations> visited;
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;
-  if (!solver) bound.emplace(target.cells), planner.emplace(target);
+  // The bound and the planner are the square lattice's (issue 11); a 3D target beyond the solver gets neither.
+  if (!solver && target.swarm->lattice().dimension() == 2) bound.emplace(target.cells), planner.emplace(target);
   std::vector<std::uint8_t> revisiting(config.episodes, 0);  // the current configuration came before
   std::vector<int> running;
   episodes.reserve(config.episodes);
@@ -208,7 +211,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     running.clear();
     if (acting.empty()) break;
 
-    const gnn::GraphBatch batch = gnn::make_batch(ensembles, net.config().kernel);
+    const gnn::GraphBatch batch = gnn::make_batch(ensembles, net.config().kernel, net.config().lattice());
     const gnn::PolicyOutput out = net.forward(batch);
     const torch::Tensor mask_tensor =
         torch::from_blob(masks.data(), {std::int64_t(acting.size()), std::int64_t(swarm.num_actions(N))}, torch::kUInt8).to(torch::kBool);

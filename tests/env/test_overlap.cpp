@@ -91,7 +91,9 @@ TEST(Overlap, WindowFollowsACrawlingEnsemble) {
     const Cell to = {cells[last].x + 11, step / 400};
     tracker.move(cells[last], to);
     cells[last] = to;
-    if (step % 97 == 0) ASSERT_EQ(tracker.value(), overlap_brute_force(cells, target)) << "step " << step;
+    if (step % 97 == 0) {
+      ASSERT_EQ(tracker.value(), overlap_brute_force(cells, target)) << "step " << step;
+    }
   }
   EXPECT_LE(tracker.window_cells(), 4 * start) << "the windows grew with the distance crawled";
 }

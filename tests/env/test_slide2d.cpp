@@ -32,7 +32,7 @@ TEST(Slide2d, NamesAndNumbering) {
   EXPECT_EQ(slide2d().actions_per_cube(), 8);
   EXPECT_EQ(&swarm_model("slide2d"), &slide2d());
   EXPECT_EQ(&swarm_model("pivot2d"), &pivot2d());
-  EXPECT_THROW(swarm_model("pivot3d"), std::invalid_argument);
+  EXPECT_THROW(swarm_model("hex2d"), std::invalid_argument);
   EXPECT_EQ(slide2d().action_of(3, SW), 30);
   EXPECT_EQ(slide2d().cube_of(30), 3);
   EXPECT_EQ(slide2d().direction_of(30), SW);

@@ -1,3 +1,3 @@
 cubeswarm_test(test_graph
-  SOURCES test_ensemble.cpp test_connectivity.cpp test_stencil.cpp
+  SOURCES test_ensemble.cpp test_connectivity.cpp test_stencil.cpp test_lattice.cpp
   LIBS cubeswarm_graph Boost::boost)

@@ -30,6 +30,20 @@ TEST(CliLegal, SlidingSquaresAnswerWithTheirEightActions) {
   EXPECT_NE(stderr_text().find("slide2d"), std::string::npos) << stderr_text();
 }
 
+TEST(CliLegal, Pivot3dAnswersWithEsasSixActionsAndTheirDestinations) {
+  // docs/pivot3d-rules.md T1–T5: two cubes along y; cube 0 turns in x-y (0, 1) and y-z (2, 3), and the
+  // x-z plane (4, 5) never sees its neighbour. Cube 1 does the same on the other side.
+  const Result r = run("legal --swarm pivot3d", R"({"cells": [[0, 0, 0], [0, 1, 0]]})" "\n");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(r.lines()[0]["moves"],
+            nlohmann::json::parse("[[0,0,1,1,0],[0,1,-1,1,0],[0,2,0,1,-1],[0,3,0,1,1],"
+                                  "[1,0,-1,0,0],[1,1,1,0,0],[1,2,0,0,1],[1,3,0,0,-1]]"));
+  // Cells are triples for pivot3d and pairs otherwise; the error says which.
+  EXPECT_EQ(run("legal --swarm pivot3d", R"({"cells": [[0, 0], [0, 1]]})" "\n").status, 2);
+  const Result pairs = run("legal --swarm pivot3d", R"({"cells": [[0, 0], [0, 1]]})" "\n");
+  EXPECT_NE(error_of(pairs.lines()[0]).find("[x, y, z]"), std::string::npos) << pairs.out;
+}
+
 TEST(CliLegal, LocalRadiusIsStricter) {
   // The middle of the bottom side of a 5×5 ring can move under the global check but not within radius 1.
   std::string ring = R"({"cells": [)";
@@ -170,6 +184,21 @@ TEST(CliRender, PictureAnimationAndNoHalfWrittenFile) {
   EXPECT_FALSE(std::ifstream(never).good());
   EXPECT_EQ(run("render --out " + never, "").status, 2);
   EXPECT_FALSE(std::ifstream(never).good());
+}
+
+TEST(CliRender, Pivot3dEnsemblesAreDrawnIsometric) {
+  const std::string svg = temp_path("render3d.svg");
+  std::remove(svg.c_str());
+  const std::string a = R"({"cells": [[0,0,0],[0,1,0],[0,0,1]]})", b = R"({"cells": [[0,0,0],[0,1,0],[1,0,0]]})";
+  ASSERT_EQ(run("render --swarm pivot3d --target box:2x2x2 --out " + svg, a + "\n").status, 0) << stderr_text();
+  const std::string picture = file_text(svg);
+  EXPECT_EQ(std::count(picture.begin(), picture.end(), '\n') > 10, true);
+  EXPECT_NE(picture.find("<polygon"), std::string::npos);           // cube faces
+  EXPECT_NE(picture.find("stroke-dasharray"), std::string::npos);   // the target's cells
+  EXPECT_EQ(picture.find("<animate"), std::string::npos);
+  ASSERT_EQ(run("render --swarm pivot3d --out " + svg, a + "\n" + b + "\n").status, 0);
+  EXPECT_NE(file_text(svg).find("attributeName=\"display\""), std::string::npos);  // one picture per frame
+  EXPECT_EQ(run("render --swarm pivot3d --out " + svg, kLine + "\n").status, 2);  // pairs for a 3D swarm
 }
 
 TEST(CliDemo, SolvesARandomEnsembleAndWritesTheAnimation) {

@@ -263,27 +263,37 @@ TEST(CliTrain, InitStartsFromATrainedModelsWeights) {
   EXPECT_NE(stderr_text().find("init_model"), std::string::npos) << stderr_text();
 }
 
-TEST(CliTrain, SlidingSquaresTrainAndEvaluateAndKeepTheirSwarm) {
-  const std::string root = ::testing::TempDir() + "cubeswarm_cli_slide_" + std::to_string(::getpid());
+// A short run of another swarm model end to end: train, the files record the swarm, eval on its model,
+// the mismatch and rot refused with their reasons.
+void train_and_evaluate_other_swarm(const std::string& swarm, const std::string& target, int actions) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_" + swarm + "_" + std::to_string(::getpid());
   fs::remove_all(root);
-  const Result r = run("train --swarm slide2d --target line:4 --channels 1,8,16,8 --n-steps 64 --envs 2 --steps 256 "
-                       "--threads 1 --quiet --out " + root);
+  const Result r = run("train --swarm " + swarm + " --target " + target + " --channels 1,8,16,8 --n-steps 64 --envs 2 "
+                       "--steps 256 --threads 1 --quiet --out " + root);
   ASSERT_EQ(r.status, 0) << stderr_text();
   std::ifstream config(root + "/config.json");
-  EXPECT_EQ(nlohmann::json::parse(config)["swarm"], "slide2d");
+  EXPECT_EQ(nlohmann::json::parse(config)["swarm"], swarm);
   std::ifstream model(root + "/model/model.json");
   const nlohmann::json metadata = nlohmann::json::parse(model);
-  EXPECT_EQ(metadata["swarm"], "slide2d");
-  EXPECT_EQ(metadata["actions"], 8);
+  EXPECT_EQ(metadata["swarm"], swarm);
+  EXPECT_EQ(metadata["actions"], actions);
   const Result eval = run("eval --model " + root + " --episodes 5 --radius global");
   ASSERT_EQ(eval.status, 0) << stderr_text();
   EXPECT_EQ(nlohmann::json::parse(eval.out)["globally_illegal_moves"], 0);
   EXPECT_EQ(run("eval --model " + root + " --swarm pivot2d --episodes 2").status, 2);
-  EXPECT_NE(stderr_text().find("slide2d"), std::string::npos) << stderr_text();
+  EXPECT_NE(stderr_text().find(swarm), std::string::npos) << stderr_text();
   // rot ties its head to pivot2d's two actions: refused with the reason.
-  EXPECT_EQ(run("train --swarm slide2d --family rot --target line:4 --steps 64 --quiet --out " + root + "-rot").status, 2);
+  EXPECT_EQ(run("train --swarm " + swarm + " --family rot --target " + target + " --steps 64 --quiet --out " + root + "-rot").status, 2);
   EXPECT_NE(stderr_text().find("use family cnn"), std::string::npos) << stderr_text();
   EXPECT_FALSE(fs::exists(root + "-rot"));
+}
+
+TEST(CliTrain, SlidingSquaresTrainAndEvaluateAndKeepTheirSwarm) { train_and_evaluate_other_swarm("slide2d", "line:4", 8); }
+
+TEST(CliTrain, Pivot3dTrainsOnItsCubicLatticeAndEvaluates) {
+  train_and_evaluate_other_swarm("pivot3d", "box:2x2x1", 6);
+  std::ifstream model(::testing::TempDir() + "cubeswarm_cli_pivot3d_" + std::to_string(::getpid()) + "/model/model.json");
+  EXPECT_EQ(nlohmann::json::parse(model)["dimension"], 3);
 }
 
 TEST(CliRepair, OneRowPerPerturbation) {

@@ -131,20 +131,22 @@ std::string ArgParser::help() const {
   return os.str();
 }
 
-std::vector<graph::Cell> cells_from_json(const nlohmann::json& query) {
-  if (!query.is_object()) throw InputError("expected a JSON object {\"cells\": [[x, y], ...]}");
+std::vector<graph::Cell> cells_from_json(const nlohmann::json& query, int dimension) {
+  const std::string form = dimension == 3 ? "[x, y, z]" : "[x, y]";
+  if (!query.is_object()) throw InputError("expected a JSON object {\"cells\": [" + form + ", ...]}");
   const auto it = query.find("cells");
   if (it == query.end()) throw InputError("missing key \"cells\"");
-  if (!it->is_array()) throw InputError("\"cells\" must be an array of [x, y] pairs");
+  if (!it->is_array()) throw InputError("\"cells\" must be an array of " + form + (dimension == 3 ? " triples" : " pairs"));
   std::vector<graph::Cell> cells;
   cells.reserve(it->size());
   for (std::size_t i = 0; i < it->size(); ++i) {
-    const auto& pair = (*it)[i];
+    const auto& cell = (*it)[i];
     const std::string where = "cells[" + std::to_string(i) + "]";
-    if (!pair.is_array() || pair.size() != 2) throw InputError(where + " must be a pair [x, y], got " + pair.dump());
-    int xy[2];
-    for (int k = 0; k < 2; ++k) {
-      const auto& v = pair[k];
+    if (!cell.is_array() || cell.size() != std::size_t(dimension))
+      throw InputError(where + " must be " + (dimension == 3 ? "a triple " : "a pair ") + form + ", got " + cell.dump());
+    int xyz[3] = {0, 0, 0};
+    for (int k = 0; k < dimension; ++k) {
+      const auto& v = cell[k];
       if (!v.is_number_integer())
         throw InputError(where + "[" + std::to_string(k) + "] must be an integer, got " + v.dump());
       const long long value = v.is_number_unsigned() ? (long long)std::min<unsigned long long>(v.get<unsigned long long>(), 1ULL << 62)
@@ -152,21 +154,25 @@ std::vector<graph::Cell> cells_from_json(const nlohmann::json& query) {
       if (value > graph::kMaxCoordinate || value < -graph::kMaxCoordinate)
         throw InputError(where + "[" + std::to_string(k) + "] = " + v.dump() + " is out of range (|coordinate| <= " +
                          std::to_string(graph::kMaxCoordinate) + ")");
-      xy[k] = int(value);
+      xyz[k] = int(value);
     }
-    cells.push_back({xy[0], xy[1]});
+    cells.push_back({xyz[0], xyz[1], xyz[2]});
   }
   return cells;
 }
 
-graph::Ensemble ensemble_from_json(const nlohmann::json& query) {
-  std::vector<graph::Cell> cells = cells_from_json(query);
+graph::Ensemble ensemble_from_json(const nlohmann::json& query, int dimension) {
+  std::vector<graph::Cell> cells = cells_from_json(query, dimension);
   if (std::string err = graph::validate_cells(cells, true); !err.empty()) throw InputError(err);
   try {
     return graph::Ensemble(cells);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
+}
+
+nlohmann::json cell_json(graph::Cell c, int dimension) {
+  return dimension == 3 ? nlohmann::json::array({c.x, c.y, c.z}) : nlohmann::json::array({c.x, c.y});
 }
 
 namespace {

@@ -63,10 +63,13 @@ class ArgParser {
   std::map<std::string, std::string> values_;
 };
 
-/// Parses `{"cells": [[x, y], ...]}` into cells; throws InputError naming the offending element.
-std::vector<graph::Cell> cells_from_json(const nlohmann::json& query);
+/// Parses `{"cells": [[x, y], ...]}` (dimension 3: `[[x, y, z], ...]`) into cells; throws InputError
+/// naming the offending element.
+std::vector<graph::Cell> cells_from_json(const nlohmann::json& query, int dimension = 2);
 /// Validated, connected ensemble from a query object (InputError on any problem).
-graph::Ensemble ensemble_from_json(const nlohmann::json& query);
+graph::Ensemble ensemble_from_json(const nlohmann::json& query, int dimension = 2);
+/// [x, y], or [x, y, z] in dimension 3.
+nlohmann::json cell_json(graph::Cell c, int dimension);
 
 /// The batch-query contract: reads JSON lines from `in`; for each, writes `answer(query)` or
 /// `{"error": "line L: ..."}` (any byte sequence: not JSON, not UTF-8, nested too deep, values of the wrong

@@ -22,9 +22,9 @@ int run_demo(int argc, char** argv) {
                        {"out", "FILE.svg", "where to write the animation", "demo.svg"}});
   if (!args.parse(argc, argv)) return 0;
   const env::Target target = cli::target_from_option(args.get("target"), cli::swarm_from_option(args));
-  if (target.size() > env::kMaxSolverCubes)
+  if (target.size() > env::max_solver_cubes(target))
     throw cli::UsageError("target '" + target.name + "' has " + std::to_string(target.size()) +
-                          " cubes; the optimal solver handles at most " + std::to_string(env::kMaxSolverCubes));
+                          " cubes; the optimal solver handles at most " + std::to_string(env::max_solver_cubes(target)));
   const long long seed = args.get_int("seed");
   const std::string out = args.get("out");
 
@@ -40,6 +40,7 @@ int run_demo(int argc, char** argv) {
   }
   env::RenderOptions options;
   options.target = target.cells;
+  options.isometric = target.swarm->lattice().dimension() == 3;
   options.title = std::to_string(target.size()) + " cubes to the " + target.name + ": " +
                   std::to_string(path.size()) + " moves (optimal)";
   cli::write_file_atomically(out, env::render_animation_svg(frames, options));

@@ -18,9 +18,9 @@ int run_optimal(int argc, char** argv) {
                       {{"target", "NAME|FILE", cli::kTargetHelp}, cli::swarm_option()});
   if (!args.parse(argc, argv)) return 0;
   const env::Target target = cli::target_from_option(args.get("target"), cli::swarm_from_option(args));
-  if (target.size() > env::kMaxSolverCubes)
+  if (target.size() > env::max_solver_cubes(target))
     throw cli::UsageError("target '" + target.name + "' has " + std::to_string(target.size()) +
-                          " cubes; the optimal solver handles at most " + std::to_string(env::kMaxSolverCubes));
+                          " cubes; the optimal solver handles at most " + std::to_string(env::max_solver_cubes(target)));
   const std::shared_ptr<const env::OptimalSolver> solver = env::cached_solver(target);
   std::cerr << "optimal: target '" << target.name << "', " << solver->num_states() << " configurations, longest "
             << solver->max_distance() << " moves, searched in " << solver->build_seconds() << " s\n";

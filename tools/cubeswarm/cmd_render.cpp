@@ -12,26 +12,31 @@ int run_render(int argc, char** argv) {
   cli::ArgParser args("render",
                       "Reads JSON lines {\"cells\": [[x, y], ...]} on stdin and writes an SVG with cube indices:\n"
                       "one line gives a picture, several lines (the same cubes, e.g. one line per move) an\n"
-                      "animation with one frame per line. Any bad line is reported as 'line L: ...' with exit\n"
-                      "status 2 and no file is written.",
+                      "animation with one frame per line. With --swarm pivot3d cells are [x, y, z] and the\n"
+                      "picture is isometric. Any bad line is reported as 'line L: ...' with exit status 2 and\n"
+                      "no file is written.",
                       {{"out", "FILE.svg", "where to write the SVG"},
                        {"target", "NAME|FILE", std::string(cli::kTargetHelp) + "; its outline is drawn (optional)"},
                        {"seconds-per-frame", "S", "animation speed", "0.6"},
-                       {"title", "TEXT", "a caption above the picture"}});
+                       {"title", "TEXT", "a caption above the picture"},
+                       cli::swarm_option()});
   if (!args.parse(argc, argv)) return 0;
   const std::string out = args.get("out");
   env::RenderOptions options;
   options.seconds_per_frame = args.get_double("seconds-per-frame");
   if (!(options.seconds_per_frame > 0)) throw cli::UsageError("--seconds-per-frame must be positive");
   if (auto title = args.get_optional("title")) options.title = *title;
-  if (auto target = args.get_optional("target")) options.target = cli::target_from_option(*target).cells;
+  const env::SwarmModel& swarm = cli::swarm_from_option(args);
+  const int dimension = swarm.lattice().dimension();
+  options.isometric = dimension == 3;
+  if (auto target = args.get_optional("target")) options.target = cli::target_from_option(*target, swarm).cells;
 
   std::vector<std::vector<graph::Cell>> frames;
   std::string line;
   for (long long number = 1; std::getline(std::cin, line); ++number) {
     const std::string where = "line " + std::to_string(number) + ": ";
     try {
-      frames.push_back(cli::ensemble_from_json(nlohmann::json::parse(line)).positions());
+      frames.push_back(cli::ensemble_from_json(nlohmann::json::parse(line), dimension).positions());
     } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond double
       std::cerr << "cubeswarm render: error: " << where << "not valid JSON (" << e.what() << ")\n";
       return 2;

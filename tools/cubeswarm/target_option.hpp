@@ -10,7 +10,7 @@ namespace cubeswarm::cli {
 inline const char* kTargetHelp = "built-in target (line, table, chair, sunshield) or an ASCII-art / JSON file";
 
 inline Option swarm_option() {
-  return {"swarm", "NAME", "swarm model: pivot2d (SPEC's pivoting cubes) or slide2d (sliding squares)", "pivot2d"};
+  return {"swarm", "NAME", "swarm model: pivot2d (SPEC's pivoting cubes), slide2d (sliding squares) or pivot3d (ESA's 3D programmable cubes)", "pivot2d"};
 }
 
 /// The --swarm option's model (an unknown name is a usage error).
@@ -34,7 +34,7 @@ inline env::Target target_from_option(const std::string& value, const env::Swarm
 
 /// The query's ensemble, which must have as many cubes as the target.
 inline graph::Ensemble ensemble_for_target(const nlohmann::json& query, const env::Target& target) {
-  graph::Ensemble ensemble = ensemble_from_json(query);
+  graph::Ensemble ensemble = ensemble_from_json(query, target.swarm->lattice().dimension());
   if (ensemble.size() != target.size())
     throw InputError("wrong shape: " + std::to_string(ensemble.size()) + " cubes, but target '" + target.name +
                      "' has " + std::to_string(target.size()));

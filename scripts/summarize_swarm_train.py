@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The sliding-square study's table (scripts/slide_study): one row per results/slide2d/*.json eval file."""
+"""A swarm training study's table (scripts/swarm_train_study): one row per results/SWARM/*.json eval file."""
 import json
 import pathlib
 import sys
