@@ -52,17 +52,31 @@ std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell a
   return surrounding_word_at(ensemble, at, absent, ActionPlane{});
 }
 
-std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent, const ActionPlane& plane) {
+namespace {
+
+// The 24 cells in bit order; `cell_at(du, dv)` places them.
+template <class CellAt>
+std::uint32_t surrounding_word_of(const graph::Ensemble& ensemble, int absent, CellAt cell_at) {
   std::uint32_t word = 0;
   int bit = 0;
   for (int dv = 2; dv >= -2; --dv)
     for (int du = -2; du <= 2; ++du) {
       if (du == 0 && dv == 0) continue;
-      const int there = ensemble.cube_at(at + plane.to_lattice({du, dv}));
+      const int there = ensemble.cube_at(cell_at(du, dv));
       word |= std::uint32_t(there != graph::kNoCube && there != absent) << bit;
       ++bit;
     }
   return word;
+}
+
+}  // namespace
+
+std::uint32_t surrounding_word_at(const graph::Ensemble& ensemble, graph::Cell at, int absent, const ActionPlane& plane) {
+  // The x-y plane with constant offsets (the mask's hot loop for every 2D model), other planes along
+  // their axes.
+  if (plane == ActionPlane{})
+    return surrounding_word_of(ensemble, absent, [at](int du, int dv) { return graph::Cell{at.x + du, at.y + dv, at.z}; });
+  return surrounding_word_of(ensemble, absent, [&](int du, int dv) { return at + plane.to_lattice({du, dv}); });
 }
 
 const Manoeuvre* first_fitting_manoeuvre(std::uint32_t word, int direction) {
@@ -82,15 +96,20 @@ const SwarmModel& pivot2d() {
 void LegalMoves::compute(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask) {
   const int n = ensemble.size(), per_cube = model_->actions_per_cube();
   if (connectivity.is_global()) graph::cut_vertices(ensemble, cut_, scratch_);
+  words_.resize(model_->planes().size());
   for (int i = 0; i < n; ++i) {
     std::uint8_t* cube_mask = mask + std::size_t(per_cube) * i;
     std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
     if (connectivity.is_global() && cut_[i]) continue;
     const graph::Cell at = ensemble.position(i);
-    words_.resize(model_->planes().size());
-    for (std::size_t p = 0; p < words_.size(); ++p) words_[p] = surrounding_word_at(ensemble, at, i, model_->planes()[p]);
     bool any = false;
-    for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(words_[model_->plane_index(k)], k);
+    if (words_.size() == 1) {  // every 2D model: one word for all actions
+      const std::uint32_t word = surrounding_word_at(ensemble, at, i, model_->planes()[0]);
+      for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(word, k);
+    } else {
+      for (std::size_t p = 0; p < words_.size(); ++p) words_[p] = surrounding_word_at(ensemble, at, i, model_->planes()[p]);
+      for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(words_[model_->plane_index(k)], k);
+    }
     if (any && !connectivity.is_global() && !graph::locally_removable(ensemble, i, connectivity.radius))
       std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
   }

@@ -13,6 +13,7 @@ void cut_vertices(const Ensemble& ensemble, std::vector<std::uint8_t>& result, C
   s.next_face.assign(n, 0);
   s.stack.clear();
   int time = 0;
+  const int faces = ensemble.num_faces();
   for (int root = 0; root < n; ++root) {
     if (s.discovery[root] >= 0) continue;
     int root_children = 0;
@@ -20,7 +21,7 @@ void cut_vertices(const Ensemble& ensemble, std::vector<std::uint8_t>& result, C
     s.stack.push_back(root);
     while (!s.stack.empty()) {
       const int v = s.stack.back();
-      if (s.next_face[v] < kNumFaces) {
+      if (s.next_face[v] < faces) {
         const int w = ensemble.neighbour(v, s.next_face[v]++);
         if (w == kNoCube) continue;
         if (s.discovery[w] < 0) {

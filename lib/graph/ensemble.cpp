@@ -106,11 +106,11 @@ void Ensemble::rebuild_grid(Bounds b) {
   grid_.assign(std::size_t(width_) * height_ * depth_, kNoCube);
   for (int i = 0; i < size(); ++i) grid_[grid_index(positions_[i])] = i;
   for (int i = 0; i < size(); ++i)
-    for (int f = 0; f < kNumFaces; ++f) neighbours_[i][f] = cube_at(positions_[i] + kFaceOffsets[f]);
+    for (int f = 0; f < kNumFaces; ++f) neighbours_[i][f] = f < num_faces() ? cube_at(positions_[i] + kFaceOffsets[f]) : kNoCube;
 }
 
 void Ensemble::unlink(int cube) {
-  for (int f = 0; f < kNumFaces; ++f) {
+  for (int f = 0; f < num_faces(); ++f) {
     const int n = neighbours_[cube][f];
     if (n != kNoCube) neighbours_[n][opposite_face(f)] = kNoCube;
     neighbours_[cube][f] = kNoCube;
@@ -120,7 +120,7 @@ void Ensemble::unlink(int cube) {
 
 void Ensemble::link(int cube) {
   grid_[grid_index(positions_[cube])] = cube;
-  for (int f = 0; f < kNumFaces; ++f) {
+  for (int f = 0; f < num_faces(); ++f) {
     const int n = cube_at(positions_[cube] + kFaceOffsets[f]);
     neighbours_[cube][f] = n;
     if (n != kNoCube) neighbours_[n][opposite_face(f)] = cube;

@@ -44,7 +44,8 @@ class Ensemble {
   /// Index of the cube at `cell`, or kNoCube.
   int cube_at(Cell cell) const {
     const int gx = cell.x - origin_.x, gy = cell.y - origin_.y, gz = cell.z - origin_.z;
-    if (unsigned(gx) >= unsigned(width_) || unsigned(gy) >= unsigned(height_) || unsigned(gz) >= unsigned(depth_))
+    // One branch for the three range checks (this is the legal mask's innermost lookup).
+    if ((unsigned(gx) >= unsigned(width_)) | (unsigned(gy) >= unsigned(height_)) | (unsigned(gz) >= unsigned(depth_)))
       return kNoCube;
     return grid_[(std::size_t(gz) * height_ + gy) * width_ + gx];
   }
@@ -54,6 +55,8 @@ class Ensemble {
   int degree(int cube) const;
   /// Whether a cube has ever been off the plane z = 0 (then the ensemble is 3D).
   bool spans_depth() const { return spans_depth_; }
+  /// The faces that can hold a neighbour: 4 (E, N, W, S) until the ensemble spans depth, then 6.
+  int num_faces() const { return spans_depth_ ? kNumFaces : 4; }
 
   /// Moves `cube` to the empty cell `to`, updating occupancy and the face edges of the old and new
   /// neighbours. Throws std::invalid_argument if `to` is occupied.

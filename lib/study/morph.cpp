@@ -19,6 +19,9 @@ MorphResult morph_chain(const env::Target& from, const std::vector<std::string>&
   for (const std::string& dir : model_dirs) {
     const TrainedPolicy model(dir);
     const env::Target& target = model.target();
+    if (target.swarm != from.swarm)
+      throw std::invalid_argument("model " + dir + " is for swarm " + target.swarm->name() + ", the ensemble is " +
+                                  from.swarm->name() + "'s (pass --swarm " + target.swarm->name() + ")");
     if (target.size() != from.size())
       throw std::invalid_argument("model " + dir + " is for '" + target.name + "' with " + std::to_string(target.size()) +
                                   " cubes, the ensemble has " + std::to_string(from.size()));

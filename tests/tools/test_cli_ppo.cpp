@@ -320,6 +320,10 @@ TEST(CliMorph, WritesTheAnimationOrNothing) {
   EXPECT_NE(run("morph --from line --models " + trained_dir() + " --out " + svg).status, 0);
   EXPECT_NE(stderr_text().find("cubes"), std::string::npos) << stderr_text();
   EXPECT_FALSE(fs::exists(svg));
+  // A model for another swarm than the start shape's: an error naming the right --swarm, and no file.
+  EXPECT_EQ(run("morph --swarm slide2d --from " + ::testing::TempDir() + "tee4.txt --models " + trained_dir() + " --out " + svg).status, 2);
+  EXPECT_NE(stderr_text().find("--swarm pivot2d"), std::string::npos) << stderr_text();
+  EXPECT_FALSE(fs::exists(svg));
 }
 
 // --- cubeswarm swarm and the stand-alone cube controller (lib/swarm, issue 12) ---

@@ -23,15 +23,17 @@ std::vector<std::string> split_list(const std::string& text) {
 int run_morph(int argc, char** argv) {
   std::vector<cli::Option> options = {{"from", "NAME|FILE", "the shape the ensemble starts in"},
                                       {"models", "A,B,...", "trained model directories, run in this order"},
-                                      {"out", "FILE.svg", "animation of the whole chain"}};
+                                      {"out", "FILE.svg", "animation of the whole chain"},
+                                      cli::swarm_option()};
   for (cli::Option& o : cli::policy_run_options()) options.push_back(o);
   cli::ArgParser args("morph",
                       "Starts in the --from shape and runs each model (one episode, up to its target's S_max) from\n"
                       "where the previous one left the ensemble. Prints one JSON object with a row per stage\n"
-                      "(target, success, moves) and writes the animation. A stage that fails ends the chain.",
+                      "(target, success, moves) and writes the animation. A stage that fails ends the chain.\n"
+                      "Every model must be for the --swarm of the start shape.",
                       options);
   if (!args.parse(argc, argv)) return 0;
-  const env::Target from = cli::target_from_option(args.get("from"));
+  const env::Target from = cli::target_from_option(args.get("from"), cli::swarm_from_option(args));
   const std::vector<std::string> dirs = split_list(args.get("models"));
   if (dirs.empty()) throw cli::UsageError("--models needs at least one model directory");
   const std::string out = args.get("out");
@@ -48,6 +50,7 @@ int run_morph(int argc, char** argv) {
   env::RenderOptions render;
   render.title = morph.title;
   render.seconds_per_frame = 0.25;
+  render.isometric = from.swarm->lattice().dimension() == 3;
   cli::write_file_atomically(out, env::render_animation_svg(morph.frames, render));
   nlohmann::json stages = nlohmann::json::array();
   for (const study::MorphStage& s : morph.stages)
