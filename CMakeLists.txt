@@ -35,6 +35,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Torch REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+# The line charts: scripts/plot_figures.py run by a Python with matplotlib (Debian's python3-matplotlib,
+# installed by scripts/setup, is for /usr/bin/python3).
+set(CUBESWARM_PYTHON /usr/bin/python3 CACHE FILEPATH "the Python with matplotlib that runs scripts/plot_figures.py")
 
 
 add_subdirectory(lib/graph)

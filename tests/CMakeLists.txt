@@ -16,6 +16,6 @@ function(cubeswarm_test name)
   endif()
 endfunction()
 
-foreach(dir graph env gnn ppo study swarm tools fuzz)
+foreach(dir graph env gnn ppo study swarm tools scripts fuzz)
   add_subdirectory(${dir})
 endforeach()
