@@ -1,11 +1,10 @@
-# Masked PPO (issue 4): rollout storage, GAE, the training loop, checkpoints, metrics and the training
-# curve, and the evaluation protocol of SPEC §7. The study (sweeps, figures) is lib/study, above it.
+# Masked PPO (issue 4): rollout storage, GAE, the training loop, checkpoints, metrics.csv (the training
+# curve is drawn from it by scripts/plot_figures.py), and the evaluation protocol of SPEC §7. The study (sweeps, figures) is lib/study, above it.
 add_library(cubeswarm_ppo
   config.cpp
   gae.cpp
   rollout_buffer.cpp
   flops.cpp
-  plot.cpp
   metrics.cpp
   checkpoint.cpp
   rollout.cpp

@@ -1,8 +1,8 @@
 #include "ppo/metrics.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -10,7 +10,6 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "ppo/plot.hpp"
 #include "graph/file_io.hpp"
 
 namespace cubeswarm::ppo {
@@ -125,44 +124,6 @@ std::vector<UpdateLog> read_metrics_csv(const std::string& path, int up_to_updat
     if (row.update <= up_to_update) log.push_back(row);
   }
   return log;
-}
-
-void write_training_curve_svg(const std::string& path, const std::vector<UpdateLog>& log, const std::string& title) {
-  Series success{"success rate of finished episodes", {}, {}, {}, {}, ""};
-  Series ret{"mean episode return", {}, {}, {}, {}, ""};
-  Series length{"mean episode length", {}, {}, {}, {}, ""};
-  Series optimal{"sampled moves that were optimal", {}, {}, {}, {}, ""};
-  Series random_share{"random growth", {}, {}, {}, {}, ""};
-  std::vector<Series> levels(kLoggedLevels);
-  bool curriculum = false, demonstrations = false;
-  for (int k = 0; k < kLoggedLevels; ++k) levels[k].label = "m = " + std::to_string(1 << k);
-  for (const UpdateLog& row : log) {
-    for (Series* s : {&success, &ret, &length, &optimal, &random_share}) s->x.push_back(double(row.steps));
-    success.y.push_back(row.success_rate);
-    ret.y.push_back(row.episode_return);
-    length.y.push_back(row.episode_length);
-    optimal.y.push_back(row.optimal_action_share);
-    random_share.y.push_back(row.start_random_share);
-    curriculum |= row.start_random_share < 1;
-    demonstrations |= std::isfinite(row.optimal_action_share);
-    for (int k = 0; k < kLoggedLevels; ++k) {
-      levels[k].x.push_back(double(row.steps));
-      levels[k].y.push_back(row.start_share[k]);
-    }
-  }
-  std::vector<Panel> panels = {
-      {"success rate", "environment steps", "fraction", {success}, true},
-      {"episode return", "environment steps", "return", {ret}, false},
-      {"episode length", "environment steps", "steps", {length}, true},
-  };
-  if (demonstrations) panels.push_back({"demonstrations", "environment steps", "fraction", {optimal}, true, NAN, NAN, 1});
-  if (curriculum) {
-    Panel starts{"start distribution (share of episodes)", "environment steps", "share", {random_share}, true, NAN, NAN, 1};
-    for (const Series& level : levels)
-      if (std::any_of(level.y.begin(), level.y.end(), [](double v) { return v > 0; })) starts.series.push_back(level);
-    panels.push_back(starts);
-  }
-  write_file_atomically(path, line_charts_svg(panels, "cubeswarm training: " + title));
 }
 
 }  // namespace cubeswarm::ppo

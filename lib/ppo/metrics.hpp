@@ -1,5 +1,5 @@
 #pragma once
-// metrics.csv (one row per PPO update) and the training-curve plot drawn from it.
+// metrics.csv (one row per PPO update); `cubeswarm figures --curve RUN` draws the training curve from it.
 #include <string>
 #include <vector>
 
@@ -12,8 +12,5 @@ void write_metrics_csv(const std::string& path, const std::vector<UpdateLog>& lo
 /// Rows with update <= up_to_update (a resumed run drops rows logged after its checkpoint). Throws
 /// std::runtime_error naming the file and line of a malformed row.
 std::vector<UpdateLog> read_metrics_csv(const std::string& path, int up_to_update);
-
-/// SVG with success rate and mean episode return against environment steps.
-void write_training_curve_svg(const std::string& path, const std::vector<UpdateLog>& log, const std::string& title);
 
 }  // namespace cubeswarm::ppo

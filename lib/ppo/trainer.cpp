@@ -452,10 +452,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   }
 
   summary.seconds = summary.log.empty() ? 0 : summary.log.back().seconds;
-  if (writes_files) {  // the model last: the sweep takes its presence for a finished training
-    write_training_curve_svg(options.out_dir + "/curve.svg", summary.log, config.target);
-    save_trained_model(options.out_dir, policy.net);
-  }
+  // The model last: the sweep takes its presence for a finished training.
+  if (writes_files) save_trained_model(options.out_dir, policy.net);
   return summary;
 }
 

@@ -50,7 +50,7 @@ struct UpdateLog {
 };
 
 struct TrainOptions {
-  std::string out_dir;   ///< model/, config.json, metrics.csv, curve.svg, checkpoints/
+  std::string out_dir;   ///< model/, config.json, metrics.csv, checkpoints/
   bool resume = false;   ///< continue from the latest checkpoint in out_dir (none there: start from the beginning)
   bool progress = true;  ///< progress line on stderr
   std::function<void(const UpdateLog&)> on_update;  ///< called after every update (tests, tools)
@@ -67,8 +67,8 @@ struct TrainSummary {
   double flops = 0;
 };
 
-/// Trains as configured; writes out_dir/{model/, config.json, metrics.csv, curve.svg}
-/// and checkpoints. The same config (seed, threads) gives the same result, also across a resume.
+/// Trains as configured; writes out_dir/{model/, config.json, metrics.csv} and checkpoints
+/// (`cubeswarm figures --curve` draws the training curve from metrics.csv). The same config (seed, threads) gives the same result, also across a resume.
 /// Throws std::invalid_argument for a bad config and std::runtime_error on I/O failure.
 /// With several ranks: the same result as one process up to float rounding (the gradients of each
 /// minibatch are summed in a different order); not supported, with an error saying so: resuming,

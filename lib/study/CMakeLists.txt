@@ -1,5 +1,6 @@
 # The study above PPO (issue 13's layout): sweeps of training runs and their results table, morphing
-# chains of trained models, and the figures and tables drawn from the results.
+# chains of trained models, and the tables and the morph drawn from the results (the line charts:
+# scripts/plot_figures.py).
 add_library(cubeswarm_study
   sweep.cpp
   morph.cpp

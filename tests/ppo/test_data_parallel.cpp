@@ -153,7 +153,6 @@ TEST(DataParallel, TwoRanksTrainWhatOneProcessTrains) {
   expect_same_log(summaries[1].log, reference.log);  // every rank logs the same statistics
   expect_same_parameters(dirs[0], alone);
   EXPECT_TRUE(fs::exists(dirs[0] + "/metrics.csv"));
-  EXPECT_TRUE(fs::exists(dirs[0] + "/curve.svg"));
   EXPECT_FALSE(fs::exists(dirs[1])) << "only rank 0 writes files";
   EXPECT_FALSE(fs::exists(dirs[0] + "/checkpoints")) << "checkpoints hold one process's environments";
 }

@@ -83,7 +83,7 @@ TEST(Train, FirstMinibatchRatioIsOneAndStatisticsAreLogged) {
     EXPECT_GT(row.flops, 0);
   }
   EXPECT_EQ(summary.log.back().steps, 4 * 64 * 2);
-  for (const char* file : {"config.json", "metrics.csv", "curve.svg", "model/model.pt", "model/model.json"})
+  for (const char* file : {"config.json", "metrics.csv", "model/model.pt", "model/model.json"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / file)) << file;
   EXPECT_EQ(read_metrics_csv(dir + "/metrics.csv", 1000).size(), 4u);
   fs::remove_all(dir);

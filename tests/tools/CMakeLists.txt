@@ -7,6 +7,7 @@ foreach(name test_cli_env test_cli_gnn test_cli_ppo test_cli_sweep test_cli_cras
   add_dependencies(${name} cubeswarm)
 endforeach()
 target_compile_definitions(test_cli_ppo PRIVATE CUBE_CONTROLLER_BINARY="$<TARGET_FILE:cube_controller>")
+target_compile_definitions(test_cli_sweep PRIVATE CUBESWARM_PYTHON="${CUBESWARM_PYTHON}")
 add_dependencies(test_cli_ppo cube_controller)
 
 # A real Slurm on this machine (scripts/slurm_local); skipped where slurm-wlm and munge are missing.

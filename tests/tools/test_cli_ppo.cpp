@@ -28,9 +28,9 @@ const std::string& trained_dir() {
   return dir;
 }
 
-TEST(CliTrain, WritesModelConfigMetricsAndCurve) {
+TEST(CliTrain, WritesModelConfigAndMetrics) {
   const std::string& dir = trained_dir();
-  for (const char* file : {"model/model.pt", "model/model.json", "config.json", "metrics.csv", "curve.svg"})
+  for (const char* file : {"model/model.pt", "model/model.json", "config.json", "metrics.csv"})
     EXPECT_TRUE(fs::exists(dir + "/" + file)) << file;
   std::ifstream config(dir + "/config.json");
   const nlohmann::json resolved = nlohmann::json::parse(config);
@@ -40,6 +40,17 @@ TEST(CliTrain, WritesModelConfigMetricsAndCurve) {
   const Result info = run("info --model " + dir + "/model");
   ASSERT_EQ(info.status, 0);
   EXPECT_EQ(nlohmann::json::parse(info.out)["family"], "rot");
+}
+
+// The training curve is drawn on demand (scripts/plot_figures.py), from metrics.csv and the target of config.json.
+TEST(CliFigures, DrawsATrainingCurveFromTheMetrics) {
+  const std::string& dir = trained_dir();
+  const Result r = run("figures --curve " + dir);
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(r.out)["written"], nlohmann::json::array({dir + "/curve.svg"}));
+  const std::string svg = file_text(dir + "/curve.svg");
+  for (const char* text : {"cubeswarm training: ", "square.txt", "success rate", "episode return", "episode length"})
+    EXPECT_NE(svg.find(text), std::string::npos) << text;
 }
 
 // A run killed before its first checkpoint leaves nothing to resume: --resume then starts from the

@@ -165,6 +165,42 @@ TEST(CliFigures, DrawsFromTheResultsTable) {
   EXPECT_NE(file_text(figures + "/summary.md").find("| square | rot3-1-8-8 | 1 | 2 |"), std::string::npos);
 }
 
+// Without the plotting tool (no such Python, or a Python without matplotlib) figures fails, says to run
+// scripts/setup, and writes nothing.
+TEST(CliFigures, WithoutThePlottingToolNothingIsWritten) {
+  const Sweep& s = finished_sweep();
+  const std::string without = s.root + "/python-without-matplotlib";
+  std::ofstream(without) << "#!/bin/sh\nexec " CUBESWARM_PYTHON " -c 'import runpy, sys; sys.modules[\"matplotlib\"] = None; "
+                            "sys.argv = sys.argv[1:]; runpy.run_path(sys.argv[0], run_name=\"__main__\")' \"$@\"\n";
+  fs::permissions(without, fs::perms::owner_all);
+  for (const std::string& python : {s.root + "/no-such-python", without}) {
+    const std::string out = s.root + "/not-drawn";
+    const Result r = run_program("CUBESWARM_PYTHON=" + python + " " CUBESWARM_BINARY,
+                                 "figures --results " + s.out + "/results.json --out " + out + " --morph none");
+    EXPECT_EQ(r.status, 1) << python;
+    EXPECT_NE(stderr_text().find("run scripts/setup"), std::string::npos) << stderr_text();
+    EXPECT_FALSE(fs::exists(out)) << python;
+  }
+}
+
+// --swarm and --scaling are the script's: its files, its errors.
+TEST(CliFigures, TheFiguresAgainstNComeFromTheScript) {
+  const Sweep& s = finished_sweep();
+  const std::string dir = s.root + "/swarm-results", out = s.root + "/swarm-figures";
+  fs::create_directories(dir);
+  for (int n : {16, 25})
+    std::ofstream(dir + "/scale-line" + std::to_string(n) + ".json")
+        << nlohmann::json{{"target", "line:" + std::to_string(n)}, {"cubes", n}, {"voting", "local"},
+                          {"moves_per_round", 2.0}, {"success_rate", 0.5}, {"makespan_ratio", 0.6}};
+  const Result r = run("figures --swarm " + dir + " --out " + out);
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(r.out)["written"], nlohmann::json::array({out + "/swarm-parallelism.svg"}));
+  EXPECT_NE(file_text(out + "/swarm-parallelism.svg").find("line, local voting"), std::string::npos);
+  // The sweep's 4-cube rows never leave the exact solver's sizes: nothing to draw against N.
+  EXPECT_EQ(run("figures --scaling --results " + s.out + "/results.json --out " + s.root + "/scale").status, 1);
+  EXPECT_NE(stderr_text().find("no rows to draw against N"), std::string::npos) << stderr_text();
+}
+
 TEST(CliFigures, BadResultsSayWhat) {
   const Sweep& s = finished_sweep();
   const std::string bad = s.root + "/not-results.json";

@@ -1,11 +1,12 @@
 // cubeswarm figures: the paper's figures and tables (Fig. 4, 5, 6, a morph, Table 1) from a sweep's
-// results table.
-#include <algorithm>
+// results table; the figures against N and training curves. The line charts come from
+// scripts/plot_figures.py (matplotlib), the tables and the morph from lib/study.
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "cubeswarm/cli.hpp"
+#include "cubeswarm/plot_script.hpp"
 #include "study/study_figures.hpp"
 
 namespace cubeswarm {
@@ -18,13 +19,17 @@ int run_figures(int argc, char** argv) {
       "fig4-moves.svg, fig4-optimal-ratio.svg (against the local radius), fig5-return.svg, fig5-success.svg\n"
       "(training curves, median and quartiles over seeds), fig6-repair.svg (repair moves for each m),\n"
       "morph.svg (the --morph chain with the best run of --morph-model per target), table1-model-sizes.md and\n"
-      "summary.md. Training curves and the morph read the run directories (metrics.csv, model/) under --runs.\n"
+      "summary.md. Training curves read the run directories' metrics.csv under --runs, the morph their models.\n"
       "--scaling draws the figures against the number of cubes instead (scale-*.svg, scaling.md; docs/SCALING.md)\n"
-      "from one or more results tables and the `cubeswarm eval --out` files in --zero-shot.\n"
+      "from one or more results tables and the `cubeswarm eval --out` files in --zero-shot; --swarm the\n"
+      "decentralised runtime; --curve a training run's curve.svg from its metrics.csv.\n"
+      "The line charts are drawn by scripts/plot_figures.py with matplotlib (Debian's python3-matplotlib,\n"
+      "installed by scripts/setup; CUBESWARM_PYTHON names another Python); the tables and the morph by cubeswarm.\n"
       "Prints {\"written\": [paths]} on stdout.",
       {{"results", "FILE.json[,…]", "results.json written by cubeswarm sweep (several with --scaling)", "runs/sweep/results.json"},
        {"scaling", "", "figures against N: success, moves, moves / lower bound and / planner, training cost"},
        {"swarm", "DIR", "the decentralised runtime against N from the `cubeswarm swarm` results DIR/scale-*.json (docs/swarm.md)"},
+       {"curve", "RUN[,…]", "RUN/curve.svg (success, return, episode length, demonstrations, start distribution) from RUN/metrics.csv"},
        {"zero-shot", "DIR", "with --scaling: eval results (eval --out) of models run on other sizes, *.json"},
        {"runs", "DIR", "the sweep's --out holding the run directories (default: the folder of --results)"},
        {"out", "DIR", "where the figures go", "docs/figures"},
@@ -32,58 +37,33 @@ int run_figures(int argc, char** argv) {
        {"morph-model", "LABEL", "model label of the morph (e.g. cnn3-1-64-512-32; default: best mean success)"},
        {"mode", "greedy|sample|unstuck", "action choice of the morph", "greedy"}});
   if (!args.parse(argc, argv)) return 0;
-  auto read_json = [](const std::string& path, const std::string& what) {
-    try {
-      return nlohmann::json::parse(cli::read_file(path));
-    } catch (const nlohmann::json::exception& e) {
-      throw cli::InputError(what + " " + path + " is not valid JSON: " + e.what());
-    }
-  };
-  auto rows_of = [&](const std::string& path) {
-    const nlohmann::json results = read_json(path, "--results");
-    if (!results.is_object() || !results.contains("rows") || !results["rows"].is_array())
-      throw cli::InputError("--results " + path + " has no \"rows\" array (is it a sweep's results.json?)");
-    return results["rows"].get<std::vector<nlohmann::json>>();
-  };
-  if (auto dir = args.get_optional("swarm")) {
-    std::vector<std::string> paths;
-    for (const auto& entry : std::filesystem::directory_iterator(*dir))
-      if (entry.path().extension() == ".json" && entry.path().filename().string().rfind("scale-", 0) == 0) paths.push_back(entry.path().string());
-    std::sort(paths.begin(), paths.end());
-    std::vector<nlohmann::json> results;
-    for (const std::string& path : paths) results.push_back(read_json(path, "--swarm file"));
-    std::vector<std::string> written;
-    try {
-      written = study::write_swarm_figures(results, args.get("out"));
-    } catch (const std::invalid_argument& e) {
-      throw cli::InputError(std::string("--swarm: ") + e.what());
-    }
+  auto print_written = [](const std::vector<std::string>& written) {
     std::cout << nlohmann::json{{"written", written}}.dump() << "\n";
     return 0;
+  };
+  if (auto runs = args.get_optional("curve")) {
+    std::vector<std::string> arguments{"curve"};
+    std::stringstream list(*runs);
+    for (std::string run; std::getline(list, run, ',');) arguments.push_back(run);
+    return print_written(cli::run_plot_script(arguments));
   }
+  if (auto dir = args.get_optional("swarm"))
+    return print_written(cli::run_plot_script({"swarm", "--results", *dir, "--out", args.get("out")}));
   if (args.has("scaling")) {
-    std::vector<nlohmann::json> rows, zero_shot;
-    std::stringstream list(args.get("results"));
-    for (std::string path; std::getline(list, path, ',');)
-      for (nlohmann::json& row : rows_of(path)) rows.push_back(std::move(row));
-    if (args.has("zero-shot")) {
-      std::vector<std::string> paths;
-      for (const auto& entry : std::filesystem::directory_iterator(args.get("zero-shot")))
-        if (entry.path().extension() == ".json") paths.push_back(entry.path().string());
-      std::sort(paths.begin(), paths.end());
-      for (const std::string& path : paths) zero_shot.push_back(read_json(path, "--zero-shot file"));
-    }
-    std::vector<std::string> written;
-    try {
-      written = study::write_scaling_figures(rows, zero_shot, args.get("out"));
-    } catch (const std::invalid_argument& e) {
-      throw cli::InputError(std::string("--scaling: ") + e.what());
-    }
-    std::cout << nlohmann::json{{"written", written}}.dump() << "\n";
-    return 0;
+    std::vector<std::string> arguments{"scaling", "--results", args.get("results"), "--out", args.get("out")};
+    if (args.has("zero-shot")) arguments.insert(arguments.end(), {"--zero-shot", args.get("zero-shot")});
+    return print_written(cli::run_plot_script(arguments));
   }
   const std::string results_path = args.get("results");
-  const std::vector<nlohmann::json> rows = rows_of(results_path);
+  nlohmann::json results;
+  try {
+    results = nlohmann::json::parse(cli::read_file(results_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw cli::InputError("--results " + results_path + " is not valid JSON: " + e.what());
+  }
+  if (!results.is_object() || !results.contains("rows") || !results["rows"].is_array())
+    throw cli::InputError("--results " + results_path + " has no \"rows\" array (is it a sweep's results.json?)");
+  const std::vector<nlohmann::json> rows = results["rows"].get<std::vector<nlohmann::json>>();
 
   study::StudyFigureOptions options;
   options.out_dir = args.get("out");
@@ -101,14 +81,15 @@ int run_figures(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(std::string("--mode: ") + e.what());
   }
-  std::vector<std::string> written;
+  // The charts first: without the plotting tool (or with rows it cannot draw) nothing is written.
+  std::vector<std::string> written =
+      cli::run_plot_script({"study", "--results", results_path, "--runs", options.runs_dir, "--out", options.out_dir});
   try {
-    written = study::write_study_figures(rows, options);
+    for (const std::string& path : study::write_study_figures(rows, options)) written.push_back(path);
   } catch (const std::invalid_argument& e) {
     throw cli::InputError("--results " + results_path + ": " + e.what());
   }
-  std::cout << nlohmann::json{{"written", written}}.dump() << "\n";
-  return 0;
+  return print_written(written);
 }
 
 const bool registered = cli::register_command({"figures", "draw the study's figures and tables from sweep results", run_figures});

@@ -67,8 +67,9 @@ int run_train(int argc, char** argv) {
   cli::ArgParser args(
       "train",
       "Trains a policy with masked PPO (defaults: sb3-contrib MaskablePPO's, SPEC §6) and writes into --out:\n"
-      "model/ (model.pt + model.json), the resolved config.json, metrics.csv (one row per update), curve.svg and\n"
-      "checkpoints/. Options override --config, which overrides the defaults. Progress goes to stderr.",
+      "model/ (model.pt + model.json), the resolved config.json, metrics.csv (one row per update; `cubeswarm\n"
+      "figures --curve DIR` draws curve.svg from it) and checkpoints/. Options override --config, which overrides\n"
+      "the defaults. Progress goes to stderr.",
       [] {
         std::vector<cli::Option> options = {
             {"config", "FILE.json", "training config (keys as in DIR/config.json of a previous run)"},
