@@ -59,12 +59,6 @@ Svg& Svg::polygon(const std::vector<std::pair<double, double>>& points, const st
   return *this;
 }
 
-Svg& Svg::circle(double cx, double cy, double r, const std::string& attributes) {
-  body_ += "<circle cx=\"" + svg_number(cx) + "\" cy=\"" + svg_number(cy) + "\" r=\"" + svg_number(r) + "\" " +
-           attributes + "/>\n";
-  return *this;
-}
-
 Svg& Svg::text(double x, double y, const std::string& text, const std::string& attributes) {
   const bool anchored = attributes.find("text-anchor") != std::string::npos;
   body_ += "<text x=\"" + svg_number(x) + "\" y=\"" + svg_number(y) + "\"" +

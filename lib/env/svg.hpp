@@ -1,6 +1,6 @@
 #pragma once
 // A minimal SVG writer: elements appended in drawing order, coordinates in pixels with y downwards.
-// Generic on purpose (plots elsewhere reuse it); knows nothing about cubes.
+// Generic: knows nothing about cubes (env/render.hpp draws them).
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,7 +20,6 @@ class Svg {
   Svg& polyline(const std::vector<std::pair<double, double>>& points, const std::string& attributes);
   /// A closed, filled shape (`attributes` set its fill).
   Svg& polygon(const std::vector<std::pair<double, double>>& points, const std::string& attributes);
-  Svg& circle(double cx, double cy, double r, const std::string& attributes);
   /// Text is escaped; anchored at its middle unless `attributes` say otherwise.
   Svg& text(double x, double y, const std::string& text, const std::string& attributes);
   /// An element written as given (e.g. one with SMIL <animate> children); must be well-formed.
