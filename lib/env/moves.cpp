@@ -102,14 +102,9 @@ void LegalMoves::compute(const graph::Ensemble& ensemble, Connectivity connectiv
     std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
     if (connectivity.is_global() && cut_[i]) continue;
     const graph::Cell at = ensemble.position(i);
+    for (std::size_t p = 0; p < words_.size(); ++p) words_[p] = surrounding_word_at(ensemble, at, i, model_->planes()[p]);
     bool any = false;
-    if (words_.size() == 1) {  // every 2D model: one word for all actions
-      const std::uint32_t word = surrounding_word_at(ensemble, at, i, model_->planes()[0]);
-      for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(word, k);
-    } else {
-      for (std::size_t p = 0; p < words_.size(); ++p) words_[p] = surrounding_word_at(ensemble, at, i, model_->planes()[p]);
-      for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(words_[model_->plane_index(k)], k);
-    }
+    for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(words_[model_->plane_index(k)], k);
     if (any && !connectivity.is_global() && !graph::locally_removable(ensemble, i, connectivity.radius))
       std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
   }

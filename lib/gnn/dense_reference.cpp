@@ -79,12 +79,9 @@ Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid
 }
 
 // h^{L+1} on the image (masked to the cubes after every layer), channels [x; y] for the mr kinds.
-torch::Tensor run_layers(const std::vector<DenseLayer>& layers, const std::string& variant, const Images& images) {
+torch::Tensor run_layers(const std::vector<std::pair<torch::Tensor, torch::Tensor>>& stacked_layers, const Images& images) {
   torch::Tensor h = images.mask;
-  for (const DenseLayer& layer : layers) {
-    const auto [kernel, bias] = stacked_kernel(layer, variant);
-    h = convolve(h, kernel, bias).relu_() * images.mask;
-  }
+  for (const auto& [kernel, bias] : stacked_layers) h = convolve(h, kernel, bias).relu_() * images.mask;
   return h;
 }
 
@@ -132,7 +129,7 @@ PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::E
   if (ensembles.empty()) throw std::invalid_argument("dense_run: no ensembles");
   const Images images = rasterise(ensembles, grid, model.dimension, model.value_weight.options());
   const StackedModel stacked = stacked_model(model);
-  const torch::Tensor h = run_layers(model.layers, model.variant, images);
+  const torch::Tensor h = run_layers(stacked.layers, images);
   // The heads are 1×1 convolutions: per pixel, a matrix product with the channels.
   PolicyOutput out;
   out.logits = torch::addmm(stacked.head_bias, at_cubes(h, images), stacked.head_weight.t());
@@ -147,7 +144,9 @@ torch::Tensor dense_features(const std::vector<DenseLayer>& layers, const std::s
                              const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid) {
   if (ensembles.empty() || layers.empty()) throw std::invalid_argument("dense_features: no ensembles or no layers");
   const Images images = rasterise(ensembles, grid, dimension, layers.front().bias.options());
-  return at_cubes(run_layers(layers, variant, images), images);
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> stacked;
+  for (const DenseLayer& layer : layers) stacked.push_back(stacked_kernel(layer, variant));
+  return at_cubes(run_layers(stacked, images), images);
 }
 
 StackedModel stacked_model(const DenseModel& model) {
