@@ -29,6 +29,22 @@ void Environment::reset(const std::vector<graph::Cell>& cells) {
   steps_ = 0;
   max_steps_ = step_limit_;
   global_mask_valid_ = false;
+  potential_ = compute_potential();
+}
+
+void Environment::set_shaping(RewardShaping shaping) {
+  if (shaping.coef < 0) throw std::invalid_argument("reward shaping coefficient must be non-negative");
+  if (shaping.enabled() && swarm().name() != "pivot2d")
+    throw std::invalid_argument("reward shaping needs the pivot2d move bound; swarm " + swarm().name() +
+                                " has none");
+  shaping_ = shaping;
+  if (shaping_.enabled() && !bound_) bound_.emplace(target_.cells);
+  potential_ = compute_potential();
+}
+
+double Environment::compute_potential() {
+  if (!shaping_.enabled()) return 0;
+  return -double((*bound_)(ensemble_.positions()).moves) / num_cubes();
 }
 
 void Environment::limit_episode(int max_steps) {
@@ -78,6 +94,11 @@ StepResult Environment::step(int action) {
   ++steps_;
   result.overlap = overlap();
   result.reward = reward(result.overlap, previous, num_cubes(), max_steps_);
+  if (shaping_.enabled()) {
+    const double next = result.legal ? compute_potential() : potential_;
+    result.reward += shaping_.coef * (next - potential_);
+    potential_ = next;
+  }
   result.terminated = terminated();
   result.truncated = truncated();
   return result;

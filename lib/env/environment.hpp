@@ -2,8 +2,10 @@
 // One episode of the reconfiguration task (SPEC §3) for the target's swarm model: the ensemble, its overlap with the target, the
 // step counter, reward, termination (O = N) and truncation (S_max steps).
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "env/lower_bound.hpp"
 #include "env/moves.hpp"
 #include "env/overlap.hpp"
 #include "env/random.hpp"
@@ -39,6 +41,14 @@ class Environment {
   /// limit `max_steps` (0: the configured S_max).
   void resume(const std::vector<graph::Cell>& cells, int steps, int max_steps = 0);
 
+  /// Adds the bound's shaping to every later step's reward (env/reward.hpp); the potential of the
+  /// current configuration is computed now. Throws std::invalid_argument for a swarm other than pivot2d
+  /// (the bound is proved for SPEC §2's pivots) or a negative coefficient.
+  void set_shaping(RewardShaping shaping);
+  const RewardShaping& shaping() const { return shaping_; }
+  /// Φ(s) = −LB(s)/N of the current configuration (0 without shaping).
+  double potential() const { return potential_; }
+
   /// Action a in [0, A·N) (A: the swarm model's actions per cube). Legal (global check): the move is made. Illegal: nothing changes, but it still
   /// counts as a step and is rewarded with O(t) = O(t-1). Throws std::logic_error after the episode
   /// ended and std::invalid_argument for an out-of-range action.
@@ -71,6 +81,10 @@ class Environment {
   LegalMoves legal_;
   std::vector<std::uint8_t> global_mask_, local_mask_;
   bool global_mask_valid_ = false;
+  RewardShaping shaping_;
+  std::optional<MoveLowerBound> bound_;  // only with shaping
+  double potential_ = 0;
+  double compute_potential();
 };
 
 }  // namespace cubeswarm::env

@@ -15,4 +15,19 @@ constexpr bool truncates(int overlap, int num_cubes, int steps, int max_steps) {
   return !terminates(overlap, num_cubes) && steps >= max_steps;
 }
 
+/// Optional shaping by the move bound, off in SPEC §3's reward: every step gains
+/// F = coef · (Φ(s') − Φ(s)) = coef · (LB(s) − LB(s'))/N, LB the admissible bound of env/lower_bound.hpp
+/// (Φ = −LB/N), so a move that brings the bound one closer earns coef/N and one that takes it back away
+/// costs as much. Why: above ~25 cubes the success reward is hundreds of moves away (γ^T fades it) and
+/// O(t) stays flat while a cube walks, so nothing else rewards progress. Why not Ng et al.'s γ·Φ(s') − Φ(s):
+/// that form leaves every advantage unchanged once the critic has learned Φ, and ours did within 7
+/// updates (explained variance 0.97 on line:25, no faster learning; docs/SCALING.md). Under discount γ,
+/// F = (γΦ(s') − Φ(s)) + (1 − γ)Φ(s'): potential-based shaping plus a cost (1 − γ)·coef·LB(s')/N per
+/// step, which keeps rewarding progress and biases towards moves that bring cubes closer early.
+/// Undiscounted, an episode's F sums to coef·(LB(s_0) − LB(s_T))/N. coef = 0: SPEC §3's reward.
+struct RewardShaping {
+  double coef = 0;
+  bool enabled() const { return coef > 0; }
+};
+
 }  // namespace cubeswarm::env

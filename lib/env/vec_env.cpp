@@ -15,7 +15,7 @@ VecEnv::VecEnv(Target target, int num_envs, std::uint64_t seed, int max_steps, S
 
 VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, int max_steps, StartDistribution start,
                int first_env)
-    : start_(std::move(start)), targets_(std::move(targets)), max_steps_(max_steps) {
+    : targets_(std::move(targets)), max_steps_(max_steps), start_(std::move(start)) {
   if (num_envs < 1) throw std::invalid_argument("VecEnv needs at least one environment");
   if (targets_.empty()) throw std::invalid_argument("VecEnv needs at least one target");
   start_.validate();
@@ -38,6 +38,11 @@ void VecEnv::set_start_distribution(StartDistribution start) {
   start_ = std::move(start);
 }
 
+void VecEnv::set_shaping(RewardShaping shaping) {
+  for (Environment& env : envs_) env.set_shaping(shaping);
+  shaping_ = shaping;
+}
+
 int VecEnv::max_cubes() const {
   int largest = 0;
   for (const Target& t : targets_) largest = std::max(largest, t.size());
@@ -49,6 +54,7 @@ void VecEnv::start_episode(int e) {
     const int k = int(uniform_below(rngs_[e], targets_.size()));
     if (k != target_of_[e]) {
       envs_[e] = Environment(targets_[k], max_steps_);
+      envs_[e].set_shaping(shaping_);
       target_of_[e] = k;
     }
   }

@@ -41,6 +41,8 @@ class VecEnv {
   /// Takes effect at each environment's next (auto-)reset; the curriculum hook.
   void set_start_distribution(StartDistribution start);
   const StartDistribution& start_distribution() const { return start_; }
+  /// Potential-based reward shaping for every environment (env/reward.hpp), from now on; off by default.
+  void set_shaping(RewardShaping shaping);
 
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();
@@ -88,6 +90,7 @@ class VecEnv {
   std::vector<int> target_of_;  // which target each environment's episode is on
   std::vector<std::size_t> mask_offset_;
   StartDistribution start_;
+  RewardShaping shaping_;
   std::vector<Environment> envs_;
   std::vector<Rng> rngs_;
   std::vector<graph::Ensemble> finals_;

@@ -72,6 +72,13 @@ struct TrainConfig {
   /// exactly when it is 0, so run directories from before it existed read back as 0.
   double reversal_coef = 1;
 
+  // --- reward shaping ---
+  /// Weight of the move bound's shaping (env/reward.hpp): every step gains
+  /// shaping_coef · (LB(s) − LB(s'))/N, LB the admissible move bound, so a move that brings the bound one
+  /// closer pays shaping_coef/N at once where SPEC §3's success reward is hundreds of moves away.
+  /// pivot2d only; 0 = SPEC §3's reward (a saved config.json omits the key exactly when it is 0).
+  double shaping_coef = 0;
+
   // --- run ---
   /// A trained run directory (or a model directory) whose weights start this run instead of the
   /// orthogonal initialisation: fine-tuning, e.g. a line policy of 16 cubes continued at 25. Its

@@ -174,6 +174,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   StartCurriculum curriculum(curriculum_settings(config));
   env::VecEnv envs(targets, share.count, config.seed, config.episode_steps,
                    config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth(), share.first);
+  envs.set_shaping({config.shaping_coef});
   // Demonstrations: the exact solver labels every rollout state with its optimal moves.
   const std::shared_ptr<const env::OptimalSolver> labeller =
       config.imitation_coef > 0 ? env::cached_solver(target) : nullptr;

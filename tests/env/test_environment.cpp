@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "env/initial.hpp"
+#include "env/lower_bound.hpp"
 #include "env/reward.hpp"
 
 namespace cubeswarm::env {
@@ -91,6 +93,65 @@ TEST(Environment, OverlapStaysExactOverRandomEpisodes) {
       ASSERT_DOUBLE_EQ(r.reward, reward(r.overlap, before, 9, 800));
     }
   }
+}
+
+// Shaping adds coef·(Φ(s') − Φ(s)), Φ = −LB/N, to SPEC §3's reward on every step (legal or not); an
+// episode's shaping terms sum to coef·(Φ(s_T) − Φ(s_0)), and Φ is 0 at the target.
+TEST(Environment, ShapingAddsTheBoundsPotentialDifference) {
+  const Target target = resolve_targets("line:12").front();
+  Environment env(target, 400);
+  EXPECT_THROW(env.set_shaping({-1}), std::invalid_argument);
+  const double coef = 0.5;
+  env.set_shaping({coef});
+  MoveLowerBound bound(target.cells);
+  auto phi = [&](const graph::Ensemble& e) { return -double(bound(e.positions()).moves) / 12; };
+  Rng rng(5);
+  int episodes_with_moves_closer = 0, reached = 0;
+  for (int episode = 0; episode < 6; ++episode) {
+    env.reset_perturbed(2 + episode, rng);
+    const double start = phi(env.ensemble());
+    ASSERT_DOUBLE_EQ(env.potential(), start);
+    double total = 0;
+    bool closer = false;
+    for (int t = 0; t < 30 && !env.done(); ++t) {
+      const std::vector<std::uint8_t> mask = env.legal_mask();
+      // Mostly the first legal move that lowers the bound, sometimes an illegal action.
+      int action = -1;
+      for (int a = 0; a < env.num_actions() && action < 0; ++a) {
+        if (!mask[a]) continue;
+        graph::Ensemble next = env.ensemble();
+        apply(next, *env.swarm().legal_move(next, a, Connectivity::global()));
+        if (phi(next) > phi(env.ensemble())) action = a;
+      }
+      if (action < 0 || t % 7 == 3) {
+        action = int(std::find(mask.begin(), mask.end(), std::uint8_t(0)) - mask.begin());
+        if (action == env.num_actions()) action = 0;
+      }
+      const double before = phi(env.ensemble());
+      const int overlap_before = env.overlap();
+      const StepResult r = env.step(action);
+      const double after = phi(env.ensemble());
+      closer = closer || after > before;
+      const double shaping = coef * (after - before);
+      ASSERT_NEAR(r.reward, reward(r.overlap, overlap_before, 12, 400) + shaping, 1e-12);
+      total += shaping;
+    }
+    episodes_with_moves_closer += closer;
+    ASSERT_NEAR(total, coef * (phi(env.ensemble()) - start), 1e-9);
+    if (env.terminated()) {
+      EXPECT_EQ(env.potential(), 0);
+      ++reached;
+    }
+  }
+  EXPECT_GT(episodes_with_moves_closer, 3) << "the test must see the bound fall";
+  EXPECT_GT(reached, 0) << "the test must see the potential at the target";
+  env.set_shaping({});
+  env.reset_perturbed(3, rng);
+  const int before = env.overlap();
+  const StepResult plain = env.step(0);
+  EXPECT_DOUBLE_EQ(plain.reward, reward(plain.overlap, before, 12, 400)) << "coef 0 is SPEC §3's reward";
+  Environment slide(resolve_target("line", swarm_model("slide2d")));
+  EXPECT_THROW(slide.set_shaping({1}), std::invalid_argument);
 }
 
 TEST(Environment, LocalMaskIsAvailableAndNoLooser) {

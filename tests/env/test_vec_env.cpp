@@ -140,6 +140,36 @@ TEST(VecEnv, SeveralSizesDrawPerEpisodeAndRoundTrip) {
   EXPECT_THROW(other_sizes.load_state(v.save_state()), std::invalid_argument);
 }
 
+// Shaping reaches every environment, also those rebuilt when an episode draws another size, and their
+// rewards differ from the unshaped batch's on the same actions by exactly the potential differences.
+TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
+  const std::vector<Target> sizes = resolve_targets("line:5-7");
+  VecEnv shaped(sizes, 3, 9), plain(sizes, 3, 9);
+  shaped.set_shaping({1});
+  shaped.reset();
+  plain.reset();
+  Rng rng(4);
+  int differing = 0;
+  for (int t = 0; t < 300; ++t) {
+    std::vector<double> before(3);
+    for (int e = 0; e < 3; ++e) {
+      ASSERT_TRUE(shaped.environment(e).shaping().enabled());
+      before[e] = shaped.environment(e).potential();
+    }
+    const std::vector<std::int64_t> actions = random_legal_actions(shaped, rng);
+    shaped.step(actions);
+    plain.step(actions);
+    for (int e = 0; e < 3; ++e) {
+      ASSERT_EQ(shaped.ensemble(e).positions(), plain.ensemble(e).positions());
+      if (shaped.terminated()[e] || shaped.truncated()[e]) continue;  // the potential is the next episode's
+      const double f = shaped.environment(e).potential() - before[e];
+      ASSERT_NEAR(shaped.rewards()[e] - plain.rewards()[e], f, 1e-5);
+      differing += f != 0;
+    }
+  }
+  EXPECT_GT(differing, 100);
+}
+
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {
   VecEnv v(builtin_target("line"), 2, 1);
   v.reset();

@@ -190,7 +190,9 @@ TEST(Train, CurriculumStartsAtOneMoveAndImitationLabelsEveryState) {
   // The distribution follows success: once a level succeeded, random growth joins the mix.
   const auto learned = std::find_if(rows.begin(), rows.end(), [](const UpdateLog& r) { return r.level_success[0] > 0; });
   ASSERT_NE(learned, rows.end()) << "no perturbed start was ever solved";
-  if (learned + 1 != rows.end()) EXPECT_GE((learned + 1)->start_random_share, c.curriculum_random_min);
+  if (learned + 1 != rows.end()) {
+    EXPECT_GE((learned + 1)->start_random_share, c.curriculum_random_min);
+  }
   const std::vector<UpdateLog> csv = read_metrics_csv(dir + "/metrics.csv", 100);
   ASSERT_EQ(csv.size(), rows.size());
   expect_near_shares(csv.back().start_share, rows.back().start_share, rows.back().update);
@@ -226,6 +228,32 @@ TEST(Train, SeveralSizesResolveWithoutImitationAndEachSizeItsOwnLimit) {
   EXPECT_EQ(resolved.episode_steps, 0);
   EXPECT_EQ(resolved.target, "line:5-9");
   fs::remove_all(dir);
+}
+
+// Shaping: off and unwritten by default (earlier runs' configs stay as planned); on, written, read back,
+// a different model from the same seed; negative weights and other swarms refused.
+TEST(Train, ShapingIsSavedAndChangesTraining) {
+  EXPECT_EQ(TrainConfig{}.shaping_coef, 0);
+  TrainConfig c = tiny_config();
+  c.total_steps = 2 * 64 * 2;
+  EXPECT_FALSE(to_json(c).contains("shaping_coef"));
+  const std::string off = fresh_dir("shaping_off"), on = fresh_dir("shaping_on");
+  train(c, {off, false, false, {}});
+  c.shaping_coef = 2;
+  EXPECT_EQ(to_json(c).at("shaping_coef"), 2);
+  train(c, {on, false, false, {}});
+  EXPECT_EQ(load_train_config(on).shaping_coef, 2);
+  EXPECT_EQ(load_train_config(off).shaping_coef, 0);
+  const auto a = parameters_of(off), b = parameters_of(on);
+  bool any_differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) any_differs = any_differs || !torch::equal(a[i], b[i]);
+  EXPECT_TRUE(any_differs) << "shaping changes the rewards, so the updates";
+  c.shaping_coef = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.shaping_coef = 1;
+  set_swarm(c, "slide2d");
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  fs::remove_all(off), fs::remove_all(on);
 }
 
 // The reversal loss (on by default): zero and unwritten when off (the configs of earlier runs stay as

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Traces one greedy episode of a trained pivot2d model move by move, as `cubeswarm eval` plays it
+(arg-max of the logits over the moves legal at the local radius, the first maximum on ties), printing
+each move with its probability, the runner-up's, and the admissible lower bound, until the episode
+reaches the target, returns to a configuration it had (the loop, with its length), or runs out of steps.
+
+usage: scripts/trace_greedy.py MODEL_DIR START.jsonl TARGET [STEPS] [RADIUS]
+  START.jsonl: one line {"cells": [[x, y], ...]}; TARGET as for `cubeswarm bound --target`.
+Uses build/bin/cubeswarm (policy, legal, bound, overlap) over JSON lines; CUBESWARM_BIN overrides it."""
+import json, math, os, subprocess, sys
+
+if len(sys.argv) < 4:
+    sys.exit(__doc__)
+binary = os.environ.get("CUBESWARM_BIN", os.path.join(os.path.dirname(__file__), "..", "build", "bin", "cubeswarm"))
+model, start_file, target = sys.argv[1:4]
+steps = int(sys.argv[4]) if len(sys.argv) > 4 else 1000
+radius = sys.argv[5] if len(sys.argv) > 5 else "2"
+
+
+def server(*args):
+    return subprocess.Popen([binary, *args], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
+
+
+def ask(process, cells):
+    process.stdin.write(json.dumps({"cells": cells}) + "\n")
+    process.stdin.flush()
+    answer = json.loads(process.stdout.readline())
+    if "error" in answer:
+        sys.exit(answer["error"])
+    return answer
+
+
+policy, legal = server("policy", "--model", model), server("legal", "--radius", radius)
+bound, overlap = server("bound", "--target", target), server("overlap", "--target", target)
+with open(start_file) as f:
+    cells = [list(c) for c in json.loads(f.readline())["cells"]]
+seen = {}
+for t in range(steps):
+    key = tuple(sorted(map(tuple, cells)))
+    lower = ask(bound, cells)["lower_bound"]
+    if lower == 0:
+        print(f"{t}: reached the target")
+        break
+    if key in seen:
+        print(f"{t}: back at the configuration of move {seen[key]}: a loop of {t - seen[key]} moves")
+        break
+    seen[key] = t
+    logits = ask(policy, cells)["logits"]
+    moves = ask(legal, cells)["moves"]
+    if not moves:
+        print(f"{t}: stuck (no locally legal move)")
+        break
+    ranked = sorted(moves, key=lambda m: (-logits[m[0]][m[1]], m[0], m[1]))
+    top = max(logits[i][d] for i, d, _, _ in moves)
+    norm = sum(math.exp(logits[i][d] - top) for i, d, _, _ in moves)
+    p = [math.exp(logits[i][d] - top) / norm for i, d, _, _ in ranked[:2]] + [0]
+    i, d, x, y = ranked[0]
+    print(f"{t}: bound {lower}, overlap {ask(overlap, cells)['overlap']}: cube {i} {cells[i]} -> {[x, y]} "
+          f"(p {p[0]:.2f}, next best {p[1]:.2f})")
+    cells[i] = [x, y]
