@@ -71,6 +71,11 @@ struct TrainConfig {
   /// since the 40-run grid with it (docs/ppo.md "After the grid"); a saved config.json omits the key
   /// exactly when it is 0, so run directories from before it existed read back as 0.
   double reversal_coef = 1;
+  /// The reversal loss covers the moves back to any of the episode's last revisit_window configurations
+  /// (ppo/reversals.hpp): 1 = the move straight back; longer windows also the 5- and 6-cycles in which two
+  /// cubes take each other's places (the greedy loops at N = 25). 1 to 64; a saved config.json omits it
+  /// exactly when it is 1.
+  int revisit_window = 1;
 
   // --- reward shaping ---
   /// Weight of the move bound's shaping (env/reward.hpp): every step gains

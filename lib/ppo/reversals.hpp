@@ -1,10 +1,12 @@
 #pragma once
-// Reversal labels. A shortest reconfiguration never undoes its previous move (that returns to the state
-// before it), yet greedy policies with a local view fail mostly that way: every greedy loop of the
-// cnn 3×3 line models checked (N = 9, the issue-10 grid; N = 16, the range model of docs/SCALING.md) was
-// a 2-cycle, one cube pivoting back and forth. The trainer lowers the probability of the move straight
-// back with the loss −log(1 − π(reverse | s)) (TrainConfig::reversal_coef), and logs how often the
-// sampled policy took it.
+// Revisit labels. A shortest reconfiguration never returns to a configuration it had, yet greedy
+// policies with a local view fail mostly that way. At N = 9 and 16 (the issue-10 grid; the range model
+// of docs/SCALING.md) every greedy loop checked was a 2-cycle, one cube pivoting back and forth; at
+// N = 25 they are 5- and 6-cycles in which two cubes take each other's places (scripts/trace_greedy.py,
+// docs/SCALING.md). The trainer lowers the probability of every move back to one of the last `window`
+// configurations of the episode with the loss −log(1 − Σ_{a revisits} π(a | s)) (TrainConfig::reversal_coef,
+// TrainConfig::revisit_window; window 1 = the move straight back), and logs how often the sampled policy
+// took such a move.
 #include <cstdint>
 #include <vector>
 
@@ -13,11 +15,14 @@
 
 namespace cubeswarm::ppo {
 
-/// reverse[i] = the action that moves the cube of the previous step (same environment, same episode)
-/// straight back to where it was, or −1 where the previous step is not in the rollout (the rollout's
-/// first step, an episode's first step) or moved nothing (an illegal action). Every legal move has such
-/// an inverse (test Moves.EveryLegalMoveIsReversible). Only the buffer is read, so a resumed run labels
+/// revisit[i·window + k], k < window: the distinct actions that take sample i's configuration to one of
+/// the configurations of the `window` steps before it in the same environment and episode (the step
+/// before first: the move straight back), −1 in the remaining slots. A configuration one move away
+/// differs from the current one in one cell: its cube there moves to the missing cell, if that move is
+/// legal. Steps before the rollout's first or the episode's first are not looked at; an illegal action
+/// (nothing moved) gives no label for the step before. Only the buffer is read, so a resumed run labels
 /// exactly as an uninterrupted one.
-void label_reversals(const RolloutBuffer& buffer, const env::SwarmModel& swarm, std::vector<std::int64_t>& reverse);
+void label_revisits(const RolloutBuffer& buffer, const env::SwarmModel& swarm, int window,
+                    std::vector<std::int64_t>& revisit);
 
 }  // namespace cubeswarm::ppo

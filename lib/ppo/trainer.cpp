@@ -191,7 +191,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, target.size(), per_cube);
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
   std::vector<std::uint8_t> episode_start(share.count, 1);
-  std::vector<std::int64_t> reverse;  // per rollout sample: the move straight back (−1: none)
+  const int window = config.revisit_window;
+  std::vector<std::int64_t> revisit;  // per rollout sample: `window` moves back to recent configurations (−1: none)
 
   if (writes_files) {
     std::filesystem::create_directories(options.out_dir);
@@ -242,9 +243,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         whole_rollout(ranks, {&buffer.values, &buffer.returns, &buffer.advantages}, n_steps, num_envs);
     const std::vector<float>& rollout_advantages = whole[2];
     log.explained_variance = explained_variance(whole[0], whole[1]);
-    label_reversals(buffer, swarm, reverse);
+    label_revisits(buffer, swarm, window, revisit);
     double reversals = 0;  // summed over the ranks with the other counts after the update
-    for (int i = 0; i < buffer.size(); ++i) reversals += buffer.actions[i] == reverse[i];
+    for (int i = 0; i < buffer.size(); ++i) {
+      const std::int64_t* labels = revisit.data() + std::size_t(i) * window;
+      reversals += std::find(labels, labels + window, buffer.actions[i]) != labels + window;
+    }
 
     // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
     const double imitation_coef =
@@ -288,7 +292,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         masks.clear();  // the rows' masks back to back (sizes may differ)
         optimal.clear();
         std::int64_t nodes = 0;
-        torch::Tensor actions = torch::empty({own}, torch::kInt64), reverse_actions = torch::empty({own}, torch::kInt64),
+        torch::Tensor actions = torch::empty({own}, torch::kInt64), revisit_actions = torch::empty({own, window}, torch::kInt64),
                       old_log_prob = torch::empty({own}), returns = torch::empty({own}),
                       advantages = minibatch_advantages.index_select(0, torch::tensor(own_rows, torch::kInt64));
         for (int b = 0; b < own; ++b) {
@@ -299,7 +303,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           masks.insert(masks.end(), buffer.mask(i), buffer.mask(i) + per_cube * n);
           if (labeller) optimal.insert(optimal.end(), buffer.optimal(i), buffer.optimal(i) + per_cube * n);
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
-          reverse_actions.data_ptr<std::int64_t>()[b] = reverse[i];
+          std::copy_n(revisit.data() + std::size_t(i) * window, window, revisit_actions.data_ptr<std::int64_t>() + b * window);
           old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
           returns.data_ptr<float>()[b] = buffer.returns[i];
         }
@@ -344,10 +348,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           // Reversals: lower the probability of moving the last cube straight back (rows that have one).
           torch::Tensor reversal_loss;
           if (config.reversal_coef > 0) {
-            const torch::Tensor has_reverse = reverse_actions.ge(0).to(torch::kFloat);
-            const torch::Tensor p_reverse =
-                dist.log_probs().narrow(0, 0, own).gather(1, reverse_actions.clamp_min(0).view({-1, 1})).squeeze(1).exp();
-            reversal_loss = -(torch::log1p(-p_reverse.clamp_max(1 - 1e-6)) * has_reverse).sum() / B;
+            const torch::Tensor has_revisit = revisit_actions.ge(0).to(torch::kFloat);
+            const torch::Tensor p_revisit =
+                (dist.log_probs().narrow(0, 0, own).gather(1, revisit_actions.clamp_min(0)).exp() * has_revisit).sum(1);
+            reversal_loss = -(torch::log1p(-p_revisit.clamp_max(1 - 1e-6)) * has_revisit.select(1, 0)).sum() / B;
             loss = loss + config.reversal_coef * reversal_loss;
           }
           log.update_forward_seconds += seconds_since(t);
