@@ -76,6 +76,15 @@ struct TrainConfig {
   /// cubes take each other's places (the greedy loops at N = 25). 1 to 64; a saved config.json omits it
   /// exactly when it is 1.
   int revisit_window = 1;
+  /// > 0: greedy shadow environments step alongside the rollout with the policy's arg-max actions (the
+  /// deployed policy, SPEC §7), and every minibatch gets this many of their states as rows of the
+  /// reversal loss alone, labelled by the moves back to the shadow episode's last revisit_window
+  /// configurations: the arg-max policy's own cycles, which the sampled rollout's noise leaves and PPO never
+  /// sees (docs/SCALING.md). ceil(greedy_revisit_rows · num_envs / batch_size) shadow environments, so that a
+  /// shadow state serves about as many minibatches as a rollout sample. With imitation_greedy_rows too, the
+  /// shadow rows number the larger of the two and each gets both losses. Needs reversal_coef > 0; one rank
+  /// only; 0 = off (a saved config.json omits it exactly when it is 0).
+  int greedy_revisit_rows = 0;
 
   // --- reward shaping ---
   /// Weight of the move bound's shaping (env/reward.hpp): every step gains

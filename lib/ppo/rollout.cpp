@@ -15,7 +15,8 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   torch::NoGradGuard no_grad;
   policy.net->eval();
   const env::OptimalSolver* labeller = demonstrations.labeller;
-  env::VecEnv* greedy = labeller ? demonstrations.greedy_envs : nullptr;
+  env::VecEnv* greedy = demonstrations.greedy_envs;
+  RolloutBuffer* shadow = demonstrations.greedy_buffer;
   const int num_envs = envs.num_envs(), num_greedy = greedy ? greedy->num_envs() : 0;
   Communicator single_process;
   Communicator& communicator = ranks.ranks ? *ranks.ranks : single_process;
@@ -24,6 +25,9 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   std::vector<const graph::Ensemble*> current(num_envs + num_greedy), finals;
   std::vector<std::uint8_t> masks;  // both kinds of environment's masks side by side (with greedy rows)
   std::vector<std::int64_t> greedy_actions(num_greedy);
+  // The shadow's episode starts as this rollout sees them (a step's start is the previous step's end):
+  // label_revisits never looks before a rollout's first step, so nothing needs to carry over.
+  std::vector<std::uint8_t> greedy_start(num_greedy, 1);
   std::vector<int> truncated_envs;
   gnn::GraphBatch batch;
   auto values_of = [&](const std::vector<const graph::Ensemble*>& ensembles) {
@@ -40,6 +44,10 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       current[e] = &envs.ensemble(e);
       buffer.store_observation(buffer.index(step, e), envs.ensemble(e), envs.mask(e), episode_start[e]);
     }
+    for (int g = 0; g < num_greedy; ++g) {
+      current[num_envs + g] = &greedy->ensemble(g);
+      shadow->store_observation(shadow->index(step, g), greedy->ensemble(g), greedy->mask(g), greedy_start[g]);
+    }
     result.env_seconds += seconds_since(t);
 
     if (labeller) {
@@ -51,13 +59,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
           std::copy(from.mask(e), from.mask(e) + width, optimal);
       };
       for (int e = 0; e < num_envs; ++e) label(envs, e, buffer.optimal(buffer.index(step, e)));
-      for (int g = 0; g < num_greedy; ++g) {
-        RolloutBuffer& shadow = *demonstrations.greedy_buffer;
-        const int i = shadow.index(step, g);
-        shadow.store_observation(i, greedy->ensemble(g), greedy->mask(g), false);
-        label(*greedy, g, shadow.optimal(i));
-        current[num_envs + g] = &greedy->ensemble(g);
-      }
+      for (int g = 0; g < num_greedy; ++g) label(*greedy, g, shadow->optimal(shadow->index(step, g)));
       result.label_seconds += seconds_since(t);
     }
 
@@ -90,6 +92,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       const torch::Tensor modes = dist.mode().contiguous();
       std::copy(modes.data_ptr<std::int64_t>() + num_envs, modes.data_ptr<std::int64_t>() + num_envs + num_greedy,
                 greedy_actions.begin());
+      std::copy(greedy_actions.begin(), greedy_actions.end(), &shadow->actions[shadow->index(step, 0)]);
     }
     result.forward_seconds += seconds_since(t);
     for (const graph::Ensemble* e : current) result.forward_nodes += e->size();
@@ -98,6 +101,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     envs.step(&buffer.actions[buffer.index(step, 0)]);
     if (num_greedy > 0) {
       greedy->step(greedy_actions.data());
+      for (int g = 0; g < num_greedy; ++g) greedy_start[g] = greedy->terminated()[g] || greedy->truncated()[g];
       for (const env::EpisodeStats& episode : greedy->finished_episodes()) {
         ++result.greedy_episodes;
         result.greedy_successes += episode.success;

@@ -33,10 +33,11 @@ struct RolloutResult {
 ///
 /// Demonstrations: with a `labeller`, every observation also gets the solver's optimal actions
 /// (buffer.optimal; a state without any, which training never visits, gets its legal mask, so that its
-/// imitation loss is 0). With `greedy_envs` too, those environments step alongside with the policy's
-/// arg-max actions (the deployed policy, SPEC §7) in the same forward passes, and their labelled states
-/// fill `greedy_buffer` [n_steps][greedy envs]: states for the imitation loss only, where greedy
-/// evaluation would go (DAgger on the deployed policy). They are not PPO samples.
+/// imitation loss is 0). With `greedy_envs` (with or without a labeller), those environments step
+/// alongside with the policy's arg-max actions (the deployed policy, SPEC §7) in the same forward passes,
+/// and fill `greedy_buffer` [n_steps][greedy envs] with their states, masks, arg-max actions and episode
+/// starts (labelled too with a labeller): where greedy evaluation would go, for the imitation and
+/// reversal losses (DAgger on the deployed policy). They are not PPO samples.
 struct Demonstrations {
   const env::OptimalSolver* labeller = nullptr;
   env::VecEnv* greedy_envs = nullptr;

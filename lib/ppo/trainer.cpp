@@ -150,10 +150,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   Communicator single_process;
   Communicator& ranks = options.ranks ? *options.ranks : single_process;
   const bool writes_files = ranks.rank() == 0;
-  if (ranks.world_size() > 1 && (options.resume || config.imitation_greedy_rows > 0))
+  if (ranks.world_size() > 1 && (options.resume || config.imitation_greedy_rows > 0 || config.greedy_revisit_rows > 0))
     throw std::invalid_argument(
-        "training on several ranks supports neither resuming nor imitation_greedy_rows (the greedy shadow "
-        "environment); train on one rank for those");
+        "training on several ranks supports neither resuming nor imitation_greedy_rows and greedy_revisit_rows (the "
+        "greedy shadow environments); train on one rank for those");
   const env::SwarmModel& swarm = env::swarm_model(config.swarm);
   const std::vector<env::Target> targets = env::resolve_targets(config.target, swarm);
   const env::Target& target = targets.front();
@@ -184,15 +184,21 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   torch::optim::Adam optimizer(policy.net->parameters(),
                                torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps));
   RolloutBuffer buffer(n_steps, share.count, envs.max_cubes(), per_cube);
-  // Greedy shadow environment: the deployed (arg-max) policy's states, labelled for the imitation loss.
-  const int greedy_rows = labeller ? config.imitation_greedy_rows : 0;
-  env::VecEnv greedy_envs(target, 1, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
+  // Greedy shadow environments: the deployed (arg-max) policy's states, for the imitation loss (labelled)
+  // and the reversal loss (greedy_revisit_rows). Their count makes a shadow state serve about as many
+  // minibatches as a rollout sample; imitation alone keeps the one environment it always had.
+  const int revisit_rows = config.greedy_revisit_rows;
+  const int greedy_rows = std::max(labeller ? config.imitation_greedy_rows : 0, revisit_rows);
+  const int shadow_envs =
+      revisit_rows > 0 ? int((1LL * revisit_rows * num_envs + config.batch_size - 1) / config.batch_size) : 1;
+  env::VecEnv greedy_envs(targets, shadow_envs, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
                           envs.start_distribution());
-  RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, 1, target.size(), per_cube);
+  RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, shadow_envs, envs.max_cubes(), per_cube);
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
   std::vector<std::uint8_t> episode_start(share.count, 1);
   const int window = config.revisit_window;
   std::vector<std::int64_t> revisit;  // per rollout sample: `window` moves back to recent configurations (−1: none)
+  std::vector<std::int64_t> greedy_revisit;  // the same per shadow state (with greedy_revisit_rows)
 
   if (writes_files) {
     std::filesystem::create_directories(options.out_dir);
@@ -249,6 +255,16 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       const std::int64_t* labels = revisit.data() + std::size_t(i) * window;
       reversals += std::find(labels, labels + window, buffer.actions[i]) != labels + window;
     }
+    log.greedy_revisit_share = std::nan("");
+    if (revisit_rows > 0) {
+      label_revisits(greedy_buffer, swarm, window, greedy_revisit);
+      int moved_back = 0;
+      for (int i = 0; i < greedy_buffer.size(); ++i) {
+        const std::int64_t* labels = greedy_revisit.data() + std::size_t(i) * window;
+        moved_back += std::find(labels, labels + window, greedy_buffer.actions[i]) != labels + window;
+      }
+      log.greedy_revisit_share = double(moved_back) / greedy_buffer.size();
+    }
 
     // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
     const double imitation_coef =
@@ -292,7 +308,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         masks.clear();  // the rows' masks back to back (sizes may differ)
         optimal.clear();
         std::int64_t nodes = 0;
-        torch::Tensor actions = torch::empty({own}, torch::kInt64), revisit_actions = torch::empty({own, window}, torch::kInt64),
+        torch::Tensor actions = torch::empty({own}, torch::kInt64), revisit_actions = torch::empty({rows, window}, torch::kInt64),
                       old_log_prob = torch::empty({own}), returns = torch::empty({own}),
                       advantages = minibatch_advantages.index_select(0, torch::tensor(own_rows, torch::kInt64));
         for (int b = 0; b < own; ++b) {
@@ -313,7 +329,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + n));
           masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + per_cube * n);
-          optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + per_cube * n);
+          if (labeller) optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + per_cube * n);
+          if (revisit_rows > 0)
+            std::copy_n(greedy_revisit.data() + std::size_t(i) * window, window,
+                        revisit_actions.data_ptr<std::int64_t>() + b * window);
         }
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
 
@@ -345,13 +364,19 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                 -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean() * share_of_minibatch;
             loss = loss + imitation_coef * imitation_loss;
           }
-          // Reversals: lower the probability of moving the last cube straight back (rows that have one).
+          // Reversals: lower the probability of the moves back to recent configurations (rows that have
+          // one), as a share of the minibatch's rollout rows, plus the mean over its shadow rows.
           torch::Tensor reversal_loss;
           if (config.reversal_coef > 0) {
-            const torch::Tensor has_revisit = revisit_actions.ge(0).to(torch::kFloat);
-            const torch::Tensor p_revisit =
-                (dist.log_probs().narrow(0, 0, own).gather(1, revisit_actions.clamp_min(0)).exp() * has_revisit).sum(1);
-            reversal_loss = -(torch::log1p(-p_revisit.clamp_max(1 - 1e-6)) * has_revisit.select(1, 0)).sum() / B;
+            auto revisit_loss = [&](int first, int count) {
+              const torch::Tensor labels = revisit_actions.narrow(0, first, count);
+              const torch::Tensor has_revisit = labels.ge(0).to(torch::kFloat);
+              const torch::Tensor p_revisit =
+                  (dist.log_probs().narrow(0, first, count).gather(1, labels.clamp_min(0)).exp() * has_revisit).sum(1);
+              return -(torch::log1p(-p_revisit.clamp_max(1 - 1e-6)) * has_revisit.select(1, 0)).sum();
+            };
+            reversal_loss = revisit_loss(0, own) / B;
+            if (revisit_rows > 0) reversal_loss = reversal_loss + revisit_loss(own, greedy_rows) / greedy_rows;
             loss = loss + config.reversal_coef * reversal_loss;
           }
           log.update_forward_seconds += seconds_since(t);
@@ -418,7 +443,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.steps = summary.steps;
     log.optimal_action_share = labeller ? counts[1].item<double>() / double(steps_per_update) : nan;
     log.labelled_states = (summary.log.empty() ? 0 : summary.log.back().labelled_states) +
-                          (labeller ? steps_per_update + (greedy_rows > 0 ? n_steps : 0) : 0);
+                          (labeller ? steps_per_update + (greedy_rows > 0 ? greedy_buffer.size() : 0) : 0);
     log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
     log.seconds = seconds_before + seconds_since(run_start);
     log.steps_per_second = double(steps_per_update) / seconds_since(update_start);
@@ -445,6 +470,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       if (config.curriculum) std::fprintf(stderr, " | random starts %.0f%%", 100 * log.start_random_share);
       if (labeller) std::fprintf(stderr, " | optimal moves %.0f%%", 100 * log.optimal_action_share);
       std::fprintf(stderr, " | moved back %.1f%%", 100 * log.reversal_share);
+      if (revisit_rows > 0)
+        std::fprintf(stderr, " | greedy: back %.1f%%, success %.0f%% of %d", 100 * log.greedy_revisit_share,
+                     100 * log.greedy_success_rate, rollout.greedy_episodes);
       std::fputc('\n', stderr);
     }
     // A checkpoint holds one process's environments: none with several ranks.

@@ -5,6 +5,7 @@
 
 #include "env/environment.hpp"
 #include "env/moves.hpp"
+#include "env/overlap.hpp"
 #include "env/solver.hpp"
 #include "gnn/masked_categorical.hpp"
 #include "gnn/orthogonal_init.hpp"
@@ -126,6 +127,59 @@ TEST(CollectRollout, LabelsEveryStateWithTheSolversOptimalMoves) {
   EXPECT_GT(result.finished.size(), 0u);
   for (const env::EpisodeStats& episode : result.finished)
     EXPECT_TRUE(episode.start_moves == 0 || episode.start_moves == 1 || episode.start_moves == 4);
+}
+
+// Greedy shadow environments without a labeller (greedy_revisit_rows above the solver's sizes): every
+// stored action is the policy's arg-max on the stored state, the next stored state is that move applied
+// unless an episode starts there, and the episode starts are where the shadow's episodes ended.
+TEST(CollectRollout, GreedyShadowWithoutLabellerStoresArgMaxMovesAndEpisodeStarts) {
+  const env::Target target = env::builtin_target("line");
+  const int n_steps = 50, n_envs = 2, n_greedy = 3, max_steps = 12;
+  env::VecEnv envs(target, n_envs, 2, max_steps);
+  envs.reset();
+  ActorCritic policy = small_policy();
+  RolloutBuffer buffer(n_steps, n_envs, target.size(), 2);
+  std::vector<std::uint8_t> episode_start(n_envs, 1);
+  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(9);
+  env::VecEnv greedy(target, n_greedy, 77, max_steps);
+  greedy.reset();
+  RolloutBuffer shadow(n_steps, n_greedy, target.size(), 2);
+  const RolloutResult result = collect_rollout(policy, envs, buffer, episode_start, generator, 0.99f,
+                                               Demonstrations{nullptr, &greedy, &shadow});
+
+  gnn::GraphBatch batch;
+  torch::NoGradGuard no_grad;
+  int starts = 0;
+  for (int g = 0; g < n_greedy; ++g) {
+    EXPECT_EQ(shadow.episode_starts[shadow.index(0, g)], 1) << "the rollout's first step counts as a start";
+    int length = 0;  // steps since this environment's episode began
+    for (int t = 0; t < n_steps; ++t) {
+      const int i = shadow.index(t, g);
+      const std::vector<graph::Cell> cells(shadow.positions(i), shadow.positions(i) + target.size());
+      const graph::Ensemble ensemble(cells);
+      const gnn::PolicyOutput out = policy.evaluate({&ensemble}, batch);
+      const gnn::MaskedCategorical dist(out.logits, mask_tensor(shadow.mask(i), 1, 2 * shadow.num_cubes(i)), batch);
+      ASSERT_EQ(shadow.actions[i], dist.mode().item<std::int64_t>()) << "env " << g << " step " << t;
+      ++length;
+      if (t + 1 == n_steps) break;
+      const int next = shadow.index(t + 1, g);
+      const std::vector<graph::Cell> stored(shadow.positions(next), shadow.positions(next) + target.size());
+      graph::Ensemble moved(cells);
+      if (const auto move = env::legal_move(moved, int(shadow.actions[i]), env::Connectivity::global())) env::apply(moved, *move);
+      if (shadow.episode_starts[next] != 0) {
+        ++starts;
+        EXPECT_TRUE(length == max_steps || env::overlap(moved.positions(), target.cells) == target.size())
+            << "an episode ends at the step limit or on the target";
+        length = 0;
+        continue;
+      }
+      EXPECT_EQ(stored, moved.positions()) << "env " << g << " step " << t;
+      EXPECT_LT(length, max_steps) << "an episode at its step limit must end";
+    }
+  }
+  EXPECT_GE(starts, n_greedy * ((n_steps - 1) / max_steps) - n_greedy) << "episodes of at most 12 steps end";
+  EXPECT_LE(starts, result.greedy_episodes);
+  EXPECT_LE(result.greedy_episodes, starts + n_greedy);
 }
 
 }  // namespace

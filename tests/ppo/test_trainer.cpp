@@ -113,23 +113,40 @@ TrainConfig tiny_config_of_sizes() {
   return c;
 }
 
-// 0: plain, 1: curriculum and demonstrations, 2: several sizes.
+// The tiny run on several sizes with greedy shadow environments feeding the reversal loss (window 4).
+TrainConfig tiny_config_with_greedy_revisits() {
+  TrainConfig c = tiny_config_of_sizes();
+  c.greedy_revisit_rows = 8;
+  c.revisit_window = 4;
+  return c;
+}
+
+// 0: plain, 1: curriculum and demonstrations, 2: several sizes, 3: several sizes with greedy revisit rows.
 class TrainPaths : public ::testing::TestWithParam<int> {
  protected:
   TrainConfig config() const {
-    return GetParam() == 0 ? tiny_config() : GetParam() == 1 ? tiny_config_with_demonstrations() : tiny_config_of_sizes();
+    switch (GetParam()) {
+      case 0: return tiny_config();
+      case 1: return tiny_config_with_demonstrations();
+      case 2: return tiny_config_of_sizes();
+      default: return tiny_config_with_greedy_revisits();
+    }
   }
 };
-INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizes, TrainPaths, ::testing::Values(0, 1, 2));
+INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizesGreedy, TrainPaths, ::testing::Values(0, 1, 2, 3));
 
 TEST_P(TrainPaths, SameSeedSameResult) {
   const std::string a = fresh_dir("seed_a"), b = fresh_dir("seed_b");
   const TrainSummary sa = train(config(), {a, false, false, {}});
   const TrainSummary sb = train(config(), {b, false, false, {}});
+  auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };  // NaN: no episode
   for (std::size_t i = 0; i < sa.log.size(); ++i) {
     EXPECT_EQ(sa.log[i].policy_loss, sb.log[i].policy_loss);
     EXPECT_EQ(sa.log[i].value_loss, sb.log[i].value_loss);
-    EXPECT_EQ(sa.log[i].episode_return, sb.log[i].episode_return);
+    EXPECT_EQ(sa.log[i].episodes, sb.log[i].episodes);
+    EXPECT_TRUE(same(sa.log[i].episode_return, sb.log[i].episode_return)) << "update " << i + 1;
+    EXPECT_EQ(sa.log[i].reversal_loss, sb.log[i].reversal_loss);
+    EXPECT_TRUE(same(sa.log[i].greedy_revisit_share, sb.log[i].greedy_revisit_share)) << "update " << i + 1;
     EXPECT_EQ(sa.log[i].imitation_loss, sb.log[i].imitation_loss);
     EXPECT_EQ(sa.log[i].start_share, sb.log[i].start_share);
   }
@@ -158,6 +175,7 @@ TEST_P(TrainPaths, ResumeFromCheckpointContinuesExactly) {
     EXPECT_FLOAT_EQ(float(resumed.log[i].value_loss), float(full.log[i].value_loss)) << "update " << i + 1;
     expect_near_shares(resumed.log[i].start_share, full.log[i].start_share, int(i) + 1);
     EXPECT_EQ(resumed.log[i].labelled_states, full.log[i].labelled_states) << "update " << i + 1;
+    EXPECT_FLOAT_EQ(float(resumed.log[i].reversal_loss), float(full.log[i].reversal_loss)) << "update " << i + 1;
   }
   expect_same_parameters(straight, interrupted);
   for (const auto& d : {straight, interrupted}) fs::remove_all(d);
@@ -288,6 +306,44 @@ TEST(Train, ReversalLossIsLoggedAndChangesTraining) {
   EXPECT_NEAR(read.back().reversal_loss, with.log.back().reversal_loss, 1e-9);
   fs::remove_all(off);
   fs::remove_all(on);
+}
+
+// Greedy revisit rows: off and unwritten by default; on, written and read back, the shadow's share of
+// moves back logged every update (NaN when off) and the greedy episodes' success, a different model
+// from the same seed; negative counts and a run without the reversal loss refused.
+TEST(Train, GreedyRevisitRowsAreSavedAndLogTheShadowsMovesBack) {
+  EXPECT_EQ(TrainConfig{}.greedy_revisit_rows, 0);
+  TrainConfig c = tiny_config();
+  c.revisit_window = 4;
+  EXPECT_FALSE(to_json(c).contains("greedy_revisit_rows"));
+  const std::string off = fresh_dir("greedy_revisit_off"), on = fresh_dir("greedy_revisit_on");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  c.greedy_revisit_rows = 8;
+  EXPECT_EQ(to_json(c).at("greedy_revisit_rows"), 8);
+  const TrainSummary with = train(c, {on, false, false, {}});
+  EXPECT_EQ(load_train_config(on).greedy_revisit_rows, 8);
+  EXPECT_EQ(load_train_config(off).greedy_revisit_rows, 0);
+  bool greedy_episodes = false;
+  for (std::size_t i = 0; i < with.log.size(); ++i) {
+    EXPECT_TRUE(std::isnan(plain.log[i].greedy_revisit_share));
+    EXPECT_GE(with.log[i].greedy_revisit_share, 0) << "update " << i + 1;
+    EXPECT_LE(with.log[i].greedy_revisit_share, 1) << "update " << i + 1;
+    greedy_episodes |= std::isfinite(with.log[i].greedy_success_rate);
+  }
+  EXPECT_TRUE(greedy_episodes) << "episodes of 30 steps end within a rollout of 64";
+  EXPECT_GT(with.log[0].reversal_loss, plain.log[0].reversal_loss) << "the shadow rows add to the loss";
+  const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
+  EXPECT_NEAR(read.back().greedy_revisit_share, with.log.back().greedy_revisit_share, 1e-9);
+  const auto a = parameters_of(off), b = parameters_of(on);
+  bool differ = false;
+  for (std::size_t i = 0; i < a.size(); ++i) differ |= !torch::equal(a[i], b[i]);
+  EXPECT_TRUE(differ);
+  c.greedy_revisit_rows = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.greedy_revisit_rows = 8;
+  c.reversal_coef = 0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  fs::remove_all(off), fs::remove_all(on);
 }
 
 // A run killed before its first checkpoint has nothing to resume: --resume starts from the beginning and
