@@ -13,6 +13,7 @@ add_library(cubeswarm_gnn
   model_io.cpp
   model_files.cpp
   local_inference.cpp
+  blas_check.cpp
 )
 target_include_directories(cubeswarm_gnn PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(cubeswarm_gnn PUBLIC cubeswarm_graph nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cubeswarm/cli.hpp"
+#include "gnn/blas_check.hpp"
 #include "graph/allocator.hpp"
 
 namespace {
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
     print_usage(std::cerr);
     return 2;
   }
+  if (const std::string warning = cubeswarm::gnn::slow_blas_warning(); !warning.empty())
+    std::cerr << "cubeswarm: warning: " << warning << "\n";
   try {
     return it->second.run(argc - 1, argv + 1);
   } catch (const cubeswarm::cli::UsageError& e) {
