@@ -23,6 +23,7 @@
 #include "gnn/stencil_conv.hpp"
 #include "graph/allocator.hpp"
 #include "graph/cell.hpp"
+#include "graph/lattice.hpp"
 
 namespace {
 
@@ -39,8 +40,10 @@ std::vector<Cell> random_growth(int n, std::mt19937_64& rng) {
   std::vector<Cell> cells{{0, 0}}, frontier;
   std::set<Cell> used{{0, 0}}, in_frontier;
   const auto add_frontier = [&](Cell c) {
-    for (const Cell d : graph::kFaceOffsets)
+    for (int f = 0; f < graph::Lattice::square().num_faces(); ++f) {  // the square lattice's faces, not the cube's
+      const Cell d = graph::kFaceOffsets[f];
       if (!used.count(c + d) && in_frontier.insert(c + d).second) frontier.push_back(c + d);
+    }
   };
   add_frontier({0, 0});
   while (int(cells.size()) < n) {
