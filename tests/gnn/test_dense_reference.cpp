@@ -103,7 +103,11 @@ TEST_P(GraphEqualsDense, OutputsAndGradientsOnRandomEnsembles) {
     net->to(torch::kFloat);
     const Comparison in_float = compare_paths(*net, views);
     EXPECT_LT(in_float.output, 1e-5);
-    EXPECT_LT(in_float.gradient, 1e-5);
+    // The double comparison above checks the formula. In float, the two paths sum each gradient over the
+    // 60 ensembles and up to 512 channels in different orders, and the rounding depends on the CPU's
+    // kernels: up to 6.7e-5 relative (1.5e-5 at one layer) on the Sapphire Rapids machines of
+    // 2026-12-14, under 1e-5 on the earlier ones.
+    EXPECT_LT(in_float.gradient, 2e-4);
   }
 }
 
