@@ -249,21 +249,21 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         whole_rollout(ranks, {&buffer.values, &buffer.returns, &buffer.advantages}, n_steps, num_envs);
     const std::vector<float>& rollout_advantages = whole[2];
     log.explained_variance = explained_variance(whole[0], whole[1]);
+    // The samples whose action went back to a recent configuration.
+    auto count_revisits = [window](const RolloutBuffer& from, const std::vector<std::int64_t>& labels_of) {
+      int count = 0;
+      for (int i = 0; i < from.size(); ++i) {
+        const std::int64_t* labels = labels_of.data() + std::size_t(i) * window;
+        count += std::find(labels, labels + window, from.actions[i]) != labels + window;
+      }
+      return count;
+    };
     label_revisits(buffer, swarm, window, revisit);
-    double reversals = 0;  // summed over the ranks with the other counts after the update
-    for (int i = 0; i < buffer.size(); ++i) {
-      const std::int64_t* labels = revisit.data() + std::size_t(i) * window;
-      reversals += std::find(labels, labels + window, buffer.actions[i]) != labels + window;
-    }
+    const double reversals = count_revisits(buffer, revisit);  // summed over the ranks after the update
     log.greedy_revisit_share = std::nan("");
     if (revisit_rows > 0) {
       label_revisits(greedy_buffer, swarm, window, greedy_revisit);
-      int moved_back = 0;
-      for (int i = 0; i < greedy_buffer.size(); ++i) {
-        const std::int64_t* labels = greedy_revisit.data() + std::size_t(i) * window;
-        moved_back += std::find(labels, labels + window, greedy_buffer.actions[i]) != labels + window;
-      }
-      log.greedy_revisit_share = double(moved_back) / greedy_buffer.size();
+      log.greedy_revisit_share = double(count_revisits(greedy_buffer, greedy_revisit)) / greedy_buffer.size();
     }
 
     // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
