@@ -50,16 +50,16 @@ int VecEnv::max_cubes() const {
 }
 
 void VecEnv::start_episode(int e) {
-  if (targets_.size() > 1) {
-    const int k = int(uniform_below(rngs_[e], targets_.size()));
-    if (k != target_of_[e]) {
-      envs_[e] = Environment(targets_[k], max_steps_);
-      envs_[e].set_shaping(shaping_);
-      target_of_[e] = k;
-    }
-  }
+  if (targets_.size() > 1) use_target(e, int(uniform_below(rngs_[e], targets_.size())));
   start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e], true);
   returns_[e] = 0;
+}
+
+void VecEnv::use_target(int e, int k) {
+  if (k == target_of_[e]) return;
+  envs_[e] = Environment(targets_[k], max_steps_);
+  envs_[e].set_shaping(shaping_);
+  target_of_[e] = k;
 }
 
 void VecEnv::write_masks() {
@@ -145,7 +145,7 @@ void VecEnv::load_state(const std::string& text) {
     is >> rngs_[e];
     if (!is) throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e));
     returns_[e] = std::strtod(return_text.c_str(), nullptr);
-    if (k != target_of_[e]) envs_[e] = Environment(targets_[k], max_steps_), target_of_[e] = k;
+    use_target(e, k);  // shaped as before the checkpoint (a resumed multi-size run once lost it here)
     envs_[e].resume(cells, steps, limit);
     rewards_[e] = 0;
     terminated_[e] = truncated_[e] = 0;

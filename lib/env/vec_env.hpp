@@ -83,6 +83,7 @@ class VecEnv {
 
  private:
   void start_episode(int e);
+  void use_target(int e, int k);  // environment e on target k from now on, with this VecEnv's shaping
   void write_masks();  // lays the masks out again when a size changed, then copies every environment's
 
   std::vector<Target> targets_;

@@ -85,6 +85,13 @@ struct TrainConfig {
   /// shadow rows number the larger of the two and each gets both losses. Needs reversal_coef > 0; one rank
   /// only; 0 = off (a saved config.json omits it exactly when it is 0).
   int greedy_revisit_rows = 0;
+  /// > 0: the shadow rows also get PPO's clipped objective on the arg-max move they took, with this
+  /// weight and the shadow's own advantages (GAE over its rewards and the critic's values), normalised over
+  /// the shadow rollout. The revisit loss only says which moves not to take, and spreads their probability
+  /// over the rest; this says which of the deployed policy's own moves paid off (with shaping_coef: which
+  /// brought the move bound closer) and which did not. Needs greedy_revisit_rows > 0; 0 = off (a saved
+  /// config.json omits it exactly when it is 0).
+  double greedy_advantage_coef = 0;
 
   // --- reward shaping ---
   /// Weight of the move bound's shaping (env/reward.hpp): every step gains

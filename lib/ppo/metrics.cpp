@@ -52,7 +52,7 @@ const std::vector<Column>& columns() {
       CUBESWARM_COLUMN(optimal_action_share), CUBESWARM_COLUMN(labelled_states),
       CUBESWARM_COLUMN(greedy_success_rate),
       CUBESWARM_COLUMN(reversal_share), CUBESWARM_COLUMN(reversal_loss),
-      CUBESWARM_COLUMN(greedy_revisit_share),
+      CUBESWARM_COLUMN(greedy_revisit_share), CUBESWARM_COLUMN(greedy_policy_loss),
       CUBESWARM_COLUMN(start_random_share), CUBESWARM_COLUMN(random_growth_success),
   };
   static const std::vector<Column> with_levels = [] {

@@ -37,6 +37,28 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     for (const graph::Ensemble* e : ensembles) result.forward_nodes += e->size();
     return v;
   };
+  // A step's rewards into `to`. Truncation is not termination: the episode would have gone on, so the
+  // truncated step's reward is bootstrapped with γ · V(final state).
+  auto store_rewards = [&](const env::VecEnv& from, RolloutBuffer& to, int step) {
+    finals.clear();
+    truncated_envs.clear();
+    for (int e = 0; e < from.num_envs(); ++e) {
+      to.rewards[to.index(step, e)] = from.rewards()[e];
+      if (from.truncated()[e]) {
+        truncated_envs.push_back(e);
+        finals.push_back(&from.final_ensemble(e));
+      }
+    }
+    if (finals.empty()) return;
+    const torch::Tensor v = values_of(finals);
+    for (std::size_t k = 0; k < finals.size(); ++k) to.rewards[to.index(step, truncated_envs[k])] += gamma * v.data_ptr<float>()[k];
+  };
+  auto last_values = [&](const env::VecEnv& from) {
+    std::vector<const graph::Ensemble*> ensembles;
+    for (int e = 0; e < from.num_envs(); ++e) ensembles.push_back(&from.ensemble(e));
+    const torch::Tensor v = values_of(ensembles);
+    return std::vector<float>(v.data_ptr<float>(), v.data_ptr<float>() + from.num_envs());
+  };
 
   for (int step = 0; step < buffer.n_steps(); ++step) {
     auto t = Clock::now();
@@ -93,6 +115,14 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       std::copy(modes.data_ptr<std::int64_t>() + num_envs, modes.data_ptr<std::int64_t>() + num_envs + num_greedy,
                 greedy_actions.begin());
       std::copy(greedy_actions.begin(), greedy_actions.end(), &shadow->actions[shadow->index(step, 0)]);
+      if (demonstrations.greedy_advantages) {
+        const torch::Tensor greedy_log_prob = dist.log_prob(modes).to(torch::kFloat).contiguous();
+        for (int g = 0; g < num_greedy; ++g) {
+          const int i = shadow->index(step, g);
+          shadow->log_probs[i] = greedy_log_prob.data_ptr<float>()[num_envs + g];
+          shadow->values[i] = value.data_ptr<float>()[num_envs + g];
+        }
+      }
     }
     result.forward_seconds += seconds_since(t);
     for (const graph::Ensemble* e : current) result.forward_nodes += e->size();
@@ -107,35 +137,22 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
         result.greedy_successes += episode.success;
       }
     }
-    finals.clear();
-    truncated_envs.clear();
-    for (int e = 0; e < num_envs; ++e) {
-      buffer.rewards[buffer.index(step, e)] = envs.rewards()[e];
-      episode_start[e] = envs.terminated()[e] || envs.truncated()[e];
-      if (envs.truncated()[e]) {
-        truncated_envs.push_back(e);
-        finals.push_back(&envs.final_ensemble(e));
-      }
-    }
+    for (int e = 0; e < num_envs; ++e) episode_start[e] = envs.terminated()[e] || envs.truncated()[e];
     for (const env::EpisodeStats& episode : envs.finished_episodes()) {
       result.finished.push_back(episode);
       result.finished_steps.push_back(step);
     }
     result.env_seconds += seconds_since(t);
-
-    // Truncation is not termination: the episode would have gone on, so bootstrap with γ · V(final).
-    if (!finals.empty()) {
-      const torch::Tensor v = values_of(finals);
-      for (std::size_t k = 0; k < finals.size(); ++k)
-        buffer.rewards[buffer.index(step, truncated_envs[k])] += gamma * v.data_ptr<float>()[k];
-    }
+    store_rewards(envs, buffer, step);
+    if (demonstrations.greedy_advantages) store_rewards(*greedy, *shadow, step);
   }
 
-  current.resize(num_envs);
-  for (int e = 0; e < num_envs; ++e) current[e] = &envs.ensemble(e);
-  const torch::Tensor v = values_of(current);
-  result.last_values.assign(v.data_ptr<float>(), v.data_ptr<float>() + num_envs);
+  result.last_values = last_values(envs);
   result.last_dones.assign(episode_start.begin(), episode_start.end());
+  if (demonstrations.greedy_advantages) {
+    result.greedy_last_values = last_values(*greedy);
+    result.greedy_last_dones.assign(greedy_start.begin(), greedy_start.end());
+  }
   return result;
 }
 

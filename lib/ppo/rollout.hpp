@@ -17,6 +17,7 @@ namespace cubeswarm::ppo {
 struct RolloutResult {
   std::vector<float> last_values;  ///< V(state after the last step), per environment
   std::vector<float> last_dones;   ///< whether the last step ended the episode, per environment
+  std::vector<float> greedy_last_values, greedy_last_dones;  ///< the same for the shadow (with greedy_advantages)
   std::vector<env::EpisodeStats> finished;  ///< episodes finished during the rollout, in order
   std::vector<int> finished_steps;  ///< the rollout step each of them finished in
   long long optimal_actions = 0;   ///< sampled actions that were optimal (with `labeller`)
@@ -37,11 +38,15 @@ struct RolloutResult {
 /// alongside with the policy's arg-max actions (the deployed policy, SPEC §7) in the same forward passes,
 /// and fill `greedy_buffer` [n_steps][greedy envs] with their states, masks, arg-max actions and episode
 /// starts (labelled too with a labeller): where greedy evaluation would go, for the imitation and
-/// reversal losses (DAgger on the deployed policy). They are not PPO samples.
+/// reversal losses (DAgger on the deployed policy). They are not PPO samples. With `greedy_advantages`
+/// the shadow's rewards (truncations bootstrapped as above), values and the log-probabilities of its
+/// arg-max actions are stored too, and its last values and dones returned, for its own GAE
+/// (TrainConfig::greedy_advantage_coef).
 struct Demonstrations {
   const env::OptimalSolver* labeller = nullptr;
   env::VecEnv* greedy_envs = nullptr;
   RolloutBuffer* greedy_buffer = nullptr;
+  bool greedy_advantages = false;
 };
 /// Data-parallel rollouts (ppo/communicator.hpp): `envs` are environments [share.first, share.first +
 /// share.count) of share.total, and their actions are those one process stepping all of them would

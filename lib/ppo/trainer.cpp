@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <tuple>
 #include <utility>
 
 #include <torch/torch.h>
@@ -194,7 +195,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   env::VecEnv greedy_envs(targets, shadow_envs, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
                           envs.start_distribution());
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, shadow_envs, envs.max_cubes(), per_cube);
-  const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer};
+  const bool greedy_advantages = config.greedy_advantage_coef > 0;
+  if (greedy_advantages) greedy_envs.set_shaping({config.shaping_coef});  // the shadow's rewards are then the rollout's
+  const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
+                                      greedy_advantages};
   std::vector<std::uint8_t> episode_start(share.count, 1);
   const int window = config.revisit_window;
   std::vector<std::int64_t> revisit;  // per rollout sample: `window` moves back to recent configurations (−1: none)
@@ -249,6 +253,15 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         whole_rollout(ranks, {&buffer.values, &buffer.returns, &buffer.advantages}, n_steps, num_envs);
     const std::vector<float>& rollout_advantages = whole[2];
     log.explained_variance = explained_variance(whole[0], whole[1]);
+    // The shadow's own advantages, normalised over the whole shadow rollout (its minibatch rows are few).
+    if (greedy_advantages) {
+      compute_gae(n_steps, shadow_envs, greedy_buffer.rewards.data(), greedy_buffer.values.data(),
+                  greedy_buffer.episode_starts.data(), rollout.greedy_last_values.data(),
+                  rollout.greedy_last_dones.data(), float(config.gamma), float(config.gae_lambda),
+                  greedy_buffer.advantages.data(), greedy_buffer.returns.data());
+      const torch::Tensor a = torch::from_blob(greedy_buffer.advantages.data(), {greedy_buffer.size()});
+      a.sub_(a.mean()).div_(a.std() + 1e-8);
+    }
     // The samples whose action went back to a recent configuration.
     auto count_revisits = [window](const RolloutBuffer& from, const std::vector<std::int64_t>& labels_of) {
       int count = 0;
@@ -311,6 +324,11 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         torch::Tensor actions = torch::empty({own}, torch::kInt64), revisit_actions = torch::empty({rows, window}, torch::kInt64),
                       old_log_prob = torch::empty({own}), returns = torch::empty({own}),
                       advantages = minibatch_advantages.index_select(0, torch::tensor(own_rows, torch::kInt64));
+        // The shadow rows' arg-max moves, their log-probabilities when taken and their advantages.
+        const int advantage_rows = greedy_advantages ? greedy_rows : 0;
+        torch::Tensor greedy_actions = torch::empty({advantage_rows}, torch::kInt64),
+                      greedy_old_log_prob = torch::empty({advantage_rows}),
+                      greedy_advantage = torch::empty({advantage_rows});
         for (int b = 0; b < own; ++b) {
           const int i = local_sample(int(perm[start + own_rows[b]]));
           const int n = buffer.num_cubes(i);
@@ -333,25 +351,35 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           if (revisit_rows > 0)
             std::copy_n(greedy_revisit.data() + std::size_t(i) * window, window,
                         revisit_actions.data_ptr<std::int64_t>() + b * window);
+          if (greedy_advantages) {
+            greedy_actions.data_ptr<std::int64_t>()[b - own] = greedy_buffer.actions[i];
+            greedy_old_log_prob.data_ptr<float>()[b - own] = greedy_buffer.log_probs[i];
+            greedy_advantage.data_ptr<float>()[b - own] = greedy_buffer.advantages[i];
+          }
         }
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
 
         // This rank's statistics of the minibatch, as its shares of them: approx KL, clip fraction,
-        // policy, value, entropy, imitation and reversal loss; and max |ratio − 1| over its rows.
-        std::array<double, 7> statistics{};
+        // policy, value, entropy, imitation, reversal and greedy policy loss; and max |ratio − 1| over its rows.
+        std::array<double, 8> statistics{};
         double ratio_error = 0;
         optimizer.zero_grad();
         if (own > 0) {  // a rank without samples in the minibatch adds zero gradients
           // PPO's terms on the first `own` rows (the rollout's samples); imitation on every row.
           const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch);
           const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), 1, std::int64_t(masks.size())), batch);
-          const torch::Tensor log_prob = dist.log_probs().narrow(0, 0, own).gather(1, actions.view({-1, 1})).squeeze(1);
-          const torch::Tensor ratio = torch::exp(log_prob - old_log_prob);
-          const torch::Tensor policy_loss =
-              -torch::min(advantages * ratio,
-                          advantages * torch::clamp(ratio, 1 - config.clip_range, 1 + config.clip_range))
-                   .mean() *
-              share_of_minibatch;
+          // PPO's clipped objective on `count` rows from `first` (mean over them).
+          auto clipped_objective = [&](int first, int count, const torch::Tensor& taken, const torch::Tensor& old,
+                                       const torch::Tensor& advantage) {
+            const torch::Tensor lp = dist.log_probs().narrow(0, first, count).gather(1, taken.view({-1, 1})).squeeze(1);
+            const torch::Tensor r = torch::exp(lp - old);
+            const torch::Tensor objective =
+                -torch::min(advantage * r, advantage * torch::clamp(r, 1 - config.clip_range, 1 + config.clip_range))
+                     .mean();
+            return std::tuple{lp, r, objective};
+          };
+          const auto [log_prob, ratio, rollout_objective] = clipped_objective(0, own, actions, old_log_prob, advantages);
+          const torch::Tensor policy_loss = rollout_objective * share_of_minibatch;
           const torch::Tensor value_loss = torch::mse_loss(out.value.narrow(0, 0, own), returns) * share_of_minibatch;
           const torch::Tensor entropy_loss = -dist.entropy().narrow(0, 0, own).mean() * share_of_minibatch;
           torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
@@ -379,6 +407,13 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
             if (revisit_rows > 0) reversal_loss = reversal_loss + revisit_loss(own, greedy_rows) / greedy_rows;
             loss = loss + config.reversal_coef * reversal_loss;
           }
+          // The deployed policy's own moves, weighted by how they paid off (greedy_advantage_coef).
+          torch::Tensor greedy_policy_loss;
+          if (greedy_advantages) {
+            greedy_policy_loss =
+                std::get<2>(clipped_objective(own, greedy_rows, greedy_actions, greedy_old_log_prob, greedy_advantage));
+            loss = loss + config.greedy_advantage_coef * greedy_policy_loss;
+          }
           log.update_forward_seconds += seconds_since(t);
 
           t = Clock::now();
@@ -394,7 +429,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                         value_loss.item<double>(),
                         entropy_loss.item<double>(),
                         labeller ? imitation_loss.item<double>() : 0,
-                        config.reversal_coef > 0 ? reversal_loss.item<double>() : 0};
+                        config.reversal_coef > 0 ? reversal_loss.item<double>() : 0,
+                        greedy_advantages ? greedy_policy_loss.item<double>() : 0};
           ratio_error = (ratio - 1).abs().max().item<double>();
         }
 
@@ -406,8 +442,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
 
         torch::Tensor summed = torch::tensor(std::vector<double>(statistics.begin(), statistics.end()), torch::kFloat64);
         ranks.sum(summed);
-        double* const totals[] = {&log.approx_kl,    &log.clip_fraction,  &log.policy_loss,  &log.value_loss,
-                                  &log.entropy_loss, &log.imitation_loss, &log.reversal_loss};
+        double* const totals[] = {&log.approx_kl,      &log.clip_fraction,  &log.policy_loss,
+                                  &log.value_loss,     &log.entropy_loss,   &log.imitation_loss,
+                                  &log.reversal_loss,  &log.greedy_policy_loss};
         for (std::size_t k = 0; k < statistics.size(); ++k) *totals[k] += summed.data_ptr<double>()[k];
         if (minibatches == 0) {
           torch::Tensor largest = torch::full({1}, ratio_error, torch::kFloat64);
@@ -419,8 +456,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       }
     }
     for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss,
-                      &log.imitation_loss, &log.reversal_loss})
+                      &log.imitation_loss, &log.reversal_loss, &log.greedy_policy_loss})
       *x /= minibatches;
+    if (!greedy_advantages) log.greedy_policy_loss = std::nan("");
 
     // ---- bookkeeping: statistics of all ranks, curriculum, log, checkpoint (rank 0 writes) ----
     torch::Tensor counts = torch::tensor({reversals, double(rollout.optimal_actions), log.flops}, torch::kFloat64);

@@ -44,6 +44,7 @@ struct UpdateLog {
   double reversal_share = 0;           ///< share of the rollout's steps that moved a cube straight back
   double greedy_revisit_share = 0;     ///< share of the shadow's arg-max steps that went back to a recent configuration (NaN: no greedy_revisit_rows)
   double reversal_loss = 0;            ///< mean −log(1 − π(reverse | s)) over the minibatches (0: off)
+  double greedy_policy_loss = 0;       ///< mean clipped objective on the shadow rows' arg-max moves (NaN: no greedy_advantage_coef)
   // Where the time went (seconds, this update).
   double env_seconds = 0, label_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0,
          backward_seconds = 0, optimizer_seconds = 0;

@@ -168,6 +168,19 @@ TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
     }
   }
   EXPECT_GT(differing, 100);
+  // A shaped batch restored from a checkpoint stays shaped in every environment, whatever its size.
+  VecEnv restored(sizes, 3, 1);
+  restored.set_shaping({1});
+  restored.load_state(shaped.save_state());
+  for (int t = 0; t < 50; ++t) {
+    const std::vector<std::int64_t> actions = random_legal_actions(shaped, rng);
+    shaped.step(actions);
+    restored.step(actions);
+    for (int e = 0; e < 3; ++e) {
+      ASSERT_TRUE(restored.environment(e).shaping().enabled()) << "env " << e << " step " << t;
+      ASSERT_EQ(restored.rewards()[e], shaped.rewards()[e]) << "env " << e << " step " << t;
+    }
+  }
 }
 
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {

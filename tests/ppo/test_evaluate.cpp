@@ -126,14 +126,20 @@ TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
     EXPECT_GE(r.lower_bound, 1);
     EXPECT_LE(r.lower_bound, 3) << "three moves from the target";
     EXPECT_EQ(r.planner >= 0, i < 2);
-    if (i < 2) EXPECT_GE(r.planner, r.lower_bound);
+    if (i < 2) {
+      EXPECT_GE(r.planner, r.lower_bound);
+    }
     EXPECT_EQ(c.success, r.success) << "a greedy loop never ends in success";
-    if (c.looped) EXPECT_LT(c.moves, r.moves);
+    if (c.looped) {
+      EXPECT_LT(c.moves, r.moves);
+    }
     if (r.success) ++successes, bound_ratio += double(r.moves) / r.lower_bound;
   }
   EXPECT_GT(cut.looped_episodes, 0) << "an untrained greedy policy loops";
   EXPECT_EQ(full.looped_episodes, 0);
-  if (successes) EXPECT_DOUBLE_EQ(full.lower_bound_ratio, bound_ratio / successes);
+  if (successes) {
+    EXPECT_DOUBLE_EQ(full.lower_bound_ratio, bound_ratio / successes);
+  }
   const nlohmann::json j = to_json(cut);
   EXPECT_EQ(j["planner_starts"], 2);
   EXPECT_EQ(j["looped_episodes"], cut.looped_episodes);

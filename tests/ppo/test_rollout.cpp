@@ -182,5 +182,77 @@ TEST(CollectRollout, GreedyShadowWithoutLabellerStoresArgMaxMovesAndEpisodeStart
   EXPECT_LE(result.greedy_episodes, starts + n_greedy);
 }
 
+// With greedy_advantages the shadow also stores what its GAE needs: replayed on a fresh shaped
+// Environment, every stored reward is the step's (plus γ · V(final state) where it truncated), every
+// value the critic's and every log-probability that of the arg-max move; the last values and dones are
+// those after the rollout's last step. The rollout's own samples are those of a run without it.
+TEST(CollectRollout, GreedyAdvantagesStoreTheShadowsRewardsValuesAndLogProbs) {
+  const env::Target target = env::builtin_target("line");
+  const int n_steps = 40, n_envs = 2, n_greedy = 2, max_steps = 7;
+  const float gamma = 0.9f;
+  const env::RewardShaping shaping{1.0};
+  struct Run {
+    RolloutBuffer buffer, shadow;
+    RolloutResult result;
+  };
+  auto run = [&](bool greedy_advantages) {
+    env::VecEnv envs(target, n_envs, 4, max_steps);
+    envs.reset();
+    env::VecEnv greedy(target, n_greedy, 31, max_steps);
+    greedy.set_shaping(shaping);
+    greedy.reset();
+    ActorCritic policy = small_policy();
+    Run r{RolloutBuffer(n_steps, n_envs, target.size(), 2), RolloutBuffer(n_steps, n_greedy, target.size(), 2), {}};
+    std::vector<std::uint8_t> episode_start(n_envs, 1);
+    at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(6);
+    r.result = collect_rollout(policy, envs, r.buffer, episode_start, generator, gamma,
+                               Demonstrations{nullptr, &greedy, &r.shadow, greedy_advantages});
+    return r;
+  };
+  const Run plain = run(false), with = run(true);
+  EXPECT_EQ(plain.buffer.actions, with.buffer.actions);
+  EXPECT_EQ(plain.buffer.rewards, with.buffer.rewards);
+  EXPECT_EQ(plain.buffer.values, with.buffer.values);
+  EXPECT_EQ(plain.shadow.actions, with.shadow.actions);
+  EXPECT_TRUE(plain.result.greedy_last_values.empty());
+  ASSERT_EQ(with.result.greedy_last_values.size(), std::size_t(n_greedy));
+
+  ActorCritic policy = small_policy();
+  gnn::GraphBatch batch;
+  torch::NoGradGuard no_grad;
+  auto value_of = [&](const graph::Ensemble& e) { return policy.evaluate({&e}, batch).value.item<double>(); };
+  const RolloutBuffer& shadow = with.shadow;
+  int truncations = 0, successes = 0;
+  for (int g = 0; g < n_greedy; ++g) {
+    int steps_in_episode = 0;
+    env::Environment replay(target, max_steps);
+    replay.set_shaping(shaping);
+    for (int t = 0; t < n_steps; ++t) {
+      const int i = shadow.index(t, g);
+      if (shadow.episode_starts[i]) steps_in_episode = 0;
+      const std::vector<graph::Cell> cells(shadow.positions(i), shadow.positions(i) + target.size());
+      replay.resume(cells, steps_in_episode);
+      const graph::Ensemble ensemble(cells);
+      const gnn::PolicyOutput out = policy.evaluate({&ensemble}, batch);
+      const gnn::MaskedCategorical dist(out.logits, mask_tensor(shadow.mask(i), 1, 2 * shadow.num_cubes(i)), batch);
+      ASSERT_NEAR(shadow.values[i], out.value.item<double>(), 1e-5) << "env " << g << " step " << t;
+      ASSERT_NEAR(shadow.log_probs[i], dist.log_probs().max().item<double>(), 1e-5) << "env " << g << " step " << t;
+      const env::StepResult step = replay.step(int(shadow.actions[i]));
+      double expected = step.reward;
+      if (step.truncated) ++truncations, expected += gamma * value_of(replay.ensemble());
+      successes += step.terminated;
+      ASSERT_NEAR(shadow.rewards[i], expected, 1e-5) << "env " << g << " step " << t;
+      ++steps_in_episode;
+      if (t + 1 == n_steps) {
+        EXPECT_EQ(with.result.greedy_last_dones[g], step.terminated || step.truncated);
+        if (!(step.terminated || step.truncated)) {
+          EXPECT_NEAR(with.result.greedy_last_values[g], value_of(replay.ensemble()), 1e-5);
+        }
+      }
+    }
+  }
+  EXPECT_GT(truncations + successes, 0) << "episodes of at most 7 steps end within 40";
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo

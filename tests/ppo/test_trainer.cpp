@@ -121,7 +121,16 @@ TrainConfig tiny_config_with_greedy_revisits() {
   return c;
 }
 
-// 0: plain, 1: curriculum and demonstrations, 2: several sizes, 3: several sizes with greedy revisit rows.
+// Those greedy revisit rows also trained by their own advantages, with the move bound's shaping.
+TrainConfig tiny_config_with_greedy_advantages() {
+  TrainConfig c = tiny_config_with_greedy_revisits();
+  c.shaping_coef = 1;
+  c.greedy_advantage_coef = 0.5;
+  return c;
+}
+
+// 0: plain, 1: curriculum and demonstrations, 2: several sizes, 3: several sizes with greedy revisit rows,
+// 4: those with greedy advantages.
 class TrainPaths : public ::testing::TestWithParam<int> {
  protected:
   TrainConfig config() const {
@@ -129,11 +138,12 @@ class TrainPaths : public ::testing::TestWithParam<int> {
       case 0: return tiny_config();
       case 1: return tiny_config_with_demonstrations();
       case 2: return tiny_config_of_sizes();
-      default: return tiny_config_with_greedy_revisits();
+      case 3: return tiny_config_with_greedy_revisits();
+      default: return tiny_config_with_greedy_advantages();
     }
   }
 };
-INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizesGreedy, TrainPaths, ::testing::Values(0, 1, 2, 3));
+INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizesGreedy, TrainPaths, ::testing::Values(0, 1, 2, 3, 4));
 
 TEST_P(TrainPaths, SameSeedSameResult) {
   const std::string a = fresh_dir("seed_a"), b = fresh_dir("seed_b");
@@ -147,6 +157,7 @@ TEST_P(TrainPaths, SameSeedSameResult) {
     EXPECT_TRUE(same(sa.log[i].episode_return, sb.log[i].episode_return)) << "update " << i + 1;
     EXPECT_EQ(sa.log[i].reversal_loss, sb.log[i].reversal_loss);
     EXPECT_TRUE(same(sa.log[i].greedy_revisit_share, sb.log[i].greedy_revisit_share)) << "update " << i + 1;
+    EXPECT_TRUE(same(sa.log[i].greedy_policy_loss, sb.log[i].greedy_policy_loss)) << "update " << i + 1;
     EXPECT_EQ(sa.log[i].imitation_loss, sb.log[i].imitation_loss);
     EXPECT_EQ(sa.log[i].start_share, sb.log[i].start_share);
   }
@@ -342,6 +353,43 @@ TEST(Train, GreedyRevisitRowsAreSavedAndLogTheShadowsMovesBack) {
   EXPECT_THROW(validate(c), std::invalid_argument);
   c.greedy_revisit_rows = 8;
   c.reversal_coef = 0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  fs::remove_all(off), fs::remove_all(on);
+}
+
+// Greedy advantages: off and unwritten by default; on, written and read back, their loss logged every
+// update (NaN when off), a different model from the same run without them; negative weights and a run
+// without shadow rows refused.
+TEST(Train, GreedyAdvantagesAreSavedAndLogTheirLoss) {
+  EXPECT_EQ(TrainConfig{}.greedy_advantage_coef, 0);
+  TrainConfig c = tiny_config();
+  c.shaping_coef = 1;
+  c.greedy_revisit_rows = 8;
+  EXPECT_FALSE(to_json(c).contains("greedy_advantage_coef"));
+  const std::string off = fresh_dir("greedy_advantage_off"), on = fresh_dir("greedy_advantage_on");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  c.greedy_advantage_coef = 0.5;
+  EXPECT_EQ(to_json(c).at("greedy_advantage_coef"), 0.5);
+  const TrainSummary with = train(c, {on, false, false, {}});
+  EXPECT_EQ(load_train_config(on).greedy_advantage_coef, 0.5);
+  EXPECT_EQ(load_train_config(off).greedy_advantage_coef, 0);
+  ASSERT_EQ(plain.log.size(), with.log.size());
+  for (std::size_t i = 0; i < with.log.size(); ++i) {
+    EXPECT_TRUE(std::isnan(plain.log[i].greedy_policy_loss)) << "update " << i + 1;
+    EXPECT_TRUE(std::isfinite(with.log[i].greedy_policy_loss)) << "update " << i + 1;
+  }
+  EXPECT_EQ(plain.log[0].greedy_revisit_share, with.log[0].greedy_revisit_share)
+      << "the first rollout comes before any update, and the shadow's moves are the arg-max either way";
+  const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
+  EXPECT_NEAR(read.back().greedy_policy_loss, with.log.back().greedy_policy_loss, 1e-9);
+  const auto a = parameters_of(off), b = parameters_of(on);
+  bool differ = false;
+  for (std::size_t i = 0; i < a.size(); ++i) differ |= !torch::equal(a[i], b[i]);
+  EXPECT_TRUE(differ);
+  c.greedy_advantage_coef = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.greedy_advantage_coef = 0.5;
+  c.greedy_revisit_rows = 0;
   EXPECT_THROW(validate(c), std::invalid_argument);
   fs::remove_all(off), fs::remove_all(on);
 }

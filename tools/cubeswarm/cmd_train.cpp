@@ -91,6 +91,7 @@ int run_train(int argc, char** argv) {
        {"greedy-rows", "N", "imitation rows per minibatch from a greedy shadow environment (0 = off)"},
        {"reversal", "COEF", "weight of the loss −log(1 − π(move straight back)) on every state after a move (default 1; 0 = off)"},
        {"greedy-revisit-rows", "N", "reversal-loss rows per minibatch from greedy shadow environments: the arg-max policy's own moves back (0 = off)"},
+       {"greedy-advantage", "COEF", "weight of PPO's objective on the greedy shadow rows' own arg-max moves, with the shadow's advantages (0 = off; needs --greedy-revisit-rows)"},
        {"revisit-window", "W", "the reversal loss also covers moves back to the episode's last W configurations (default 1: the move straight back)"},
        {"shaping", "COEF", "reward COEF·(bound before − bound after)/N per move, the bound that of cubeswarm bound (default 0 = SPEC §3's reward; pivot2d)"},
        {"init", "DIR", "start from the weights of this trained run (or model directory) of the same architecture: fine-tuning"},
@@ -143,6 +144,7 @@ int run_train(int argc, char** argv) {
   if (args.has("greedy-rows")) config.imitation_greedy_rows = int(args.get_int("greedy-rows"));
   if (args.has("reversal")) config.reversal_coef = args.get_double("reversal");
   if (args.has("greedy-revisit-rows")) config.greedy_revisit_rows = int(args.get_int("greedy-revisit-rows"));
+  if (args.has("greedy-advantage")) config.greedy_advantage_coef = args.get_double("greedy-advantage");
   if (args.has("revisit-window")) config.revisit_window = int(args.get_int("revisit-window"));
   if (args.has("shaping")) config.shaping_coef = args.get_double("shaping");
   if (args.has("init")) config.init_model = args.get("init");
