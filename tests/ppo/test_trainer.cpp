@@ -68,6 +68,14 @@ void expect_same_parameters(const std::string& a, const std::string& b) {
   for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
 }
 
+// Whether the two runs' models differ in any parameter.
+bool parameters_differ(const std::string& a, const std::string& b) {
+  const auto pa = parameters_of(a), pb = parameters_of(b);
+  for (std::size_t i = 0; i < pa.size() && i < pb.size(); ++i)
+    if (!torch::equal(pa[i], pb[i])) return true;
+  return pa.size() != pb.size();
+}
+
 TEST(Train, FirstMinibatchRatioIsOneAndStatisticsAreLogged) {
   const std::string dir = fresh_dir("ratio");
   TrainOptions options{dir, false, false, {}};
@@ -273,10 +281,7 @@ TEST(Train, ShapingIsSavedAndChangesTraining) {
   train(c, {on, false, false, {}});
   EXPECT_EQ(load_train_config(on).shaping_coef, 2);
   EXPECT_EQ(load_train_config(off).shaping_coef, 0);
-  const auto a = parameters_of(off), b = parameters_of(on);
-  bool any_differs = false;
-  for (std::size_t i = 0; i < a.size(); ++i) any_differs = any_differs || !torch::equal(a[i], b[i]);
-  EXPECT_TRUE(any_differs) << "shaping changes the rewards, so the updates";
+  EXPECT_TRUE(parameters_differ(off, on)) << "shaping changes the rewards, so the updates";
   c.shaping_coef = -1;
   EXPECT_THROW(validate(c), std::invalid_argument);
   c.shaping_coef = 1;
@@ -309,10 +314,7 @@ TEST(Train, ReversalLossIsLoggedAndChangesTraining) {
   }
   for (const UpdateLog& u : with.log) EXPECT_GT(u.reversal_loss, 0) << "update " << u.update;
   EXPECT_EQ(plain.log[0].reversal_share, with.log[0].reversal_share) << "the first rollout comes before any update";
-  const auto a = parameters_of(off), b = parameters_of(on);
-  bool differ = false;
-  for (std::size_t i = 0; i < a.size(); ++i) differ |= !torch::equal(a[i], b[i]);
-  EXPECT_TRUE(differ);
+  EXPECT_TRUE(parameters_differ(off, on));
   const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
   EXPECT_NEAR(read.back().reversal_loss, with.log.back().reversal_loss, 1e-9);
   fs::remove_all(off);
@@ -345,10 +347,7 @@ TEST(Train, GreedyRevisitRowsAreSavedAndLogTheShadowsMovesBack) {
   EXPECT_GT(with.log[0].reversal_loss, plain.log[0].reversal_loss) << "the shadow rows add to the loss";
   const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
   EXPECT_NEAR(read.back().greedy_revisit_share, with.log.back().greedy_revisit_share, 1e-9);
-  const auto a = parameters_of(off), b = parameters_of(on);
-  bool differ = false;
-  for (std::size_t i = 0; i < a.size(); ++i) differ |= !torch::equal(a[i], b[i]);
-  EXPECT_TRUE(differ);
+  EXPECT_TRUE(parameters_differ(off, on));
   c.greedy_revisit_rows = -1;
   EXPECT_THROW(validate(c), std::invalid_argument);
   c.greedy_revisit_rows = 8;
@@ -382,10 +381,7 @@ TEST(Train, GreedyAdvantagesAreSavedAndLogTheirLoss) {
       << "the first rollout comes before any update, and the shadow's moves are the arg-max either way";
   const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
   EXPECT_NEAR(read.back().greedy_policy_loss, with.log.back().greedy_policy_loss, 1e-9);
-  const auto a = parameters_of(off), b = parameters_of(on);
-  bool differ = false;
-  for (std::size_t i = 0; i < a.size(); ++i) differ |= !torch::equal(a[i], b[i]);
-  EXPECT_TRUE(differ);
+  EXPECT_TRUE(parameters_differ(off, on));
   c.greedy_advantage_coef = -1;
   EXPECT_THROW(validate(c), std::invalid_argument);
   c.greedy_advantage_coef = 0.5;
