@@ -11,6 +11,7 @@ add_library(cubeswarm_env
   reward.cpp
   environment.cpp
   start_distribution.cpp
+  visited_configurations.cpp
   vec_env.cpp
   solver.cpp
   assignment.cpp

@@ -30,8 +30,12 @@ VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, in
   mask_offset_.assign(num_envs + 1, 0);
   terminated_.assign(num_envs, 0);
   truncated_.assign(num_envs, 0);
+  revisited_.assign(num_envs, 0);
   rewards_.assign(num_envs, 0);
+  visited_.resize(num_envs);
 }
+
+void VecEnv::set_end_on_revisit(bool on) { end_on_revisit_ = on; }
 
 void VecEnv::set_start_distribution(StartDistribution start) {
   start.validate();
@@ -53,6 +57,7 @@ void VecEnv::start_episode(int e) {
   if (targets_.size() > 1) use_target(e, int(uniform_below(rngs_[e], targets_.size())));
   start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e], true);
   returns_[e] = 0;
+  if (end_on_revisit_) visited_[e].clear(), visited_[e].visit(envs_[e].ensemble(), 0);
 }
 
 void VecEnv::use_target(int e, int k) {
@@ -79,7 +84,7 @@ void VecEnv::reset() {
   for (int e = 0; e < num_envs(); ++e) {
     start_episode(e);
     rewards_[e] = 0;
-    terminated_[e] = truncated_[e] = 0;
+    terminated_[e] = truncated_[e] = revisited_[e] = 0;
   }
   write_masks();
 }
@@ -91,11 +96,13 @@ void VecEnv::step(const std::int64_t* actions) {
     const StepResult r = env.step(int(actions[e]));
     rewards_[e] = float(r.reward);
     terminated_[e] = r.terminated;
-    truncated_[e] = r.truncated;
+    revisited_[e] = end_on_revisit_ && !r.terminated && !r.truncated &&
+                    visited_[e].visit(env.ensemble(), env.steps()).has_value();
+    truncated_[e] = r.truncated || revisited_[e];
     returns_[e] += r.reward;
-    if (r.terminated || r.truncated) {
+    if (terminated_[e] || truncated_[e]) {
       finals_[e] = env.ensemble();
-      finished_.push_back({e, returns_[e], env.steps(), r.terminated, r.overlap, start_moves_[e]});
+      finished_.push_back({e, returns_[e], env.steps(), r.terminated, bool(revisited_[e]), r.overlap, start_moves_[e]});
       start_episode(e);
     }
   }
@@ -104,13 +111,15 @@ void VecEnv::step(const std::int64_t* actions) {
 
 std::string VecEnv::save_state() const {
   std::ostringstream os;
-  os << "cubeswarm-vecenv-v3 " << num_envs() << ' ' << targets_.size() << ' ' << max_cubes() << '\n'
+  os << "cubeswarm-vecenv-v4 " << num_envs() << ' ' << targets_.size() << ' ' << max_cubes() << '\n'
      << start_.to_text() << '\n';
   for (int e = 0; e < num_envs(); ++e) {
     os << target_of_[e] << ' ' << envs_[e].steps() << ' ' << envs_[e].max_steps() << ' ' << start_moves_[e] << ' ' << std::hexfloat
        << returns_[e] << std::defaultfloat;
     for (graph::Cell c : envs_[e].ensemble().positions()) os << ' ' << c.x << ' ' << c.y;
     os << '\n' << rngs_[e] << '\n';
+    visited_[e].write(os);
+    os << '\n';
   }
   return os.str();
 }
@@ -123,11 +132,12 @@ void VecEnv::load_state(const std::string& text) {
   std::string start_line;
   is >> tag >> envs;
   const bool v2 = tag == "cubeswarm-vecenv-v2";  // one target, no target per environment
+  const bool v4 = tag == "cubeswarm-vecenv-v4";  // with the visited configurations
   if (!v2) is >> num_targets;
   is >> cubes;
   is.ignore(1);
   std::getline(is, start_line);
-  if (!is || !(v2 || tag == "cubeswarm-vecenv-v3") || envs != num_envs() || num_targets != targets_.size() ||
+  if (!is || !(v2 || v4 || tag == "cubeswarm-vecenv-v3") || envs != num_envs() || num_targets != targets_.size() ||
       cubes != max_cubes())
     throw std::invalid_argument("environment state does not match " + std::to_string(num_envs()) +
                                 " environments of " + std::to_string(targets_.size()) + " target(s) of up to " +
@@ -143,12 +153,17 @@ void VecEnv::load_state(const std::string& text) {
     std::vector<graph::Cell> cells(targets_[k].size());
     for (graph::Cell& c : cells) is >> c.x >> c.y;
     is >> rngs_[e];
+    if (v4) visited_[e].read(is);
     if (!is) throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e));
     returns_[e] = std::strtod(return_text.c_str(), nullptr);
     use_target(e, k);  // shaped as before the checkpoint (a resumed multi-size run once lost it here)
     envs_[e].resume(cells, steps, limit);
+    if (!v4) {  // an earlier format: the episode's configurations before this one are not known
+      visited_[e].clear();
+      if (end_on_revisit_) visited_[e].visit(envs_[e].ensemble(), steps);
+    }
     rewards_[e] = 0;
-    terminated_[e] = truncated_[e] = 0;
+    terminated_[e] = truncated_[e] = revisited_[e] = 0;
   }
   write_masks();
   finished_.clear();

@@ -13,6 +13,7 @@
 #include "env/random.hpp"
 #include "env/start_distribution.hpp"
 #include "env/target.hpp"
+#include "env/visited_configurations.hpp"
 #include "graph/ensemble.hpp"
 
 namespace cubeswarm::env {
@@ -22,6 +23,7 @@ struct EpisodeStats {
   double return_ = 0;   // undiscounted sum of rewards
   int length = 0;       // steps
   bool success = false; // terminated (reached the target)
+  bool looped = false;  // ended by returning to a configuration it had (set_end_on_revisit)
   int final_overlap = 0;
   int start_moves = 0;  // the start's perturbation m (0 = random growth)
 };
@@ -44,6 +46,11 @@ class VecEnv {
   /// Potential-based reward shaping for every environment (env/reward.hpp), from now on; off by default.
   void set_shaping(RewardShaping shaping);
 
+  /// On: an episode that returns to a configuration it had (cube for cube) ends there, truncated, with
+  /// revisited() set for that step and the episode counted as looped. For environments stepped by an
+  /// arg-max policy, which would repeat the cycle until S_max; takes effect at the next reset(). Off by
+  /// default.
+  void set_end_on_revisit(bool on);
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();
   /// actions[e] in [0, 2·N_e) for every e. Steps all environments, auto-resets the finished ones and fills
@@ -71,10 +78,13 @@ class VecEnv {
   const float* rewards() const { return rewards_.data(); }
   const std::uint8_t* terminated() const { return terminated_.data(); }
   const std::uint8_t* truncated() const { return truncated_.data(); }
+  /// 1 where the last step returned to a configuration of the episode and ended it (set_end_on_revisit).
+  const std::uint8_t* revisited() const { return revisited_.data(); }
   /// Everything the next step depends on (configurations mid-episode, step counters, returns, random
   /// streams, start distribution, each episode's start perturbation and target) as text, and its inverse
   /// for a VecEnv of the same targets and size; load_state throws std::invalid_argument on a mismatch or
-  /// malformed text (it reads the one-target format v2 of earlier checkpoints too).
+  /// malformed text (it reads the formats v2, one target, and v3, no visited configurations, of earlier
+  /// checkpoints too).
   std::string save_state() const;
   void load_state(const std::string& text);
 
@@ -97,7 +107,9 @@ class VecEnv {
   std::vector<graph::Ensemble> finals_;
   std::vector<double> returns_;
   std::vector<int> start_moves_;
-  std::vector<std::uint8_t> masks_, terminated_, truncated_;
+  bool end_on_revisit_ = false;
+  std::vector<VisitedConfigurations> visited_;  // per environment, its episode's (with end_on_revisit_)
+  std::vector<std::uint8_t> masks_, terminated_, truncated_, revisited_;
   std::vector<float> rewards_;
   std::vector<EpisodeStats> finished_;
 };

@@ -20,7 +20,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, epis
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, shaping_coef, init_model, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, shaping_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -61,6 +61,8 @@ void validate(const TrainConfig& c) {
   require(c.greedy_advantage_coef >= 0, "greedy_advantage_coef must be non-negative");
   require(c.greedy_advantage_coef == 0 || c.greedy_revisit_rows > 0,
           "greedy_advantage_coef needs greedy_revisit_rows > 0 (the shadow rows it trains on)");
+  require(!c.greedy_end_loops || c.greedy_revisit_rows > 0, "greedy_end_loops needs greedy_revisit_rows > 0");
+  require(!c.greedy_random_starts || c.greedy_revisit_rows > 0, "greedy_random_starts needs greedy_revisit_rows > 0");
   require(c.shaping_coef >= 0, "shaping_coef must be non-negative");
   require(c.shaping_coef == 0 || c.swarm == "pivot2d",
           "shaping_coef needs the pivot2d move bound (env/lower_bound.hpp); swarm " + c.swarm + " has none");
@@ -102,6 +104,8 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (config.revisit_window == 1) j.erase("revisit_window");
   if (config.greedy_revisit_rows == 0) j.erase("greedy_revisit_rows");
   if (config.greedy_advantage_coef == 0) j.erase("greedy_advantage_coef");
+  if (!config.greedy_end_loops) j.erase("greedy_end_loops");
+  if (!config.greedy_random_starts) j.erase("greedy_random_starts");
   return j;
 }
 

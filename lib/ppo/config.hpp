@@ -92,6 +92,15 @@ struct TrainConfig {
   /// brought the move bound closer) and which did not. Needs greedy_revisit_rows > 0; 0 = off (a saved
   /// config.json omits it exactly when it is 0).
   double greedy_advantage_coef = 0;
+  /// The shadow environments end an episode where it returns to any configuration it had (cube for cube),
+  /// as `eval --end-loops` does, and the move that closed the loop gets the revisit loss however long the
+  /// loop was (ppo/reversals.hpp; the window sees only the last revisit_window configurations). Without it
+  /// an arg-max loop longer than the window repeats unseen until S_max, and the few shadow environments
+  /// meet few starts. Needs greedy_revisit_rows > 0; off by default (a saved config.json omits it when off).
+  bool greedy_end_loops = false;
+  /// The shadow's episodes start from random growth only, as greedy evaluation's do (SPEC §7), rather than
+  /// from the curriculum's distribution. Needs greedy_revisit_rows > 0; off by default (omitted when off).
+  bool greedy_random_starts = false;
 
   // --- reward shaping ---
   /// Weight of the move bound's shaping (env/reward.hpp): every step gains

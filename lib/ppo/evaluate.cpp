@@ -12,6 +12,7 @@
 #include "env/random.hpp"
 #include "env/lower_bound.hpp"
 #include "env/planner.hpp"
+#include "env/visited_configurations.hpp"
 #include "env/solver.hpp"
 #include "gnn/local_inference.hpp"
 #include "gnn/masked_categorical.hpp"
@@ -19,53 +20,6 @@
 
 namespace cubeswarm::ppo {
 namespace {
-
-// The configurations one episode has been in, as 64-bit hashes of the cube positions in an
-// open-addressing table allocated once. (A set of strings allocated small blocks every step between
-// the forward's tensors and fragmented glibc's heap: 1.9 GB held for 56 MB in use on 100 sunshield
-// episodes.) A hash collision would count as a revisit: one sampled step, nothing worse.
-class VisitedConfigurations {
- public:
-  VisitedConfigurations() : slots_(64, 0) {}
-  /// Records the configuration; false when it was already recorded.
-  bool insert(const graph::Ensemble& ensemble) {
-    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-    for (const graph::Cell& c : ensemble.positions()) {
-      h = mix(h ^ (std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)));
-      if (c.z != 0) h = mix(h ^ std::uint32_t(c.z));  // 2D configurations hash as they always did
-    }
-    if (h == 0) h = 1;  // 0 marks an empty slot
-    if (2 * (size_ + 1) > slots_.size()) grow();  // load factor at most 1/2; doubling, so rarely
-    return place(h);
-  }
-
- private:
-  bool place(std::uint64_t h) {
-    const std::size_t mask = slots_.size() - 1;
-    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
-      if (slots_[i] == h) return false;
-      if (slots_[i] == 0) {
-        slots_[i] = h;
-        ++size_;
-        return true;
-      }
-    }
-  }
-  void grow() {
-    std::vector<std::uint64_t> old(2 * slots_.size(), 0);
-    old.swap(slots_);
-    size_ = 0;
-    for (std::uint64_t h : old)
-      if (h) place(h);
-  }
-  static std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  std::vector<std::uint64_t> slots_;
-  std::size_t size_ = 0;
-};
 
 void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng& rng) {
   if (!config.start_cells.empty()) return episode.reset(config.start_cells);
@@ -110,7 +64,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   std::vector<env::Rng> rngs;
   // Configurations seen, per episode: unstuck mode, and greedy with end_loops.
   const bool track_visits = config.mode == ActionMode::kUnstuck || (config.mode == ActionMode::kGreedy && config.end_loops);
-  std::vector<VisitedConfigurations> visited;
+  std::vector<env::VisitedConfigurations> visited;
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;
   // The bound and the planner are the square lattice's (issue 11); a 3D target beyond the solver gets neither.
@@ -134,7 +88,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (config.record_paths) result.path.push_back(start);
     if (track_visits) {
       visited.emplace_back();
-      visited[i].insert(episodes[i].ensemble());
+      visited[i].visit(episodes[i].ensemble(), 0);
     }
     const std::vector<std::uint8_t>& global = episodes[i].legal_mask(env::Connectivity::global());
     result.frozen = std::find(global.begin(), global.end(), 1) == global.end();
@@ -160,7 +114,11 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (config.record_paths) result.path.push_back(episode.ensemble().positions());
     if (step.terminated) result.success = true;
     if (step.terminated || step.truncated) return false;
-    if (track_visits) revisiting[i] = !visited[i].insert(episode.ensemble());
+    if (track_visits) {
+      const std::optional<int> first = visited[i].visit(episode.ensemble(), result.moves);
+      revisiting[i] = first.has_value();
+      if (first) result.loop_length = result.moves - *first;
+    }
     if (revisiting[i] && config.mode == ActionMode::kGreedy) {
       result.looped = true;
       return false;
@@ -234,6 +192,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     executed_optimal += r.optimal_moves;
     summary.stuck_episodes += r.stuck;
     summary.looped_episodes += r.looped;
+    if (r.looped) summary.longest_loop = std::max(summary.longest_loop, r.loop_length);
     summary.frozen_starts += r.frozen;
     summary.planner_starts += r.planner >= 0 || r.planner_failed;
     summary.planner_failures += r.planner_failed;
@@ -291,7 +250,7 @@ nlohmann::json to_json(const EvalSummary& s) {
     j["planner_failures"] = s.planner_failures;
   }
   if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;
-  if (s.looped_episodes) j["looped_episodes"] = s.looped_episodes;
+  if (s.looped_episodes) j["looped_episodes"] = s.looped_episodes, j["longest_loop"] = s.longest_loop;
   return j;
 }
 

@@ -55,6 +55,7 @@ struct EpisodeResult {
   int optimal_moves = 0;         ///< executed moves that were optimal (one closer to the target); with the optimum
   bool stuck = false;            ///< ended early: no locally legal action
   bool looped = false;           ///< ended early: greedy returned to a configuration (end_loops)
+  int loop_length = 0;           ///< moves since it first had that configuration (end_loops; unstuck: the last revisit's)
   bool frozen = false;           ///< the start has no legal move at all (global check): not run
   int lower_bound = -1;          ///< admissible bound from the start; -1 when not computed
   int planner = -1;              ///< the planner's moves from the start; -1 when not computed or it failed
@@ -74,6 +75,7 @@ struct EvalSummary {
   double optimal_move_share = 0;       ///< executed moves (all episodes) that were optimal (NaN without optimum)
   int stuck_episodes = 0;
   int looped_episodes = 0;
+  int longest_loop = 0;                ///< the longest loop_length of the looped episodes
   /// Starts without any legal move (possible above 11 cubes: pivot reconfiguration graphs are not
   /// connected in general). They are counted here and left out of success_rate's denominator.
   int frozen_starts = 0;
@@ -92,7 +94,8 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
 /// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
 /// radius, seed; without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
-/// planner_starts, planner_failures, lower_bound_per_cube; frozen_starts and looped_episodes when not zero.
+/// planner_starts, planner_failures, lower_bound_per_cube; frozen_starts, and looped_episodes with
+/// longest_loop, when not zero.
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace cubeswarm::ppo

@@ -50,7 +50,7 @@ const std::vector<Column>& columns() {
       CUBESWARM_COLUMN(backward_seconds), CUBESWARM_COLUMN(optimizer_seconds),
       CUBESWARM_COLUMN(flops),          CUBESWARM_COLUMN(imitation_loss),
       CUBESWARM_COLUMN(optimal_action_share), CUBESWARM_COLUMN(labelled_states),
-      CUBESWARM_COLUMN(greedy_success_rate),
+      CUBESWARM_COLUMN(greedy_success_rate), CUBESWARM_COLUMN(greedy_loop_rate),
       CUBESWARM_COLUMN(reversal_share), CUBESWARM_COLUMN(reversal_loss),
       CUBESWARM_COLUMN(greedy_revisit_share), CUBESWARM_COLUMN(greedy_policy_loss),
       CUBESWARM_COLUMN(start_random_share), CUBESWARM_COLUMN(random_growth_success),

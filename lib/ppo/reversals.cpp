@@ -9,16 +9,18 @@ namespace cubeswarm::ppo {
 
 void label_revisits(const RolloutBuffer& buffer, const env::SwarmModel& swarm, int window,
                     std::vector<std::int64_t>& revisit) {
-  revisit.assign(std::size_t(buffer.size()) * std::size_t(window), -1);
+  const std::size_t slots = std::size_t(revisit_slots(window));
+  revisit.assign(std::size_t(buffer.size()) * slots, -1);
   std::vector<graph::Cell> sorted;
-  for (int step = 1; step < buffer.n_steps(); ++step)
+  for (int step = 0; step < buffer.n_steps(); ++step)
     for (int e = 0; e < buffer.n_envs(); ++e) {
       const int i = buffer.index(step, e), n = buffer.num_cubes(i);
       const graph::Cell* now = buffer.positions(i);
       sorted.assign(now, now + n);
       std::sort(sorted.begin(), sorted.end());
-      std::int64_t* labels = revisit.data() + std::size_t(i) * std::size_t(window);
+      std::int64_t* labels = revisit.data() + std::size_t(i) * slots;
       int count = 0;
+      if (buffer.revisits[i]) labels[count++] = buffer.actions[i];
       std::optional<graph::Ensemble> ensemble;  // built once, when the first label needs it
       for (int back = 1; back <= window && back <= step; ++back) {
         if (buffer.episode_starts[buffer.index(step - back + 1, e)] != 0) break;  // the episode began after it

@@ -15,9 +15,15 @@
 
 namespace cubeswarm::ppo {
 
-/// revisit[i·window + k], k < window: the distinct actions that take sample i's configuration to one of
-/// the configurations of the `window` steps before it in the same environment and episode (the step
-/// before first: the move straight back), −1 in the remaining slots. A configuration one move away
+/// Label slots per sample: `window` for the moves back to the last `window` configurations, and one for
+/// a move back to an earlier one that ended the episode (RolloutBuffer::revisits).
+inline int revisit_slots(int window) { return window + 1; }
+
+/// revisit[i·revisit_slots(window) + k]: the distinct actions that take sample i's configuration to one
+/// of the configurations of the `window` steps before it in the same environment and episode (the step
+/// before first: the move straight back), and sample i's own action when buffer.revisits[i] says it
+/// went back to any configuration of the episode (a loop longer than the window), −1 in the remaining
+/// slots. A configuration one move away
 /// differs from the current one in one cell: its cube there moves to the missing cell, if that move is
 /// legal. Steps before the rollout's first or the episode's first are not looked at; an illegal action
 /// (nothing moved) gives no label for the step before. Only the buffer is read, so a resumed run labels

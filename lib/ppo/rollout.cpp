@@ -129,12 +129,15 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
 
     t = Clock::now();
     envs.step(&buffer.actions[buffer.index(step, 0)]);
+    std::copy_n(envs.revisited(), num_envs, &buffer.revisits[buffer.index(step, 0)]);
     if (num_greedy > 0) {
       greedy->step(greedy_actions.data());
+      std::copy_n(greedy->revisited(), num_greedy, &shadow->revisits[shadow->index(step, 0)]);
       for (int g = 0; g < num_greedy; ++g) greedy_start[g] = greedy->terminated()[g] || greedy->truncated()[g];
       for (const env::EpisodeStats& episode : greedy->finished_episodes()) {
         ++result.greedy_episodes;
         result.greedy_successes += episode.success;
+        result.greedy_loops += episode.looped;
       }
     }
     for (int e = 0; e < num_envs; ++e) episode_start[e] = envs.terminated()[e] || envs.truncated()[e];

@@ -23,6 +23,7 @@ struct RolloutResult {
   long long optimal_actions = 0;   ///< sampled actions that were optimal (with `labeller`)
   int greedy_episodes = 0;         ///< episodes of the greedy environments finished during the rollout
   double greedy_successes = 0;
+  int greedy_loops = 0;            ///< of those, the ones ended by a return to an earlier configuration
   double env_seconds = 0, forward_seconds = 0, label_seconds = 0;
   long long forward_nodes = 0;     ///< cubes passed through the network (for flop counts)
 };
@@ -36,8 +37,8 @@ struct RolloutResult {
 /// (buffer.optimal; a state without any, which training never visits, gets its legal mask, so that its
 /// imitation loss is 0). With `greedy_envs` (with or without a labeller), those environments step
 /// alongside with the policy's arg-max actions (the deployed policy, SPEC §7) in the same forward passes,
-/// and fill `greedy_buffer` [n_steps][greedy envs] with their states, masks, arg-max actions and episode
-/// starts (labelled too with a labeller): where greedy evaluation would go, for the imitation and
+/// and fill `greedy_buffer` [n_steps][greedy envs] with their states, masks, arg-max actions, episode
+/// starts and revisits (labelled too with a labeller): where greedy evaluation would go, for the imitation and
 /// reversal losses (DAgger on the deployed policy). They are not PPO samples. With `greedy_advantages`
 /// the shadow's rewards (truncations bootstrapped as above), values and the log-probabilities of its
 /// arg-max actions are stored too, and its last values and dones returned, for its own GAE

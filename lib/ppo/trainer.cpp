@@ -98,12 +98,12 @@ std::vector<std::vector<float>> whole_rollout(Communicator& ranks, const std::ve
 // curriculum's success windows depend on that order.
 std::vector<env::EpisodeStats> episodes_of_all_ranks(Communicator& ranks, const RolloutResult& rollout,
                                                      const EnvShare& share) {
-  constexpr int kFields = 7;
+  constexpr int kFields = 8;
   std::vector<double> mine;
   for (std::size_t k = 0; k < rollout.finished.size(); ++k) {
     const env::EpisodeStats& e = rollout.finished[k];
     mine.insert(mine.end(), {double(rollout.finished_steps[k]), double(share.first + e.env), e.return_, double(e.length),
-                             double(e.success), double(e.final_overlap), double(e.start_moves)});
+                             double(e.success), double(e.looped), double(e.final_overlap), double(e.start_moves)});
   }
   std::vector<std::pair<int, env::EpisodeStats>> all;  // (step, episode)
   for (const std::string& bytes : ranks.all_gather(std::string(reinterpret_cast<const char*>(mine.data()),
@@ -112,8 +112,8 @@ std::vector<env::EpisodeStats> episodes_of_all_ranks(Communicator& ranks, const 
     if (!bytes.empty()) std::memcpy(fields.data(), bytes.data(), bytes.size());  // data() of none is null
     for (std::size_t f = 0; f < fields.size(); f += kFields)
       all.push_back({int(fields[f]),
-                     {int(fields[f + 1]), fields[f + 2], int(fields[f + 3]), fields[f + 4] != 0, int(fields[f + 5]),
-                      int(fields[f + 6])}});
+                     {int(fields[f + 1]), fields[f + 2], int(fields[f + 3]), fields[f + 4] != 0, fields[f + 5] != 0,
+                      int(fields[f + 6]), int(fields[f + 7])}});
   }
   std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
     return std::make_pair(a.first, a.second.env) < std::make_pair(b.first, b.second.env);
@@ -193,14 +193,15 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   const int shadow_envs =
       revisit_rows > 0 ? int((1LL * revisit_rows * num_envs + config.batch_size - 1) / config.batch_size) : 1;
   env::VecEnv greedy_envs(targets, shadow_envs, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
-                          envs.start_distribution());
+                          config.greedy_random_starts ? env::StartDistribution::random_growth() : envs.start_distribution());
+  greedy_envs.set_end_on_revisit(config.greedy_end_loops);
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, shadow_envs, envs.max_cubes(), per_cube);
   const bool greedy_advantages = config.greedy_advantage_coef > 0;
   if (greedy_advantages) greedy_envs.set_shaping({config.shaping_coef});  // the shadow's rewards are then the rollout's
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
                                       greedy_advantages};
   std::vector<std::uint8_t> episode_start(share.count, 1);
-  const int window = config.revisit_window;
+  const int window = config.revisit_window, slots = revisit_slots(window);
   std::vector<std::int64_t> revisit;  // per rollout sample: `window` moves back to recent configurations (−1: none)
   std::vector<std::int64_t> greedy_revisit;  // the same per shadow state (with greedy_revisit_rows)
 
@@ -263,11 +264,11 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       a.sub_(a.mean()).div_(a.std() + 1e-8);
     }
     // The samples whose action went back to a recent configuration.
-    auto count_revisits = [window](const RolloutBuffer& from, const std::vector<std::int64_t>& labels_of) {
+    auto count_revisits = [slots](const RolloutBuffer& from, const std::vector<std::int64_t>& labels_of) {
       int count = 0;
       for (int i = 0; i < from.size(); ++i) {
-        const std::int64_t* labels = labels_of.data() + std::size_t(i) * window;
-        count += std::find(labels, labels + window, from.actions[i]) != labels + window;
+        const std::int64_t* labels = labels_of.data() + std::size_t(i) * slots;
+        count += std::find(labels, labels + slots, from.actions[i]) != labels + slots;
       }
       return count;
     };
@@ -321,7 +322,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         masks.clear();  // the rows' masks back to back (sizes may differ)
         optimal.clear();
         std::int64_t nodes = 0;
-        torch::Tensor actions = torch::empty({own}, torch::kInt64), revisit_actions = torch::empty({rows, window}, torch::kInt64),
+        torch::Tensor actions = torch::empty({own}, torch::kInt64), revisit_actions = torch::empty({rows, slots}, torch::kInt64),
                       old_log_prob = torch::empty({own}), returns = torch::empty({own}),
                       advantages = minibatch_advantages.index_select(0, torch::tensor(own_rows, torch::kInt64));
         // The shadow rows' arg-max moves, their log-probabilities when taken and their advantages.
@@ -337,7 +338,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           masks.insert(masks.end(), buffer.mask(i), buffer.mask(i) + per_cube * n);
           if (labeller) optimal.insert(optimal.end(), buffer.optimal(i), buffer.optimal(i) + per_cube * n);
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
-          std::copy_n(revisit.data() + std::size_t(i) * window, window, revisit_actions.data_ptr<std::int64_t>() + b * window);
+          std::copy_n(revisit.data() + std::size_t(i) * slots, slots, revisit_actions.data_ptr<std::int64_t>() + b * slots);
           old_log_prob.data_ptr<float>()[b] = buffer.log_probs[i];
           returns.data_ptr<float>()[b] = buffer.returns[i];
         }
@@ -349,8 +350,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + per_cube * n);
           if (labeller) optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + per_cube * n);
           if (revisit_rows > 0)
-            std::copy_n(greedy_revisit.data() + std::size_t(i) * window, window,
-                        revisit_actions.data_ptr<std::int64_t>() + b * window);
+            std::copy_n(greedy_revisit.data() + std::size_t(i) * slots, slots,
+                        revisit_actions.data_ptr<std::int64_t>() + b * slots);
           if (greedy_advantages) {
             greedy_actions.data_ptr<std::int64_t>()[b - own] = greedy_buffer.actions[i];
             greedy_old_log_prob.data_ptr<float>()[b - own] = greedy_buffer.log_probs[i];
@@ -483,6 +484,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.labelled_states = (summary.log.empty() ? 0 : summary.log.back().labelled_states) +
                           (labeller ? steps_per_update + (greedy_rows > 0 ? greedy_buffer.size() : 0) : 0);
     log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
+    log.greedy_loop_rate = rollout.greedy_episodes ? double(rollout.greedy_loops) / rollout.greedy_episodes : nan;
     log.seconds = seconds_before + seconds_since(run_start);
     log.steps_per_second = double(steps_per_update) / seconds_since(update_start);
     summary.flops += log.flops;
@@ -490,7 +492,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     if (config.curriculum) {
       for (const env::EpisodeStats& episode : finished) curriculum.record(episode.start_moves, episode.success);
       envs.set_start_distribution(curriculum.distribution());
-      greedy_envs.set_start_distribution(curriculum.distribution());
+      if (!config.greedy_random_starts) greedy_envs.set_start_distribution(curriculum.distribution());
     }
     log_curriculum_estimates(curriculum, log);
 
@@ -509,8 +511,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       if (labeller) std::fprintf(stderr, " | optimal moves %.0f%%", 100 * log.optimal_action_share);
       std::fprintf(stderr, " | moved back %.1f%%", 100 * log.reversal_share);
       if (revisit_rows > 0)
-        std::fprintf(stderr, " | greedy: back %.1f%%, success %.0f%% of %d", 100 * log.greedy_revisit_share,
-                     100 * log.greedy_success_rate, rollout.greedy_episodes);
+        std::fprintf(stderr, " | greedy: back %.1f%%, success %.0f%%, looped %.0f%% of %d",
+                     100 * log.greedy_revisit_share, 100 * log.greedy_success_rate, 100 * log.greedy_loop_rate,
+                     rollout.greedy_episodes);
       std::fputc('\n', stderr);
     }
     // A checkpoint holds one process's environments: none with several ranks.

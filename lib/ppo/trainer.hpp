@@ -40,6 +40,7 @@ struct UpdateLog {
   double optimal_action_share = 0;     ///< share of the rollout's sampled actions that were optimal (NaN: off)
   long long labelled_states = 0;       ///< solver-labelled states so far (training cost beside the steps)
   double greedy_success_rate = 0;      ///< episodes of the greedy shadow environment that succeeded (NaN: none)
+  double greedy_loop_rate = 0;         ///< those ended by a loop (greedy_end_loops; NaN: none finished)
   // Reversals (ppo/reversals.hpp).
   double reversal_share = 0;           ///< share of the rollout's steps that moved a cube straight back
   double greedy_revisit_share = 0;     ///< share of the shadow's arg-max steps that went back to a recent configuration (NaN: no greedy_revisit_rows)

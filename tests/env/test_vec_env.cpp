@@ -183,6 +183,65 @@ TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
   }
 }
 
+// With end_on_revisit, an episode ends exactly when it returns to a configuration of its own (cube for
+// cube, checked against a set of every configuration the episode had), truncated, marked revisited and
+// counted as looped; a batch restored from a checkpoint mid-episode remembers the configurations.
+TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
+  const int envs = 3;
+  VecEnv v(builtin_target("line"), envs, 21);
+  v.set_end_on_revisit(true);
+  v.reset();
+  std::vector<std::set<std::vector<graph::Cell>>> seen(envs);
+  for (int e = 0; e < envs; ++e) seen[e].insert(v.ensemble(e).positions());
+  Rng rng(8);
+  int loops = 0;
+  for (int t = 0; t < 400; ++t) {
+    std::vector<std::vector<graph::Cell>> next(envs);
+    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+    for (int e = 0; e < envs; ++e) {
+      graph::Ensemble after(v.ensemble(e).positions());
+      apply(after, move_of_legal_action(after, int(actions[e])));
+      next[e] = after.positions();
+    }
+    v.step(actions);
+    for (int e = 0; e < envs; ++e) {
+      const bool back = !v.terminated()[e] && seen[e].count(next[e]) > 0;
+      ASSERT_EQ(bool(v.revisited()[e]), back) << "env " << e << " step " << t;
+      if (back) {
+        ASSERT_TRUE(v.truncated()[e]);
+        ASSERT_EQ(v.final_ensemble(e).positions(), next[e]);
+        ++loops;
+      }
+      if (v.terminated()[e] || v.truncated()[e]) seen[e].clear(), next[e] = v.ensemble(e).positions();
+      seen[e].insert(next[e]);
+    }
+    for (const EpisodeStats& s : v.finished_episodes()) EXPECT_EQ(s.looped, bool(v.revisited()[s.env]));
+  }
+  EXPECT_GT(loops, 20) << "random walks on the line revisit often";
+  VecEnv restored(builtin_target("line"), envs, 1);
+  restored.set_end_on_revisit(true);
+  restored.load_state(v.save_state());
+  int restored_loops = 0;
+  for (int t = 0; t < 200; ++t) {
+    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+    v.step(actions);
+    restored.step(actions);
+    for (int e = 0; e < envs; ++e) {
+      ASSERT_EQ(restored.revisited()[e], v.revisited()[e]) << "env " << e << " step " << t;
+      ASSERT_EQ(restored.ensemble(e).positions(), v.ensemble(e).positions()) << "env " << e << " step " << t;
+      restored_loops += restored.revisited()[e];
+    }
+  }
+  EXPECT_GT(restored_loops, 5);
+  // Off (the default), the same walk never ends an episode early.
+  VecEnv plain(builtin_target("line"), envs, 21);
+  plain.reset();
+  for (int t = 0; t < 400; ++t) {
+    plain.step(random_legal_actions(plain, rng));
+    for (int e = 0; e < envs; ++e) ASSERT_EQ(plain.revisited()[e], 0);
+  }
+}
+
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {
   VecEnv v(builtin_target("line"), 2, 1);
   v.reset();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "env/moves.hpp"
 #include "env/random.hpp"
@@ -48,12 +49,14 @@ TEST(Reversals, LabelTheMoveStraightBackWithinAnEpisode) {
 
   std::vector<std::int64_t> reverse;
   label_revisits(buffer, env::pivot2d(), 1, reverse);
-  ASSERT_EQ(reverse.size(), 5u);
-  EXPECT_EQ(reverse[0], -1) << "the rollout's first step";
-  EXPECT_EQ(reverse[1], back_action);
-  EXPECT_EQ(reverse[2], env::action_of(first.cube, first.direction)) << "undoing the reversal is a reversal too";
-  EXPECT_EQ(reverse[3], -1) << "after an illegal action";
-  EXPECT_EQ(reverse[4], -1) << "an episode's first step";
+  const int slots = revisit_slots(1);
+  ASSERT_EQ(reverse.size(), 5u * slots);
+  EXPECT_EQ(reverse[0 * slots], -1) << "the rollout's first step";
+  EXPECT_EQ(reverse[1 * slots], back_action);
+  EXPECT_EQ(reverse[2 * slots], env::action_of(first.cube, first.direction)) << "undoing the reversal is a reversal too";
+  EXPECT_EQ(reverse[3 * slots], -1) << "after an illegal action";
+  EXPECT_EQ(reverse[4 * slots], -1) << "an episode's first step";
+  EXPECT_EQ(std::count(reverse.begin(), reverse.end(), -1), 5 * slots - 2) << "one label at most per step here";
 }
 
 // Longer windows, on random walks of two environments: every label leads back to one of the window's
@@ -105,20 +108,74 @@ TEST(Reversals, WindowsLabelEveryMoveBackToARecentConfiguration) {
           if (std::find(recent.begin(), recent.end(), cells) != recent.end()) expected.push_back(a);
         }
       std::vector<std::int64_t> got;
-      const std::int64_t* row = labels.data() + std::size_t(i) * window;
-      const std::int64_t* end = std::find(row, row + window, -1);  // labels first, then only −1
-      ASSERT_EQ(std::count(end, row + window, -1), row + window - end);
+      const int slots = revisit_slots(window);
+      const std::int64_t* row = labels.data() + std::size_t(i) * slots;
+      const std::int64_t* end = std::find(row, row + slots, -1);  // labels first, then only −1
+      ASSERT_EQ(std::count(end, row + slots, -1), row + slots - end);
       got.assign(row, end);
       std::sort(got.begin(), got.end());
       ASSERT_EQ(got, expected) << "step " << t << " environment " << e;
       labelled += !got.empty();
-      beyond_straight_back += int(got.size()) > int(straight_back[i] >= 0);
-      if (straight_back[i] >= 0) {
-        EXPECT_NE(std::find(got.begin(), got.end(), straight_back[i]), got.end());
+      beyond_straight_back += int(got.size()) > int(straight_back[std::size_t(i) * revisit_slots(1)] >= 0);
+      if (const std::int64_t back = straight_back[std::size_t(i) * revisit_slots(1)]; back >= 0) {
+        EXPECT_NE(std::find(got.begin(), got.end(), back), got.end());
       }
     }
   EXPECT_GT(labelled, steps / 2);
   EXPECT_GT(beyond_straight_back, 10) << "the walks must revisit configurations further back";
+}
+
+// A loop longer than the window: two cubes pivot out and back in turn, a closed walk of four moves, and
+// the buffer marks the step that closed it (RolloutBuffer::revisits, as the shadow environments that end
+// on revisits set it). With window 1 the window labels only the moves back to the previous
+// configuration; the marked step's own action is labelled too, and only the marked step changes.
+TEST(Reversals, LabelTheMoveThatClosedALongerLoop) {
+  const Ensemble start(std::vector<Cell>{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}});
+  const auto global = env::Connectivity::global();
+  auto move_to = [&](const Ensemble& from, int cube, Cell to) -> std::optional<env::Move> {
+    for (int d = 0; d < 2; ++d)
+      if (const auto m = env::legal_move(from, env::action_of(cube, d), global); m && m->to == to) return m;
+    return std::nullopt;
+  };
+  // The first such pair of moves: a out, b out, a back, b back.
+  std::vector<env::Move> walk;
+  for (const env::Move& a : env::legal_moves(start, global)) {
+    Ensemble s1 = start;
+    env::apply(s1, a);
+    for (const env::Move& b : env::legal_moves(s1, global)) {
+      if (b.cube == a.cube || !walk.empty()) continue;
+      Ensemble s2 = s1;
+      env::apply(s2, b);
+      const auto a_back = move_to(s2, a.cube, a.from);
+      if (!a_back) continue;
+      Ensemble s3 = s2;
+      env::apply(s3, *a_back);
+      if (const auto b_back = move_to(s3, b.cube, b.from)) walk = {a, b, *a_back, *b_back};
+    }
+  }
+  ASSERT_EQ(walk.size(), 4u) << "no closed walk of two cubes from the start";
+  RolloutBuffer buffer(4, 1, 5, 2);
+  std::vector<std::uint8_t> mask(10, 1);
+  Ensemble state = start;
+  for (int t = 0; t < 4; ++t) {
+    buffer.store_observation(t, state, mask.data(), t == 0);
+    buffer.actions[t] = env::action_of(walk[t].cube, walk[t].direction);
+    env::apply(state, walk[t]);
+  }
+  ASSERT_EQ(state.positions(), start.positions()) << "the walk is closed";
+  const std::size_t slots = std::size_t(revisit_slots(1));
+  std::vector<std::int64_t> unmarked, marked;
+  label_revisits(buffer, env::pivot2d(), 1, unmarked);
+  buffer.revisits[3] = 1;
+  label_revisits(buffer, env::pivot2d(), 1, marked);
+  EXPECT_TRUE(std::equal(marked.begin(), marked.begin() + 3 * slots, unmarked.begin())) << "steps 0 to 2";
+  auto row = [&](const std::vector<std::int64_t>& labels) {
+    return std::vector<std::int64_t>(labels.begin() + 3 * slots, labels.begin() + 4 * slots);
+  };
+  const std::vector<std::int64_t> before = row(unmarked), after = row(marked);
+  EXPECT_EQ(std::count(before.begin(), before.end(), buffer.actions[3]), 0) << "the closing move goes 3 steps back";
+  EXPECT_EQ(std::count(after.begin(), after.end(), buffer.actions[3]), 1);
+  EXPECT_EQ(std::count(after.begin(), after.end(), -1), std::count(before.begin(), before.end(), -1) - 1);
 }
 
 }  // namespace

@@ -137,8 +137,16 @@ TrainConfig tiny_config_with_greedy_advantages() {
   return c;
 }
 
+// Those greedy revisit rows with shadow episodes that end on loops and start from random growth.
+TrainConfig tiny_config_with_greedy_loops() {
+  TrainConfig c = tiny_config_with_greedy_revisits();
+  c.greedy_end_loops = true;
+  c.greedy_random_starts = true;
+  return c;
+}
+
 // 0: plain, 1: curriculum and demonstrations, 2: several sizes, 3: several sizes with greedy revisit rows,
-// 4: those with greedy advantages.
+// 4: those with greedy advantages, 5: those with shadow episodes that end on loops, from random starts.
 class TrainPaths : public ::testing::TestWithParam<int> {
  protected:
   TrainConfig config() const {
@@ -147,11 +155,12 @@ class TrainPaths : public ::testing::TestWithParam<int> {
       case 1: return tiny_config_with_demonstrations();
       case 2: return tiny_config_of_sizes();
       case 3: return tiny_config_with_greedy_revisits();
-      default: return tiny_config_with_greedy_advantages();
+      case 4: return tiny_config_with_greedy_advantages();
+      default: return tiny_config_with_greedy_loops();
     }
   }
 };
-INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizesGreedy, TrainPaths, ::testing::Values(0, 1, 2, 3, 4));
+INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizesGreedy, TrainPaths, ::testing::Values(0, 1, 2, 3, 4, 5));
 
 TEST_P(TrainPaths, SameSeedSameResult) {
   const std::string a = fresh_dir("seed_a"), b = fresh_dir("seed_b");
@@ -388,6 +397,48 @@ TEST(Train, GreedyAdvantagesAreSavedAndLogTheirLoss) {
   c.greedy_revisit_rows = 0;
   EXPECT_THROW(validate(c), std::invalid_argument);
   fs::remove_all(off), fs::remove_all(on);
+}
+
+// Shadow episodes that end on loops and start from random growth: off and unwritten by default; on,
+// written and read back, the shadow's loops logged (always 0 when off, some when on: an untrained
+// arg-max policy cycles), each option a different model; either without shadow rows refused.
+TEST(Train, GreedyEndLoopsAndRandomStartsAreSavedAndLogTheShadowsLoops) {
+  EXPECT_FALSE(TrainConfig{}.greedy_end_loops);
+  EXPECT_FALSE(TrainConfig{}.greedy_random_starts);
+  TrainConfig c = tiny_config_with_greedy_revisits();
+  EXPECT_FALSE(to_json(c).contains("greedy_end_loops"));
+  EXPECT_FALSE(to_json(c).contains("greedy_random_starts"));
+  const std::string off = fresh_dir("greedy_loops_off"), loops = fresh_dir("greedy_loops_on"),
+                    random = fresh_dir("greedy_loops_random");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  c.greedy_end_loops = true;
+  EXPECT_EQ(to_json(c).at("greedy_end_loops"), true);
+  const TrainSummary with = train(c, {loops, false, false, {}});
+  c.greedy_random_starts = true;
+  EXPECT_EQ(to_json(c).at("greedy_random_starts"), true);
+  train(c, {random, false, false, {}});
+  EXPECT_TRUE(load_train_config(loops).greedy_end_loops);
+  EXPECT_FALSE(load_train_config(loops).greedy_random_starts);
+  EXPECT_TRUE(load_train_config(random).greedy_random_starts);
+  EXPECT_FALSE(load_train_config(off).greedy_end_loops);
+  double looped = 0;
+  for (std::size_t i = 0; i < with.log.size(); ++i) {
+    if (std::isfinite(plain.log[i].greedy_loop_rate)) {
+      EXPECT_EQ(plain.log[i].greedy_loop_rate, 0) << "update " << i + 1;
+    }
+    if (std::isfinite(with.log[i].greedy_loop_rate)) looped += with.log[i].greedy_loop_rate;
+  }
+  EXPECT_GT(looped, 0);
+  const std::vector<UpdateLog> read = read_metrics_csv(loops + "/metrics.csv", 1 << 30);
+  EXPECT_TRUE(read.back().greedy_loop_rate == with.log.back().greedy_loop_rate ||
+              (std::isnan(read.back().greedy_loop_rate) && std::isnan(with.log.back().greedy_loop_rate)));
+  EXPECT_TRUE(parameters_differ(off, loops));
+  EXPECT_TRUE(parameters_differ(loops, random));
+  c.greedy_revisit_rows = 0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.greedy_random_starts = false;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  fs::remove_all(off), fs::remove_all(loops), fs::remove_all(random);
 }
 
 // A run killed before its first checkpoint has nothing to resume: --resume starts from the beginning and

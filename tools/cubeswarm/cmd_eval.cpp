@@ -67,7 +67,8 @@ int run_eval(int argc, char** argv) {
     for (const ppo::EpisodeResult& r : summary.results)
       full["results"].push_back({{"success", r.success}, {"moves", r.moves}, {"optimal", r.optimal},
                                  {"lower_bound", r.lower_bound}, {"planner", r.planner}, {"stuck", r.stuck},
-                                 {"looped", r.looped}, {"frozen", r.frozen}, {"globally_illegal", r.globally_illegal}});
+                                 {"looped", r.looped}, {"loop_length", r.loop_length}, {"frozen", r.frozen},
+                                 {"globally_illegal", r.globally_illegal}});
     write_file_atomically(*out, full.dump(1) + "\n");
   }
   std::cout << result.dump() << "\n";

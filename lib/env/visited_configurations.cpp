@@ -1,0 +1,69 @@
+#include "env/visited_configurations.hpp"
+
+#include <algorithm>
+
+namespace cubeswarm::env {
+namespace {
+
+std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+std::optional<int> VisitedConfigurations::visit(const graph::Ensemble& ensemble, int move) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (const graph::Cell& c : ensemble.positions()) {
+    h = mix(h ^ (std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)));
+    if (c.z != 0) h = mix(h ^ std::uint32_t(c.z));  // 2D configurations hash as they always did
+  }
+  if (h == 0) h = 1;  // 0 marks an empty slot
+  return place(h, move);
+}
+
+std::optional<int> VisitedConfigurations::place(std::uint64_t hash, int move) {
+  if (2 * (size_ + 1) > slots_.size()) {  // load factor at most 1/2; doubling, so rarely
+    std::vector<Slot> old(2 * slots_.size());
+    old.swap(slots_);
+    size_ = 0;
+    for (const Slot& s : old)
+      if (s.hash) place(s.hash, s.move);
+  }
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
+    if (slots_[i].hash == hash) return slots_[i].move;
+    if (slots_[i].hash == 0) {
+      slots_[i] = {hash, move};
+      ++size_;
+      return std::nullopt;
+    }
+  }
+}
+
+void VisitedConfigurations::clear() {
+  std::fill(slots_.begin(), slots_.end(), Slot{});  // keeps the table: no fresh memory every episode
+  size_ = 0;
+}
+
+void VisitedConfigurations::write(std::ostream& os) const {
+  os << size_;
+  for (const Slot& s : slots_)
+    if (s.hash) os << ' ' << s.hash << ' ' << s.move;
+}
+
+void VisitedConfigurations::read(std::istream& is) {
+  clear();
+  std::size_t count = 0;
+  is >> count;
+  for (std::size_t k = 0; k < count && is; ++k) {
+    std::uint64_t hash = 0;
+    int move = 0;
+    is >> hash >> move;
+    if (hash == 0) is.setstate(std::ios::failbit);
+    if (is) place(hash, move);
+  }
+}
+
+}  // namespace cubeswarm::env
