@@ -1,6 +1,7 @@
 #include "env/vec_env.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,7 +31,7 @@ VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, in
   mask_offset_.assign(num_envs + 1, 0);
   terminated_.assign(num_envs, 0);
   truncated_.assign(num_envs, 0);
-  revisited_.assign(num_envs, 0);
+  loop_lengths_.assign(num_envs, 0);
   rewards_.assign(num_envs, 0);
   visited_.resize(num_envs);
 }
@@ -84,7 +85,7 @@ void VecEnv::reset() {
   for (int e = 0; e < num_envs(); ++e) {
     start_episode(e);
     rewards_[e] = 0;
-    terminated_[e] = truncated_[e] = revisited_[e] = 0;
+    terminated_[e] = truncated_[e] = loop_lengths_[e] = 0;
   }
   write_masks();
 }
@@ -96,13 +97,14 @@ void VecEnv::step(const std::int64_t* actions) {
     const StepResult r = env.step(int(actions[e]));
     rewards_[e] = float(r.reward);
     terminated_[e] = r.terminated;
-    revisited_[e] = end_on_revisit_ && !r.terminated && !r.truncated &&
-                    visited_[e].visit(env.ensemble(), env.steps()).has_value();
-    truncated_[e] = r.truncated || revisited_[e];
+    const std::optional<int> first =
+        end_on_revisit_ && !r.terminated && !r.truncated ? visited_[e].visit(env.ensemble(), env.steps()) : std::nullopt;
+    loop_lengths_[e] = first ? env.steps() - *first : 0;
+    truncated_[e] = r.truncated || first;
     returns_[e] += r.reward;
     if (terminated_[e] || truncated_[e]) {
       finals_[e] = env.ensemble();
-      finished_.push_back({e, returns_[e], env.steps(), r.terminated, bool(revisited_[e]), r.overlap, start_moves_[e]});
+      finished_.push_back({e, returns_[e], env.steps(), r.terminated, first.has_value(), r.overlap, start_moves_[e]});
       start_episode(e);
     }
   }
@@ -163,7 +165,7 @@ void VecEnv::load_state(const std::string& text) {
       if (end_on_revisit_) visited_[e].visit(envs_[e].ensemble(), steps);
     }
     rewards_[e] = 0;
-    terminated_[e] = truncated_[e] = revisited_[e] = 0;
+    terminated_[e] = truncated_[e] = loop_lengths_[e] = 0;
   }
   write_masks();
   finished_.clear();

@@ -47,7 +47,7 @@ class VecEnv {
   void set_shaping(RewardShaping shaping);
 
   /// On: an episode that returns to a configuration it had (cube for cube) ends there, truncated, with
-  /// revisited() set for that step and the episode counted as looped. For environments stepped by an
+  /// loop_lengths() set for that step and the episode counted as looped. For environments stepped by an
   /// arg-max policy, which would repeat the cycle until S_max; takes effect at the next reset(). Off by
   /// default.
   void set_end_on_revisit(bool on);
@@ -78,8 +78,9 @@ class VecEnv {
   const float* rewards() const { return rewards_.data(); }
   const std::uint8_t* terminated() const { return terminated_.data(); }
   const std::uint8_t* truncated() const { return truncated_.data(); }
-  /// 1 where the last step returned to a configuration of the episode and ended it (set_end_on_revisit).
-  const std::uint8_t* revisited() const { return revisited_.data(); }
+  /// Where the last step returned to a configuration of the episode and ended it (set_end_on_revisit):
+  /// the moves since the episode first had it, the loop's length; 0 elsewhere.
+  const int* loop_lengths() const { return loop_lengths_.data(); }
   /// Everything the next step depends on (configurations mid-episode, step counters, returns, random
   /// streams, start distribution, each episode's start perturbation and target) as text, and its inverse
   /// for a VecEnv of the same targets and size; load_state throws std::invalid_argument on a mismatch or
@@ -109,7 +110,8 @@ class VecEnv {
   std::vector<int> start_moves_;
   bool end_on_revisit_ = false;
   std::vector<VisitedConfigurations> visited_;  // per environment, its episode's (with end_on_revisit_)
-  std::vector<std::uint8_t> masks_, terminated_, truncated_, revisited_;
+  std::vector<std::uint8_t> masks_, terminated_, truncated_;
+  std::vector<int> loop_lengths_;
   std::vector<float> rewards_;
   std::vector<EpisodeStats> finished_;
 };

@@ -11,6 +11,11 @@ void label_revisits(const RolloutBuffer& buffer, const env::SwarmModel& swarm, i
                     std::vector<std::int64_t>& revisit) {
   const std::size_t slots = std::size_t(revisit_slots(window));
   revisit.assign(std::size_t(buffer.size()) * slots, -1);
+  std::vector<std::uint8_t> on_loop(std::size_t(buffer.size()), 0);  // the moves of loops that ended episodes
+  for (int step = 0; step < buffer.n_steps(); ++step)
+    for (int e = 0; e < buffer.n_envs(); ++e)
+      for (int back = 0; back < buffer.loop_lengths[buffer.index(step, e)] && back <= step; ++back)
+        on_loop[buffer.index(step - back, e)] = 1;
   std::vector<graph::Cell> sorted;
   for (int step = 0; step < buffer.n_steps(); ++step)
     for (int e = 0; e < buffer.n_envs(); ++e) {
@@ -20,7 +25,7 @@ void label_revisits(const RolloutBuffer& buffer, const env::SwarmModel& swarm, i
       std::sort(sorted.begin(), sorted.end());
       std::int64_t* labels = revisit.data() + std::size_t(i) * slots;
       int count = 0;
-      if (buffer.revisits[i]) labels[count++] = buffer.actions[i];
+      if (on_loop[i]) labels[count++] = buffer.actions[i];
       std::optional<graph::Ensemble> ensemble;  // built once, when the first label needs it
       for (int back = 1; back <= window && back <= step; ++back) {
         if (buffer.episode_starts[buffer.index(step - back + 1, e)] != 0) break;  // the episode began after it

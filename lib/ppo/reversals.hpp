@@ -16,14 +16,15 @@
 namespace cubeswarm::ppo {
 
 /// Label slots per sample: `window` for the moves back to the last `window` configurations, and one for
-/// a move back to an earlier one that ended the episode (RolloutBuffer::revisits).
+/// its own move when that was one of a loop that ended the episode (RolloutBuffer::loop_lengths).
 inline int revisit_slots(int window) { return window + 1; }
 
 /// revisit[i·revisit_slots(window) + k]: the distinct actions that take sample i's configuration to one
 /// of the configurations of the `window` steps before it in the same environment and episode (the step
-/// before first: the move straight back), and sample i's own action when buffer.revisits[i] says it
-/// went back to any configuration of the episode (a loop longer than the window), −1 in the remaining
-/// slots. A configuration one move away
+/// before first: the move straight back), and sample i's own action when it was one of the moves of a
+/// loop that ended the episode (buffer.loop_lengths at the closing step, however long the loop; the
+/// loop's moves before the rollout's first step are not in the buffer), −1 in the remaining slots.
+/// Under the arg-max policy every move of such a loop leads back round it, so each is labelled. A configuration one move away
 /// differs from the current one in one cell: its cube there moves to the missing cell, if that move is
 /// legal. Steps before the rollout's first or the episode's first are not looked at; an illegal action
 /// (nothing moved) gives no label for the step before. Only the buffer is read, so a resumed run labels

@@ -129,10 +129,10 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
 
     t = Clock::now();
     envs.step(&buffer.actions[buffer.index(step, 0)]);
-    std::copy_n(envs.revisited(), num_envs, &buffer.revisits[buffer.index(step, 0)]);
+    std::copy_n(envs.loop_lengths(), num_envs, &buffer.loop_lengths[buffer.index(step, 0)]);
     if (num_greedy > 0) {
       greedy->step(greedy_actions.data());
-      std::copy_n(greedy->revisited(), num_greedy, &shadow->revisits[shadow->index(step, 0)]);
+      std::copy_n(greedy->loop_lengths(), num_greedy, &shadow->loop_lengths[shadow->index(step, 0)]);
       for (int g = 0; g < num_greedy; ++g) greedy_start[g] = greedy->terminated()[g] || greedy->truncated()[g];
       for (const env::EpisodeStats& episode : greedy->finished_episodes()) {
         ++result.greedy_episodes;

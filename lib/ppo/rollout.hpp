@@ -38,7 +38,7 @@ struct RolloutResult {
 /// imitation loss is 0). With `greedy_envs` (with or without a labeller), those environments step
 /// alongside with the policy's arg-max actions (the deployed policy, SPEC §7) in the same forward passes,
 /// and fill `greedy_buffer` [n_steps][greedy envs] with their states, masks, arg-max actions, episode
-/// starts and revisits (labelled too with a labeller): where greedy evaluation would go, for the imitation and
+/// starts and loop lengths (labelled too with a labeller): where greedy evaluation would go, for the imitation and
 /// reversal losses (DAgger on the deployed policy). They are not PPO samples. With `greedy_advantages`
 /// the shadow's rewards (truncations bootstrapped as above), values and the log-probabilities of its
 /// arg-max actions are stored too, and its last values and dones returned, for its own GAE

@@ -14,7 +14,7 @@ RolloutBuffer::RolloutBuffer(int n_steps, int n_envs, int max_cubes, int actions
       episode_starts(actions.size()),
       advantages(actions.size()),
       returns(actions.size()),
-      revisits(actions.size()),
+      loop_lengths(actions.size()),
       n_steps_(n_steps),
       n_envs_(n_envs),
       per_cube_(std::size_t(actions_per_cube)),

@@ -36,9 +36,10 @@ class RolloutBuffer {
   /// Flat [n_steps * n_envs] arrays, index(step, env).
   std::vector<std::int64_t> actions;
   std::vector<float> rewards, values, log_probs, episode_starts, advantages, returns;
-  /// 1 where the action took the environment back to a configuration of its episode, which ended there
-  /// (env::VecEnv::set_end_on_revisit; the greedy shadow's loops, however long).
-  std::vector<std::uint8_t> revisits;
+  /// Where the action took the environment back to a configuration of its episode, which ended there
+  /// (env::VecEnv::set_end_on_revisit; the greedy shadow's loops, however long): the loop's length, the
+  /// moves since the episode had that configuration, this one included; 0 elsewhere.
+  std::vector<int> loop_lengths;
 
  private:
   int n_steps_, n_envs_;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
 #include "env/moves.hpp"
@@ -184,17 +185,19 @@ TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
 }
 
 // With end_on_revisit, an episode ends exactly when it returns to a configuration of its own (cube for
-// cube, checked against a set of every configuration the episode had), truncated, marked revisited and
-// counted as looped; a batch restored from a checkpoint mid-episode remembers the configurations.
+// cube, checked against a map of every configuration the episode had to the move it came at), truncated,
+// with the loop's length and counted as looped; a batch restored from a checkpoint mid-episode remembers
+// the configurations.
 TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
   const int envs = 3;
   VecEnv v(builtin_target("line"), envs, 21);
   v.set_end_on_revisit(true);
   v.reset();
-  std::vector<std::set<std::vector<graph::Cell>>> seen(envs);
-  for (int e = 0; e < envs; ++e) seen[e].insert(v.ensemble(e).positions());
+  std::vector<std::map<std::vector<graph::Cell>, int>> seen(envs);  // configuration -> move it came at
+  std::vector<int> moves(envs, 0);
+  for (int e = 0; e < envs; ++e) seen[e][v.ensemble(e).positions()] = 0;
   Rng rng(8);
-  int loops = 0;
+  int loops = 0, longer_than_two = 0;
   for (int t = 0; t < 400; ++t) {
     std::vector<std::vector<graph::Cell>> next(envs);
     const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
@@ -205,19 +208,23 @@ TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
     }
     v.step(actions);
     for (int e = 0; e < envs; ++e) {
-      const bool back = !v.terminated()[e] && seen[e].count(next[e]) > 0;
-      ASSERT_EQ(bool(v.revisited()[e]), back) << "env " << e << " step " << t;
+      ++moves[e];
+      const auto earlier = seen[e].find(next[e]);
+      const bool back = !v.terminated()[e] && earlier != seen[e].end();
+      ASSERT_EQ(v.loop_lengths()[e], back ? moves[e] - earlier->second : 0) << "env " << e << " step " << t;
       if (back) {
         ASSERT_TRUE(v.truncated()[e]);
         ASSERT_EQ(v.final_ensemble(e).positions(), next[e]);
         ++loops;
+        longer_than_two += v.loop_lengths()[e] > 2;
       }
-      if (v.terminated()[e] || v.truncated()[e]) seen[e].clear(), next[e] = v.ensemble(e).positions();
-      seen[e].insert(next[e]);
+      if (v.terminated()[e] || v.truncated()[e]) seen[e].clear(), moves[e] = 0, next[e] = v.ensemble(e).positions();
+      seen[e].emplace(next[e], moves[e]);
     }
-    for (const EpisodeStats& s : v.finished_episodes()) EXPECT_EQ(s.looped, bool(v.revisited()[s.env]));
+    for (const EpisodeStats& s : v.finished_episodes()) EXPECT_EQ(s.looped, v.loop_lengths()[s.env] > 0);
   }
   EXPECT_GT(loops, 20) << "random walks on the line revisit often";
+  EXPECT_GT(longer_than_two, 0);
   VecEnv restored(builtin_target("line"), envs, 1);
   restored.set_end_on_revisit(true);
   restored.load_state(v.save_state());
@@ -227,9 +234,9 @@ TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
     v.step(actions);
     restored.step(actions);
     for (int e = 0; e < envs; ++e) {
-      ASSERT_EQ(restored.revisited()[e], v.revisited()[e]) << "env " << e << " step " << t;
+      ASSERT_EQ(restored.loop_lengths()[e], v.loop_lengths()[e]) << "env " << e << " step " << t;
       ASSERT_EQ(restored.ensemble(e).positions(), v.ensemble(e).positions()) << "env " << e << " step " << t;
-      restored_loops += restored.revisited()[e];
+      restored_loops += restored.loop_lengths()[e] > 0;
     }
   }
   EXPECT_GT(restored_loops, 5);
@@ -238,7 +245,7 @@ TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
   plain.reset();
   for (int t = 0; t < 400; ++t) {
     plain.step(random_legal_actions(plain, rng));
-    for (int e = 0; e < envs; ++e) ASSERT_EQ(plain.revisited()[e], 0);
+    for (int e = 0; e < envs; ++e) ASSERT_EQ(plain.loop_lengths()[e], 0);
   }
 }
 

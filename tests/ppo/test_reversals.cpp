@@ -126,10 +126,11 @@ TEST(Reversals, WindowsLabelEveryMoveBackToARecentConfiguration) {
 }
 
 // A loop longer than the window: two cubes pivot out and back in turn, a closed walk of four moves, and
-// the buffer marks the step that closed it (RolloutBuffer::revisits, as the shadow environments that end
-// on revisits set it). With window 1 the window labels only the moves back to the previous
-// configuration; the marked step's own action is labelled too, and only the marked step changes.
-TEST(Reversals, LabelTheMoveThatClosedALongerLoop) {
+// the buffer marks its length at the step that closed it (RolloutBuffer::loop_lengths, as the shadow
+// environments that end on revisits set it). With window 1 the window labels only the moves back to the
+// previous configuration; with the mark every move of the loop is labelled too, and nothing else changes.
+// A loop that began before the rollout's first step is labelled from the rollout's first step on.
+TEST(Reversals, LabelEveryMoveOfALoopThatEndedTheEpisode) {
   const Ensemble start(std::vector<Cell>{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}});
   const auto global = env::Connectivity::global();
   auto move_to = [&](const Ensemble& from, int cube, Cell to) -> std::optional<env::Move> {
@@ -164,18 +165,27 @@ TEST(Reversals, LabelTheMoveThatClosedALongerLoop) {
   }
   ASSERT_EQ(state.positions(), start.positions()) << "the walk is closed";
   const std::size_t slots = std::size_t(revisit_slots(1));
-  std::vector<std::int64_t> unmarked, marked;
-  label_revisits(buffer, env::pivot2d(), 1, unmarked);
-  buffer.revisits[3] = 1;
-  label_revisits(buffer, env::pivot2d(), 1, marked);
-  EXPECT_TRUE(std::equal(marked.begin(), marked.begin() + 3 * slots, unmarked.begin())) << "steps 0 to 2";
-  auto row = [&](const std::vector<std::int64_t>& labels) {
-    return std::vector<std::int64_t>(labels.begin() + 3 * slots, labels.begin() + 4 * slots);
+  auto labels_with_loop = [&](int length) {
+    std::fill(buffer.loop_lengths.begin(), buffer.loop_lengths.end(), 0);
+    buffer.loop_lengths[3] = length;
+    std::vector<std::int64_t> labels;
+    label_revisits(buffer, env::pivot2d(), 1, labels);
+    return labels;
   };
-  const std::vector<std::int64_t> before = row(unmarked), after = row(marked);
-  EXPECT_EQ(std::count(before.begin(), before.end(), buffer.actions[3]), 0) << "the closing move goes 3 steps back";
-  EXPECT_EQ(std::count(after.begin(), after.end(), buffer.actions[3]), 1);
-  EXPECT_EQ(std::count(after.begin(), after.end(), -1), std::count(before.begin(), before.end(), -1) - 1);
+  const std::vector<std::int64_t> unmarked = labels_with_loop(0), whole = labels_with_loop(4),
+                                  half = labels_with_loop(2), longer = labels_with_loop(6);
+  EXPECT_EQ(longer, whole) << "a loop begun before the rollout: labelled from its first step";
+  for (int t = 0; t < 4; ++t) {
+    auto row = [&](const std::vector<std::int64_t>& labels) {
+      return std::vector<std::int64_t>(labels.begin() + t * slots, labels.begin() + (t + 1) * slots);
+    };
+    const std::vector<std::int64_t> before = row(unmarked), loop = row(whole), second_half = row(half);
+    const std::int64_t own = buffer.actions[t];
+    EXPECT_EQ(std::count(before.begin(), before.end(), own), 0) << "step " << t << ": no move of it goes straight back";
+    EXPECT_EQ(std::count(loop.begin(), loop.end(), own), 1) << "step " << t;
+    EXPECT_EQ(std::count(loop.begin(), loop.end(), -1), std::count(before.begin(), before.end(), -1) - 1) << "step " << t;
+    EXPECT_EQ(second_half, t >= 2 ? loop : before) << "step " << t << ": a loop of 2 is the last two moves";
+  }
 }
 
 }  // namespace
