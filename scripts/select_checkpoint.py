@@ -1,0 +1,66 @@
+#!/usr/bin/python3
+"""Picks a training run's checkpoint by greedy success on validation starts, then evaluates the pick on
+the test starts: the model selection a run that keeps its checkpoints allows after the fact.
+
+Every checkpoint from update FROM on (checkpoints/update-*/model.pt, with the run's model/model.json) is
+evaluated greedily with --end-loops on EPISODES random-growth starts drawn with --seed VALIDATION (the
+sweep's test starts use the default seed 1000000, so the two sets differ); the best (ties: the later
+update) is evaluated on TEST_EPISODES starts of the default seed. Prints one JSON object and writes it to
+RUN/selection.json.
+
+usage: scripts/select_checkpoint.py RUN [--from 50] [--episodes 100] [--validation-seed 2000000]
+                                        [--test-episodes 200] [--planner-episodes 20]
+Uses build/bin/cubeswarm; CUBESWARM_BIN overrides it."""
+import argparse, glob, json, os, shutil, subprocess, sys, tempfile
+
+parser = argparse.ArgumentParser(usage=__doc__)
+parser.add_argument("run")
+parser.add_argument("--from", dest="first", type=int, default=50)
+parser.add_argument("--episodes", type=int, default=100)
+parser.add_argument("--validation-seed", type=int, default=2000000)
+parser.add_argument("--test-episodes", type=int, default=200)
+parser.add_argument("--planner-episodes", type=int, default=20)
+args = parser.parse_args()
+binary = os.environ.get("CUBESWARM_BIN", os.path.join(os.path.dirname(__file__), "..", "build", "bin", "cubeswarm"))
+
+
+def evaluate(model_dir, *options):
+    out = subprocess.run([binary, "eval", "--model", model_dir, "--end-loops", *options],
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"cubeswarm eval failed on {model_dir}: {out.stderr.strip()}")
+    return json.loads(out.stdout)
+
+
+checkpoints = sorted(glob.glob(os.path.join(args.run, "checkpoints", "update-*")))
+checkpoints = [c for c in checkpoints if int(c.rsplit("-", 1)[1]) >= args.first]
+if not checkpoints:
+    sys.exit(f"no checkpoints from update {args.first} on in {args.run}/checkpoints")
+validation = []
+with tempfile.TemporaryDirectory() as scratch:
+    # A model directory per checkpoint: the run's model.json beside the checkpoint's weights, and the
+    # run's config.json, which eval reads for the trained target.
+    def model_of(checkpoint):
+        d = os.path.join(scratch, os.path.basename(checkpoint))
+        os.makedirs(os.path.join(d, "model"), exist_ok=True)
+        shutil.copy(os.path.join(args.run, "model", "model.json"), os.path.join(d, "model", "model.json"))
+        shutil.copy(os.path.join(checkpoint, "model.pt"), os.path.join(d, "model", "model.pt"))
+        shutil.copy(os.path.join(args.run, "config.json"), os.path.join(d, "config.json"))
+        return d
+    for c in checkpoints:
+        r = evaluate(model_of(c), "--episodes", str(args.episodes), "--seed", str(args.validation_seed),
+                     "--planner-episodes", "0")
+        validation.append({"update": int(c.rsplit("-", 1)[1]), "success_rate": r["success_rate"]})
+        print(f"update {validation[-1]['update']}: {100 * r['success_rate']:.1f}% on validation starts", file=sys.stderr)
+    best = max(validation, key=lambda v: (v["success_rate"], v["update"]))
+    test = evaluate(model_of(os.path.join(args.run, "checkpoints", f"update-{best['update']:05d}")),
+                    "--episodes", str(args.test_episodes), "--planner-episodes", str(args.planner_episodes))
+result = {"run": args.run, "validation_episodes": args.episodes, "validation_seed": args.validation_seed,
+          "validation": validation, "selected_update": best["update"], "test": test}
+with open(os.path.join(args.run, "selection.json") + ".tmp", "w") as f:
+    json.dump(result, f, indent=1)
+os.replace(os.path.join(args.run, "selection.json") + ".tmp", os.path.join(args.run, "selection.json"))
+print(json.dumps({"run": args.run, "selected_update": best["update"],
+                  "validation_success": best["success_rate"], "test_success": test["success_rate"],
+                  "test_looped": test.get("looped_episodes", 0), "lower_bound_ratio": test.get("lower_bound_ratio"),
+                  "planner_ratio": test.get("planner_ratio")}))
