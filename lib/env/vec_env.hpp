@@ -48,8 +48,8 @@ class VecEnv {
 
   /// On: an episode that returns to a configuration it had (cube for cube) ends there, truncated, with
   /// loop_lengths() set for that step and the episode counted as looped. For environments stepped by an
-  /// arg-max policy, which would repeat the cycle until S_max; takes effect at the next reset(). Off by
-  /// default.
+  /// arg-max policy, which would repeat the cycle until S_max; takes effect at each environment's next
+  /// episode (set it before reset()). Off by default.
   void set_end_on_revisit(bool on);
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();

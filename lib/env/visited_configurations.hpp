@@ -22,7 +22,6 @@ class VisitedConfigurations {
   /// returns the move it was first reached at (the loop it closes is `move` minus that long).
   std::optional<int> visit(const graph::Ensemble& ensemble, int move);
   void clear();
-  std::size_t size() const { return size_; }
   /// Text form (count, then hash and move pairs) and its inverse, for checkpoints; read sets the stream's
   /// failbit on malformed input.
   void write(std::ostream& os) const;

@@ -93,8 +93,8 @@ struct TrainConfig {
   /// config.json omits it exactly when it is 0).
   double greedy_advantage_coef = 0;
   /// The shadow environments end an episode where it returns to any configuration it had (cube for cube),
-  /// as `eval --end-loops` does, and the move that closed the loop gets the revisit loss however long the
-  /// loop was (ppo/reversals.hpp; the window sees only the last revisit_window configurations). Without it
+  /// as `eval --end-loops` does, and every move of that loop gets the revisit loss however long it was
+  /// (ppo/reversals.hpp; the window sees only the last revisit_window configurations). Without it
   /// an arg-max loop longer than the window repeats unseen until S_max, and the few shadow environments
   /// meet few starts. Needs greedy_revisit_rows > 0; off by default (a saved config.json omits it when off).
   bool greedy_end_loops = false;

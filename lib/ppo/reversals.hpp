@@ -24,9 +24,9 @@ inline int revisit_slots(int window) { return window + 1; }
 /// before first: the move straight back), and sample i's own action when it was one of the moves of a
 /// loop that ended the episode (buffer.loop_lengths at the closing step, however long the loop; the
 /// loop's moves before the rollout's first step are not in the buffer), −1 in the remaining slots.
-/// Under the arg-max policy every move of such a loop leads back round it, so each is labelled. A configuration one move away
-/// differs from the current one in one cell: its cube there moves to the missing cell, if that move is
-/// legal. Steps before the rollout's first or the episode's first are not looked at; an illegal action
+/// Under the arg-max policy every move of such a loop leads back round it, so each is labelled.
+/// A configuration one move away differs from the current one in one cell: its cube there moves to the
+/// missing cell, if that move is legal. Steps before the rollout's first or the episode's first are not looked at; an illegal action
 /// (nothing moved) gives no label for the step before. Only the buffer is read, so a resumed run labels
 /// exactly as an uninterrupted one.
 void label_revisits(const RolloutBuffer& buffer, const env::SwarmModel& swarm, int window,

@@ -92,7 +92,7 @@ int run_train(int argc, char** argv) {
        {"reversal", "COEF", "weight of the loss −log(1 − π(move straight back)) on every state after a move (default 1; 0 = off)"},
        {"greedy-revisit-rows", "N", "reversal-loss rows per minibatch from greedy shadow environments: the arg-max policy's own moves back (0 = off)"},
        {"greedy-advantage", "COEF", "weight of PPO's objective on the greedy shadow rows' own arg-max moves, with the shadow's advantages (0 = off; needs --greedy-revisit-rows)"},
-       {"greedy-end-loops", "on|off", "greedy shadow episodes end where they return to a configuration they had, and that move gets the reversal loss (needs --greedy-revisit-rows)"},
+       {"greedy-end-loops", "on|off", "greedy shadow episodes end where they return to a configuration they had, and the loop's moves get the reversal loss (needs --greedy-revisit-rows)"},
        {"greedy-random-starts", "on|off", "greedy shadow episodes start from random growth, as evaluation's, not from the curriculum (needs --greedy-revisit-rows)"},
        {"revisit-window", "W", "the reversal loss also covers moves back to the episode's last W configurations (default 1: the move straight back)"},
        {"shaping", "COEF", "reward COEF·(bound before − bound after)/N per move, the bound that of cubeswarm bound (default 0 = SPEC §3's reward; pivot2d)"},
