@@ -309,6 +309,11 @@ std::vector<Target> resolve_targets(const std::string& spec, const SwarmModel& s
   return targets;
 }
 
+const Target& largest_target(const std::vector<Target>& targets) {
+  return *std::max_element(targets.begin(), targets.end(),
+                           [](const Target& a, const Target& b) { return a.size() < b.size(); });
+}
+
 std::string to_ascii(const std::vector<graph::Cell>& cells) {
   const graph::Bounds b = graph::bounds_of(cells);
   std::string out;

@@ -72,6 +72,8 @@ Target resolve_target(const std::string& name_or_file, const SwarmModel& swarm =
 /// What `train --target` takes: resolve_target's specs (one target) or a range of line sizes "line:A-B"
 /// (3 <= A <= B, at most 1000 sizes): line:A, …, line:B. Throws std::invalid_argument.
 std::vector<Target> resolve_targets(const std::string& spec, const SwarmModel& swarm = pivot2d());
+/// The target of most cubes (the first of them); `targets` must not be empty.
+const Target& largest_target(const std::vector<Target>& targets);
 
 /// The ASCII art of a set of cells (row 0 = largest y), as parse_ascii_target reads it; cells off one
 /// plane as one such block per layer from the largest z down, each headed "z = k".

@@ -40,22 +40,30 @@ void save_archive_atomically(const fs::path& path, Serialize&& serialize) {
 void write_json_file(const std::string& path, const nlohmann::json& j) { write_file_atomically(path, j.dump(2) + "\n"); }
 
 void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn::PolicyNetImpl& net,
-                     torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator) {
+                     torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator,
+                     gnn::PolicyNetImpl* selected) {
   char name[32];
   std::snprintf(name, sizeof name, "update-%05d", state.update);
   const fs::path dir = fs::path(out_dir) / "checkpoints" / name;
   fs::create_directories(dir);
-  save_archive_atomically(dir / "model.pt", [&](std::ostream& out) {
-    torch::serialize::OutputArchive archive;
-    net.save(archive);
-    archive.save_to(out);
-  });
+  auto save_weights = [](const fs::path& path, gnn::PolicyNetImpl& weights) {
+    save_archive_atomically(path, [&](std::ostream& out) {
+      torch::serialize::OutputArchive archive;
+      weights.save(archive);
+      archive.save_to(out);
+    });
+  };
+  save_weights(dir / "model.pt", net);
+  const bool has_selected = selected && state.selected_update > 0;
+  if (has_selected) save_weights(dir / "selected.pt", *selected);
   save_archive_atomically(dir / "optimizer.pt", [&](std::ostream& out) { torch::save(optimizer, out); });
   save_archive_atomically(dir / "generator.pt", [&](std::ostream& out) { torch::save(generator.get_state(), out); });
   write_file_atomically((dir / "environments.txt").string(), envs.save_state());
   write_file_atomically((dir / "curriculum.txt").string(), state.curriculum);
   write_file_atomically((dir / "greedy-environments.txt").string(), state.greedy_environments);
-  write_json_file((dir / "state.json").string(), {{"update", state.update}, {"episode_start", state.episode_start}});
+  nlohmann::json state_json = {{"update", state.update}, {"episode_start", state.episode_start}};
+  if (has_selected) state_json["selected_update"] = state.selected_update, state_json["selected_success"] = state.selected_success;
+  write_json_file((dir / "state.json").string(), state_json);
   // Written last: a checkpoint counts only once everything above is in place.
   write_file_atomically((fs::path(out_dir) / "checkpoints" / "latest").string(), std::string(name) + "\n");
 }
@@ -66,18 +74,28 @@ void remove_checkpoints(const std::string& out_dir) { fs::remove_all(fs::path(ou
 
 namespace {
 
-// state.json: {"update": u, "episode_start": [0 or 1, ...]}, read without letting a number wrap.
+// state.json: {"update": u, "episode_start": [0 or 1, ...]} (and with model selection "selected_update",
+// "selected_success"), read without letting a number wrap.
 TrainingState read_state_json(const fs::path& path) {
   const nlohmann::json j = nlohmann::json::parse(read_text(path));
   const auto bad = [&](const std::string& what) { return std::runtime_error(path.string() + ": " + what); };
   if (!j.is_object() || !j.contains("update") || !j.contains("episode_start"))
     throw bad("expected {\"update\": u, \"episode_start\": [...]}");
-  const nlohmann::json& update = j["update"];
-  if (!update.is_number_integer() || update.get<long long>() < 0 || update.get<long long>() > INT_MAX ||
-      (update.is_number_unsigned() && update.get<unsigned long long>() > INT_MAX))
-    throw bad("\"update\" must be a whole number >= 0, got " + update.dump());
+  auto count = [&](const char* key) {
+    const nlohmann::json& v = j[key];
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > INT_MAX ||
+        (v.is_number_unsigned() && v.get<unsigned long long>() > INT_MAX))
+      throw bad(std::string("\"") + key + "\" must be a whole number >= 0, got " + v.dump());
+    return v.get<int>();
+  };
   TrainingState state;
-  state.update = update.get<int>();
+  state.update = count("update");
+  if (j.contains("selected_update")) {
+    state.selected_update = count("selected_update");
+    if (!j.contains("selected_success") || !j["selected_success"].is_number())
+      throw bad("\"selected_update\" needs a number \"selected_success\"");
+    state.selected_success = j["selected_success"].get<double>();
+  }
   if (!j["episode_start"].is_array()) throw bad("\"episode_start\" must be an array of 0 and 1");
   for (const nlohmann::json& flag : j["episode_start"]) {
     if (flag != 0 && flag != 1) throw bad("\"episode_start\" must be an array of 0 and 1, holds " + flag.dump());
@@ -89,7 +107,8 @@ TrainingState read_state_json(const fs::path& path) {
 }  // namespace
 
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
-                                     torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator) {
+                                     torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator,
+                                     gnn::PolicyNetImpl* selected) {
   const fs::path root = fs::path(out_dir) / "checkpoints";
   std::string name = read_text(root / "latest");
   while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
@@ -103,11 +122,14 @@ TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetI
     if (int(state.episode_start.size()) != envs.num_envs())
       throw std::runtime_error("checkpoint " + dir.string() + " holds " + std::to_string(state.episode_start.size()) +
                                " environments, the config asks for " + std::to_string(envs.num_envs()));
-    {
+    auto load_weights = [](const fs::path& path, gnn::PolicyNetImpl& weights) {
+      if (!fs::exists(path)) throw std::runtime_error("checkpoint file missing: '" + path.string() + "'");
       torch::serialize::InputArchive archive;
-      archive.load_from((dir / "model.pt").string());
-      net.load(archive);
-    }
+      archive.load_from(path.string());
+      weights.load(archive);
+    };
+    load_weights(dir / "model.pt", net);
+    if (selected && state.selected_update > 0) load_weights(dir / "selected.pt", *selected);
     torch::load(optimizer, (dir / "optimizer.pt").string());
     torch::Tensor generator_state;
     torch::load(generator_state, (dir / "generator.pt").string());

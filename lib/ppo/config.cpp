@@ -20,7 +20,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, epis
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, shaping_coef, init_model, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, shaping_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -63,6 +63,8 @@ void validate(const TrainConfig& c) {
           "greedy_advantage_coef needs greedy_revisit_rows > 0 (the shadow rows it trains on)");
   require(!c.greedy_end_loops || c.greedy_revisit_rows > 0, "greedy_end_loops needs greedy_revisit_rows > 0");
   require(!c.greedy_random_starts || c.greedy_revisit_rows > 0, "greedy_random_starts needs greedy_revisit_rows > 0");
+  require(c.select_every >= 0, "select_every must be non-negative (0 = no model selection)");
+  require(c.select_episodes >= 1, "select_episodes must be positive");
   require(c.shaping_coef >= 0, "shaping_coef must be non-negative");
   require(c.shaping_coef == 0 || c.swarm == "pivot2d",
           "shaping_coef needs the pivot2d move bound (env/lower_bound.hpp); swarm " + c.swarm + " has none");
@@ -79,9 +81,7 @@ TrainConfig with_target_budget(TrainConfig config, const env::Target& target) {
 
 TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target>& targets) {
   if (targets.size() == 1) return with_target_budget(std::move(config), targets.front());
-  const env::Target& largest = *std::max_element(
-      targets.begin(), targets.end(), [](const env::Target& a, const env::Target& b) { return a.size() < b.size(); });
-  if (config.total_steps == 0) config.total_steps = largest.train_steps;
+  if (config.total_steps == 0) config.total_steps = env::largest_target(targets).train_steps;
   config.imitation_coef = 0, config.imitation_greedy_rows = 0;
   return config;
 }
@@ -106,6 +106,8 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (config.greedy_advantage_coef == 0) j.erase("greedy_advantage_coef");
   if (!config.greedy_end_loops) j.erase("greedy_end_loops");
   if (!config.greedy_random_starts) j.erase("greedy_random_starts");
+  if (config.select_every == 0)
+    for (const char* key : {"select_every", "select_episodes", "select_seed"}) j.erase(key);
   return j;
 }
 

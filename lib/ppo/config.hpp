@@ -102,6 +102,21 @@ struct TrainConfig {
   /// from the curriculum's distribution. Needs greedy_revisit_rows > 0; off by default (omitted when off).
   bool greedy_random_starts = false;
 
+  // --- model selection ---
+  /// > 0: every select_every updates, and after the last, the policy is evaluated as `eval --end-loops`
+  /// does (greedy, masks at the model's receptive-field radius, an episode that returns to a configuration
+  /// fails) on select_episodes random-growth starts of the largest target, drawn from select_seed; out_dir/model
+  /// is then the best of those policies (ties: the later), out_dir/last-model the final one, and
+  /// selection.json lists every validation. Greedy success swings between 0% and 96% from one checkpoint to the next
+  /// in one run (docs/SCALING.md), so the last update's policy is a draw. Training itself is unchanged: the
+  /// same steps and weights as without it. 0 = off (a saved config.json omits the three keys when off).
+  int select_every = 0;
+  int select_episodes = 200;
+  /// The validation starts' seed: episode i starts from derive_seed(select_seed, i), as evaluation's
+  /// (EvalConfig::seed), and differs from evaluation's default 1 000 000 so that the test starts are not the
+  /// ones a model was chosen on.
+  std::uint64_t select_seed = 2'000'000;
+
   // --- reward shaping ---
   /// Weight of the move bound's shaping (env/reward.hpp): every step gains
   /// shaping_coef · (LB(s) − LB(s'))/N, LB the admissible move bound, so a move that brings the bound one

@@ -20,6 +20,7 @@
 #include "gnn/orthogonal_init.hpp"
 #include "gnn/policy_net.hpp"
 #include "ppo/checkpoint.hpp"
+#include "ppo/evaluate.hpp"
 #include "ppo/communicator.hpp"
 #include "ppo/flops.hpp"
 #include "ppo/gae.hpp"
@@ -123,6 +124,13 @@ std::vector<env::EpisodeStats> episodes_of_all_ranks(Communicator& ranks, const 
   return episodes;
 }
 
+// `from`'s parameters into `to` (the same architecture).
+void copy_weights(const gnn::PolicyNetImpl& from, gnn::PolicyNetImpl& to) {
+  torch::NoGradGuard no_grad;
+  const std::vector<torch::Tensor> source = from.parameters(), destination = to.parameters();
+  for (std::size_t i = 0; i < destination.size(); ++i) destination[i].copy_(source[i]);
+}
+
 // Copies the weights of a trained run's model (DIR/model) or of a model directory into `net`; the
 // architectures (and swarms) must be equal. Throws std::invalid_argument saying which differs.
 void start_from(gnn::PolicyNetImpl& net, const std::string& dir) {
@@ -131,9 +139,34 @@ void start_from(gnn::PolicyNetImpl& net, const std::string& dir) {
   if (init->config().to_json() != net.config().to_json())
     throw std::invalid_argument("init_model " + model_dir + " is " + init->config().to_json().dump() +
                                 ", this run trains " + net.config().to_json().dump());
-  torch::NoGradGuard no_grad;
-  const std::vector<torch::Tensor> from = init->parameters(), to = net.parameters();
-  for (std::size_t i = 0; i < to.size(); ++i) to[i].copy_(from[i]);
+  copy_weights(*init, net);
+}
+
+// Greedy success of `net` on the validation starts of model selection (TrainConfig::select_every), as
+// `eval --end-loops` measures it; the network is left in training mode.
+double validation_success(gnn::PolicyNetImpl& net, const env::Target& target, const TrainConfig& config) {
+  EvalConfig eval;
+  eval.episodes = config.select_episodes;
+  eval.seed = config.select_seed;
+  eval.radius = net.receptive_radius();
+  eval.optimal = false;
+  eval.planner_episodes = 0;
+  eval.end_loops = true;
+  eval.max_steps = config.episode_steps;  // S_max as trained (0: the target's)
+  const double success = evaluate(net, target, eval).success_rate;
+  net.train();
+  return std::isnan(success) ? 0 : success;  // NaN: every start frozen
+}
+
+// selection.json: the validations of a run with model selection and the update it chose.
+nlohmann::json selection_json(const TrainSummary& summary, const TrainConfig& config, const env::Target& target) {
+  nlohmann::json validations = nlohmann::json::array();
+  for (const UpdateLog& log : summary.log)
+    if (!std::isnan(log.validation_success))
+      validations.push_back({{"update", log.update}, {"steps", log.steps}, {"success_rate", log.validation_success}});
+  return {{"target", target.name},       {"episodes", config.select_episodes}, {"seed", config.select_seed},
+          {"every", config.select_every}, {"selected_update", summary.selected_update},
+          {"selected_success", summary.selected_success}, {"validations", validations}};
 }
 
 std::string format_duration(double seconds) {
@@ -200,6 +233,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   if (greedy_advantages) greedy_envs.set_shaping({config.shaping_coef});  // the shadow's rewards are then the rollout's
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
                                       greedy_advantages};
+  // Model selection: a copy of the best weights so far on the validation starts (rank 0 evaluates).
+  const bool selects = config.select_every > 0 && writes_files;
+  gnn::PolicyNet selected = selects ? gnn::PolicyNet(config.model) : nullptr;
   std::vector<std::uint8_t> episode_start(share.count, 1);
   const int window = config.revisit_window, slots = revisit_slots(window);
   std::vector<std::int64_t> revisit;  // per rollout sample: `window` moves back to recent configurations (−1: none)
@@ -212,8 +248,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   TrainSummary summary;
   int first_update = 1;
   if (options.resume && has_checkpoint(options.out_dir)) {  // nothing to resume: from the beginning
-    const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator);
+    const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator,
+                                                       selects ? selected.get() : nullptr);
     first_update = state.update + 1;
+    summary.selected_update = state.selected_update, summary.selected_success = state.selected_success;
     if (config.curriculum) curriculum.load_state(state.curriculum);
     greedy_envs.load_state(state.greedy_environments);  // also when unused: the next checkpoint saves it
     episode_start = state.episode_start;
@@ -485,6 +523,17 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                           (labeller ? steps_per_update + (greedy_rows > 0 ? greedy_buffer.size() : 0) : 0);
     log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
     log.greedy_loop_rate = rollout.greedy_episodes ? double(rollout.greedy_loops) / rollout.greedy_episodes : nan;
+    // ---- model selection: greedy success on the validation starts; the best policy is kept (ties: the later) ----
+    log.validation_success = nan;
+    if (selects && (update % config.select_every == 0 || update == num_updates)) {
+      const auto t = Clock::now();
+      log.validation_success = validation_success(*policy.net, env::largest_target(targets), config);
+      log.validation_seconds = seconds_since(t);
+      if (summary.selected_update == 0 || log.validation_success >= summary.selected_success) {
+        copy_weights(*policy.net, *selected);
+        summary.selected_update = update, summary.selected_success = log.validation_success;
+      }
+    }
     log.seconds = seconds_before + seconds_since(run_start);
     log.steps_per_second = double(steps_per_update) / seconds_since(update_start);
     summary.flops += log.flops;
@@ -514,20 +563,30 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         std::fprintf(stderr, " | greedy: back %.1f%%, success %.0f%%, looped %.0f%% of %d",
                      100 * log.greedy_revisit_share, 100 * log.greedy_success_rate, 100 * log.greedy_loop_rate,
                      rollout.greedy_episodes);
+      if (!std::isnan(log.validation_success))
+        std::fprintf(stderr, " | validation %.1f%% (best %.1f%% at update %d)", 100 * log.validation_success,
+                     100 * summary.selected_success, summary.selected_update);
       std::fputc('\n', stderr);
     }
     // A checkpoint holds one process's environments: none with several ranks.
     const bool checkpoint = (config.checkpoint_every > 0 && update % config.checkpoint_every == 0) || update == num_updates;
     if (checkpoint && ranks.world_size() == 1)
       save_checkpoint(options.out_dir,
-                      TrainingState{update, episode_start, curriculum.save_state(), greedy_envs.save_state()},
-                      *policy.net, optimizer, envs, generator);
+                      TrainingState{update, episode_start, curriculum.save_state(), greedy_envs.save_state(),
+                                    summary.selected_update, summary.selected_success},
+                      *policy.net, optimizer, envs, generator, selects ? selected.get() : nullptr);
     if (options.on_update) options.on_update(log);
   }
 
   summary.seconds = summary.log.empty() ? 0 : summary.log.back().seconds;
   // The model last: the sweep takes its presence for a finished training.
-  if (writes_files) save_trained_model(options.out_dir, policy.net);
+  if (selects) {
+    gnn::save_model(policy.net, (fs::path(options.out_dir) / "last-model").string());
+    write_json_file(options.out_dir + "/selection.json", selection_json(summary, config, env::largest_target(targets)));
+    save_trained_model(options.out_dir, selected);
+  } else if (writes_files) {
+    save_trained_model(options.out_dir, policy.net);
+  }
   return summary;
 }
 

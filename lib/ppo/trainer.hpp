@@ -46,6 +46,9 @@ struct UpdateLog {
   double greedy_revisit_share = 0;     ///< share of the shadow's arg-max steps that went back to a recent configuration (NaN: no greedy_revisit_rows)
   double reversal_loss = 0;            ///< mean −log(1 − π(reverse | s)) over the minibatches (0: off)
   double greedy_policy_loss = 0;       ///< mean clipped objective on the shadow rows' arg-max moves (NaN: no greedy_advantage_coef)
+  // Model selection (select_every).
+  double validation_success = 0;       ///< greedy success on the validation starts (NaN: not evaluated this update)
+  double validation_seconds = 0;       ///< the time that evaluation took (included in seconds)
   // Where the time went (seconds, this update).
   double env_seconds = 0, label_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0,
          backward_seconds = 0, optimizer_seconds = 0;
@@ -65,12 +68,15 @@ struct TrainOptions {
 
 struct TrainSummary {
   std::vector<UpdateLog> log;
+  int selected_update = 0;       ///< model selection: the update whose policy is out_dir/model (0: off)
+  double selected_success = 0;   ///< its validation success
   long long steps = 0;
   double seconds = 0;
   double flops = 0;
 };
 
-/// Trains as configured; writes out_dir/{model/, config.json, metrics.csv} and checkpoints
+/// Trains as configured; writes out_dir/{model/, config.json, metrics.csv} and checkpoints (with model
+/// selection also out_dir/{last-model/, selection.json})
 /// (`cubeswarm figures --curve` draws the training curve from metrics.csv). The same config (seed, threads) gives the same result, also across a resume.
 /// Throws std::invalid_argument for a bad config and std::runtime_error on I/O failure.
 /// With several ranks: the same result as one process up to float rounding (the gradients of each

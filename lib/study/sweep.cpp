@@ -366,6 +366,12 @@ void execute_run(const SweepRun& run, bool progress) {
               {"threads", run.config.threads},
               {"train_seconds", log.empty() ? json(nullptr) : json(log.back().seconds)},
               {"labelled_states", log.empty() ? json(nullptr) : json(log.back().labelled_states)}};
+  // With model selection (select_every) the evaluated model is the update it chose.
+  if (fs::exists(run.dir + "/selection.json")) {
+    const json selection = read_json_file(run.dir + "/selection.json");
+    row["selected_update"] = selection.at("selected_update");
+    row["validation_success"] = selection.at("selected_success");
+  }
   for (std::size_t k = 0; k < grid.eval_modes.size(); ++k) {
     const json e = evaluation(policy, run, grid, grid.eval_modes[k]);
     if (k == 0) {

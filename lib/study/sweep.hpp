@@ -72,7 +72,8 @@ bool run_finished(const SweepRun& run);
 void execute_run(const SweepRun& run, bool progress);
 
 /// The rows of the finished runs, in plan order. A row has target, cubes, family, kernel, channels,
-/// variant, layers, radius, parameters, seed, steps, threads, train_seconds; for the first mode
+/// variant, layers, radius, parameters, seed, steps, threads, train_seconds, labelled_states (with model
+/// selection then selected_update and validation_success); for the first mode
 /// success_rate, moves_per_cube, optimal_moves_per_cube, optimal_ratio, globally_illegal_moves,
 /// stuck_episodes; for the others success_rate_<mode>, moves_per_cube_<mode>, optimal_ratio_<mode>;
 /// per repair m: repair_success_m<m>, repair_moves_m<m>, repair_optimal_moves_m<m>, repair_ratio_m<m>;

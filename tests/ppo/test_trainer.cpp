@@ -9,7 +9,9 @@
 #include <torch/torch.h>
 
 #include "gnn/model_io.hpp"
+#include "env/target.hpp"
 #include "ppo/checkpoint.hpp"
+#include "ppo/evaluate.hpp"
 #include "ppo/metrics.hpp"
 
 namespace cubeswarm::ppo {
@@ -439,6 +441,73 @@ TEST(Train, GreedyEndLoopsAndRandomStartsAreSavedAndLogTheShadowsLoops) {
   c.greedy_random_starts = false;
   EXPECT_THROW(validate(c), std::invalid_argument);
   fs::remove_all(off), fs::remove_all(loops), fs::remove_all(random);
+}
+
+// Model selection evaluates every select_every updates and keeps the best policy (ties: the later) as
+// model/, the final one as last-model/; the training itself is the run without it, also across a resume.
+TEST(Train, ModelSelectionKeepsTheBestValidatedPolicyAndLeavesTrainingUnchanged) {
+  TrainConfig c = tiny_config();
+  EXPECT_EQ(c.select_every, 0);
+  EXPECT_FALSE(to_json(c).contains("select_every"));
+  EXPECT_FALSE(to_json(c).contains("select_seed"));
+  const std::string off = fresh_dir("select_off"), on = fresh_dir("select_on"), interrupted = fresh_dir("select_resumed");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  c.select_every = 1;
+  c.select_episodes = 6;
+  EXPECT_EQ(to_json(c).at("select_every"), 1);
+  EXPECT_EQ(train_config_from_json(to_json(c)).select_episodes, 6);
+  const TrainSummary selected = train(c, {on, false, false, {}});
+  EXPECT_EQ(load_train_config(on).select_every, 1);
+
+  // Training unchanged: the same losses, and the final weights are the plain run's.
+  ASSERT_EQ(selected.log.size(), plain.log.size());
+  int best = 0;
+  for (std::size_t i = 0; i < plain.log.size(); ++i) {
+    EXPECT_EQ(selected.log[i].policy_loss, plain.log[i].policy_loss) << "update " << i + 1;
+    EXPECT_TRUE(std::isnan(plain.log[i].validation_success));
+    const double v = selected.log[i].validation_success;
+    ASSERT_TRUE(v >= 0 && v <= 1) << "update " << i + 1;
+    if (best == 0 || v >= selected.log[best - 1].validation_success) best = int(i) + 1;
+  }
+  const auto last = gnn::load_model(on + "/last-model")->parameters(), final_plain = parameters_of(off);
+  ASSERT_EQ(last.size(), final_plain.size());
+  for (std::size_t i = 0; i < last.size(); ++i) EXPECT_TRUE(torch::equal(last[i], final_plain[i])) << "parameter " << i;
+
+  // model/ is the policy of the best validation: evaluated again it scores what was logged.
+  EXPECT_EQ(selected.selected_update, best);
+  EXPECT_EQ(selected.selected_success, selected.log[best - 1].validation_success);
+  EvalConfig validation;
+  validation.episodes = c.select_episodes;
+  validation.seed = c.select_seed;
+  validation.end_loops = true;
+  validation.optimal = false;
+  validation.max_steps = c.episode_steps;
+  gnn::PolicyNet model = gnn::load_model(trained_model_dir(on));
+  validation.radius = model->receptive_radius();
+  EXPECT_EQ(evaluate(*model, env::resolve_target(c.target), validation).success_rate, selected.selected_success);
+  std::ifstream json_file(on + "/selection.json");
+  const nlohmann::json selection = nlohmann::json::parse(json_file);
+  EXPECT_EQ(selection.at("selected_update"), best);
+  EXPECT_EQ(selection.at("validations").size(), plain.log.size());
+  EXPECT_EQ(selection.at("validations")[1].at("success_rate"), selected.log[1].validation_success);
+  const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
+  EXPECT_NEAR(read.back().validation_success, selected.log.back().validation_success, 1e-9);
+
+  // Killed after update 3 (resumed from the checkpoint of update 2): the same selection and the same model.
+  TrainOptions crash{interrupted, false, false, [](const UpdateLog& row) {
+                       if (row.update == 3) throw std::runtime_error("simulated crash");
+                     }};
+  EXPECT_THROW(train(c, crash), std::runtime_error);
+  const TrainSummary resumed = train(c, {interrupted, true, false, {}});
+  EXPECT_EQ(resumed.selected_update, selected.selected_update);
+  EXPECT_EQ(resumed.selected_success, selected.selected_success);
+  expect_same_parameters(on, interrupted);
+
+  c.select_episodes = 0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.select_episodes = 1, c.select_every = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  for (const auto& d : {off, on, interrupted}) fs::remove_all(d);
 }
 
 // A run killed before its first checkpoint has nothing to resume: --resume starts from the beginning and

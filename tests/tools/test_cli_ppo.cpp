@@ -90,6 +90,27 @@ TEST(CliTrain, BadOptionsAreUsageErrors) {
   EXPECT_NE(run("train --help").out.find("--imitation"), std::string::npos);
 }
 
+// With --select-every the run's model/ is the best validated policy: stdout names its update, and
+// selection.json lists the validations.
+TEST(CliTrain, ModelSelectionWritesTheSelectedAndTheLastModel) {
+  const std::string& dir = trained_dir();
+  const std::string root = fs::path(dir).parent_path().string(), out = root + "/selected";
+  const Result r = run("train --config " + root + "/config.json --select-every 1 --select-episodes 4 --out " + out +
+                       " --quiet");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json result = nlohmann::json::parse(r.out);
+  const nlohmann::json selection = nlohmann::json::parse(file_text(out + "/selection.json"));
+  EXPECT_EQ(result.at("selected_update"), selection.at("selected_update"));
+  EXPECT_EQ(selection.at("validations").size(), result.at("updates"));
+  EXPECT_EQ(selection.at("episodes"), 4);
+  // The training is the one without selection: its final weights are last-model's.
+  EXPECT_EQ(file_text(out + "/last-model/model.pt"), file_text(dir + "/model/model.pt"));
+  EXPECT_TRUE(fs::exists(out + "/model/model.json"));
+  EXPECT_EQ(run("train --select-every 1 --select-episodes 0 --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("select_episodes"), std::string::npos) << stderr_text();
+  EXPECT_FALSE(fs::exists("/tmp/never"));
+}
+
 TEST(CliTrain, CurriculumAndDemonstrationsAreLoggedAndEvaluated) {
   const std::string root = ::testing::TempDir() + "cubeswarm_cli_demo_" + std::to_string(::getpid());
   fs::remove_all(root);

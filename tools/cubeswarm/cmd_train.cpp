@@ -96,6 +96,9 @@ int run_train(int argc, char** argv) {
        {"greedy-random-starts", "on|off", "greedy shadow episodes start from random growth, as evaluation's, not from the curriculum (needs --greedy-revisit-rows)"},
        {"revisit-window", "W", "the reversal loss also covers moves back to the episode's last W configurations (default 1: the move straight back)"},
        {"shaping", "COEF", "reward COEF·(bound before − bound after)/N per move, the bound that of cubeswarm bound (default 0 = SPEC §3's reward; pivot2d)"},
+       {"select-every", "K", "model selection: every K updates and at the end, greedy success (as eval --end-loops) on validation starts; model/ is the best policy, last-model/ the final one (0 = off)"},
+       {"select-episodes", "E", "validation starts of model selection (random growth of the largest target)", "200"},
+       {"select-seed", "S", "seed of the validation starts (evaluation's test starts use 1000000)", "2000000"},
        {"init", "DIR", "start from the weights of this trained run (or model directory) of the same architecture: fine-tuning"},
        {"resume", "", "continue from the latest checkpoint in --out (none yet: start from the beginning)"},
        {"ranks", "R", "data-parallel training on R processes of this machine (each --threads threads; see docs/cluster.md)"},
@@ -152,6 +155,9 @@ int run_train(int argc, char** argv) {
   if (args.has("revisit-window")) config.revisit_window = int(args.get_int("revisit-window"));
   if (args.has("shaping")) config.shaping_coef = args.get_double("shaping");
   if (args.has("init")) config.init_model = args.get("init");
+  if (args.has("select-every")) config.select_every = int(args.get_int("select-every"));
+  if (args.has("select-episodes")) config.select_episodes = int(args.get_int("select-episodes"));
+  if (args.has("select-seed")) config.select_seed = std::uint64_t(args.get_int("select-seed"));
   try {
     ppo::validate(config);
   } catch (const std::invalid_argument& e) {
@@ -179,15 +185,16 @@ int run_train(int argc, char** argv) {
   const ppo::TrainSummary summary = ppo::train(config, options);
   if (address.rank != 0) return 0;
   const ppo::UpdateLog& last = summary.log.back();
-  std::cout << nlohmann::json{{"out", options.out_dir},
-                              {"steps", summary.steps},
-                              {"seconds", summary.seconds},
-                              {"updates", last.update},
-                              {"gflop", summary.flops / 1e9},
-                              {"final_success_rate", std::isfinite(last.success_rate) ? nlohmann::json(last.success_rate)
-                                                                                      : nlohmann::json(nullptr)}}
-                   .dump()
-            << "\n";
+  nlohmann::json result = {{"out", options.out_dir},
+                           {"steps", summary.steps},
+                           {"seconds", summary.seconds},
+                           {"updates", last.update},
+                           {"gflop", summary.flops / 1e9},
+                           {"final_success_rate", std::isfinite(last.success_rate) ? nlohmann::json(last.success_rate)
+                                                                                   : nlohmann::json(nullptr)}};
+  if (summary.selected_update > 0)
+    result["selected_update"] = summary.selected_update, result["selected_validation_success"] = summary.selected_success;
+  std::cout << result.dump() << "\n";
   return 0;
 }
 
