@@ -233,8 +233,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   if (greedy_advantages) greedy_envs.set_shaping({config.shaping_coef});  // the shadow's rewards are then the rollout's
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
                                       greedy_advantages};
-  // Model selection: a copy of the best weights so far on the validation starts (rank 0 evaluates).
-  const bool selects = config.select_every > 0 && writes_files;
+  // Model selection: a copy of the best weights so far on the validation starts. Every rank evaluates
+  // (their weights are equal), so none waits at the next exchange for rank 0's evaluation.
+  const bool selects = config.select_every > 0;
   gnn::PolicyNet selected = selects ? gnn::PolicyNet(config.model) : nullptr;
   std::vector<std::uint8_t> episode_start(share.count, 1);
   const int window = config.revisit_window, slots = revisit_slots(window);
@@ -580,7 +581,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
 
   summary.seconds = summary.log.empty() ? 0 : summary.log.back().seconds;
   // The model last: the sweep takes its presence for a finished training.
-  if (selects) {
+  if (writes_files && selects) {
     gnn::save_model(policy.net, (fs::path(options.out_dir) / "last-model").string());
     write_json_file(options.out_dir + "/selection.json", selection_json(summary, config, env::largest_target(targets)));
     save_trained_model(options.out_dir, selected);

@@ -157,6 +157,24 @@ TEST(DataParallel, TwoRanksTrainWhatOneProcessTrains) {
   EXPECT_FALSE(fs::exists(dirs[0] + "/checkpoints")) << "checkpoints hold one process's environments";
 }
 
+// Every rank evaluates the validation starts (their weights are equal) and chooses the same update;
+// rank 0 writes the selected and the last model.
+TEST(DataParallel, EveryRankSelectsTheSameModel) {
+  TrainConfig config = small_config();
+  config.select_every = 1;
+  config.select_episodes = 4;
+  const std::vector<std::string> dirs{fresh_dir("select_rank0"), fresh_dir("select_rank1")};
+  const std::vector<TrainSummary> summaries = train_on_ranks(config, dirs);
+  EXPECT_GT(summaries[0].selected_update, 0);
+  EXPECT_EQ(summaries[0].selected_update, summaries[1].selected_update);
+  ASSERT_EQ(summaries[0].log.size(), summaries[1].log.size());
+  for (std::size_t u = 0; u < summaries[0].log.size(); ++u)
+    EXPECT_EQ(summaries[0].log[u].validation_success, summaries[1].log[u].validation_success) << u + 1;
+  for (const char* file : {"selection.json", "last-model/model.pt", "model/model.pt"})
+    EXPECT_TRUE(fs::exists(dirs[0] + "/" + file)) << file;
+  EXPECT_FALSE(fs::exists(dirs[1]));
+}
+
 TEST(DataParallel, UnevenSharesAndARankWithoutSamplesInSomeMinibatches) {
   // 3 environments on 2 ranks (2 + 1) and minibatches of 2: rank 1 often has no sample in one.
   TrainConfig config = small_config();
