@@ -573,17 +573,32 @@ def swarm(args):
 
 # --- A training run ------------------------------------------------------------------------------------
 
-def curve_figure(log, title):
-    """Success rate, return and episode length against steps; the share of sampled moves that were
-    optimal when the run imitated the exact optimum; the start distribution when the curriculum moved."""
+def curve_figure(log, title, selection=None):
+    """Success rate, return and episode length against steps; greedy success on the validation starts
+    with the update chosen (selection.json) when the run selected its model; the share of sampled moves
+    that were optimal when the run imitated the exact optimum; the start distribution when the curriculum
+    moved."""
     steps = log["steps"]
+    validated = [(u, s, v) for u, s, v in zip(log["update"], steps, log.get("validation_success", []))
+                 if math.isfinite(v)]
     shown = [("success_rate", "success rate", "fraction"),
              ("episode_return", "episode return", "return"),
              ("episode_length", "episode length", "steps")]
     if any(math.isfinite(v) for v in log.get("optimal_action_share", [])):
         shown.append(("optimal_action_share", "demonstrations: sampled moves that were optimal", "fraction"))
     curriculum = any(v < 1 for v in log.get("start_random_share", []))
-    fig, axes = panels(len(shown) + curriculum, title)
+    fig, axes = panels(len(shown) + bool(validated) + curriculum, title)
+    if validated:
+        ax = axes[len(shown)]
+        ax.plot([s for _, s, _ in validated], [v for _, _, v in validated], color=PALETTE[0], marker=".",
+                label="validation")
+        chosen = [(s, v) for u, s, v in validated if selection and u == selection.get("selected_update")]
+        if chosen:
+            ax.plot([s for s, _ in chosen], [v for _, v in chosen], color=PALETTE[1], marker="o", linestyle="none",
+                    label=f"chosen: update {selection['selected_update']}")
+        ax.set(title="validation starts: greedy success", ylabel="fraction")
+        steps_axis(ax)
+        rate_axis(ax)
     for ax, (column, panel_title, y_label) in zip(axes, shown):
         ax.plot(steps, log[column], color=PALETTE[0])
         ax.set(title=panel_title, ylabel=y_label)
@@ -614,7 +629,9 @@ def curve(args):
             if column not in log:
                 raise InputError(f"{run}/metrics.csv has no column {column}")
         config = read_json(os.path.join(run, "config.json"), "the run's config")
-        written.append(save(curve_figure(log, "cubeswarm training: " + str(config.get("target", run))), run,
+        selection_path = os.path.join(run, "selection.json")
+        selection = read_json(selection_path, "the run's model selection") if os.path.exists(selection_path) else None
+        written.append(save(curve_figure(log, "cubeswarm training: " + str(config.get("target", run)), selection), run,
                             "curve.svg"))
     return written
 

@@ -106,6 +106,11 @@ TEST(CliTrain, ModelSelectionWritesTheSelectedAndTheLastModel) {
   // The training is the one without selection: its final weights are last-model's.
   EXPECT_EQ(file_text(out + "/last-model/model.pt"), file_text(dir + "/model/model.pt"));
   EXPECT_TRUE(fs::exists(out + "/model/model.json"));
+  // The training curve shows the validations and marks the update chosen.
+  ASSERT_EQ(run("figures --curve " + out).status, 0) << stderr_text();
+  const std::string svg = file_text(out + "/curve.svg");
+  EXPECT_NE(svg.find("validation starts: greedy success"), std::string::npos);
+  EXPECT_NE(svg.find("chosen: update " + result.at("selected_update").dump()), std::string::npos);
   EXPECT_EQ(run("train --select-every 1 --select-episodes 0 --out /tmp/never").status, 2);
   EXPECT_NE(stderr_text().find("select_episodes"), std::string::npos) << stderr_text();
   EXPECT_FALSE(fs::exists("/tmp/never"));

@@ -29,7 +29,7 @@ int run_figures(int argc, char** argv) {
       {{"results", "FILE.json[,…]", "results.json written by cubeswarm sweep (several with --scaling)", "runs/sweep/results.json"},
        {"scaling", "", "figures against N: success, moves, moves / lower bound and / planner, training cost"},
        {"swarm", "DIR", "the decentralised runtime against N from the `cubeswarm swarm` results DIR/scale-*.json (docs/swarm.md)"},
-       {"curve", "RUN[,…]", "RUN/curve.svg (success, return, episode length, demonstrations, start distribution) from RUN/metrics.csv"},
+       {"curve", "RUN[,…]", "RUN/curve.svg (success, return, episode length, validations of model selection, demonstrations, start distribution) from RUN/metrics.csv"},
        {"zero-shot", "DIR", "with --scaling: eval results (eval --out) of models run on other sizes, *.json"},
        {"runs", "DIR", "the sweep's --out holding the run directories (default: the folder of --results)"},
        {"out", "DIR", "where the figures go", "docs/figures"},
