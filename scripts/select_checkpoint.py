@@ -6,7 +6,7 @@ Every checkpoint from update FROM on (checkpoints/update-*/model.pt, with the ru
 evaluated greedily with --end-loops on EPISODES random-growth starts drawn with --seed VALIDATION (the
 sweep's test starts use the default seed 1000000, so the two sets differ); the best (ties: the later
 update) is evaluated on TEST_EPISODES starts of the default seed. Prints one JSON object and writes it to
-RUN/selection.json.
+RUN/checkpoint-selection.json (training's own model selection, train --select-every, writes RUN/selection.json).
 
 usage: scripts/select_checkpoint.py RUN [--from 50] [--episodes 100] [--validation-seed 2000000]
                                         [--test-episodes 200] [--planner-episodes 20]
@@ -57,9 +57,9 @@ with tempfile.TemporaryDirectory() as scratch:
                     "--episodes", str(args.test_episodes), "--planner-episodes", str(args.planner_episodes))
 result = {"run": args.run, "validation_episodes": args.episodes, "validation_seed": args.validation_seed,
           "validation": validation, "selected_update": best["update"], "test": test}
-with open(os.path.join(args.run, "selection.json") + ".tmp", "w") as f:
+with open(os.path.join(args.run, "checkpoint-selection.json") + ".tmp", "w") as f:
     json.dump(result, f, indent=1)
-os.replace(os.path.join(args.run, "selection.json") + ".tmp", os.path.join(args.run, "selection.json"))
+os.replace(os.path.join(args.run, "checkpoint-selection.json") + ".tmp", os.path.join(args.run, "checkpoint-selection.json"))
 print(json.dumps({"run": args.run, "selected_update": best["update"],
                   "validation_success": best["success_rate"], "test_success": test["success_rate"],
                   "test_looped": test.get("looped_episodes", 0), "lower_bound_ratio": test.get("lower_bound_ratio"),
