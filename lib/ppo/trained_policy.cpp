@@ -1,12 +1,13 @@
 #include "ppo/trained_policy.hpp"
 
-#include <algorithm>
+#include <filesystem>
 
 #include "gnn/model_io.hpp"
 #include "gnn/policy_net.hpp"
 #include "ppo/checkpoint.hpp"
 
 namespace cubeswarm::ppo {
+namespace fs = std::filesystem;
 
 struct TrainedPolicy::Impl {
   TrainConfig config;
@@ -15,12 +16,16 @@ struct TrainedPolicy::Impl {
 };
 
 TrainedPolicy::TrainedPolicy(const std::string& dir) {
-  TrainConfig config = load_train_config(dir);
+  // A run directory, or a model directory of one (RUN/model, RUN/last-model) with the run's config.
+  fs::path model_dir(dir);
+  if (!model_dir.has_filename()) model_dir = model_dir.parent_path();  // "RUN/last-model/"
+  const bool in_run = fs::exists(model_dir / "model.json");
+  const std::string run_dir = in_run ? model_dir.parent_path().string() : dir;
+  TrainConfig config = load_train_config(run_dir.empty() ? "." : run_dir);
   // A model trained on a range of sizes opens with its largest (eval --target picks any other).
-  std::vector<env::Target> sizes = env::resolve_targets(config.target, env::swarm_model(config.swarm));
-  env::Target target = std::move(*std::max_element(
-      sizes.begin(), sizes.end(), [](const env::Target& a, const env::Target& b) { return a.size() < b.size(); }));
-  impl_ = std::make_unique<Impl>(Impl{std::move(config), std::move(target), gnn::load_model(trained_model_dir(dir))});
+  env::Target target = env::largest_target(env::resolve_targets(config.target, env::swarm_model(config.swarm)));
+  impl_ = std::make_unique<Impl>(
+      Impl{std::move(config), std::move(target), gnn::load_model(in_run ? model_dir.string() : trained_model_dir(dir))});
 }
 
 TrainedPolicy::~TrainedPolicy() = default;

@@ -15,7 +15,8 @@ namespace cubeswarm::ppo {
 
 class TrainedPolicy {
  public:
-  /// Reads dir/config.json and the model in dir/model; throws std::runtime_error or
+  /// Reads dir/config.json and the model in dir/model; or, for a model directory of a run (RUN/model,
+  /// RUN/last-model: it holds model.json), that model with RUN/config.json. Throws std::runtime_error or
   /// std::invalid_argument naming the missing or malformed file.
   explicit TrainedPolicy(const std::string& dir);
   ~TrainedPolicy();

@@ -106,6 +106,16 @@ TEST(CliTrain, ModelSelectionWritesTheSelectedAndTheLastModel) {
   // The training is the one without selection: its final weights are last-model's.
   EXPECT_EQ(file_text(out + "/last-model/model.pt"), file_text(dir + "/model/model.pt"));
   EXPECT_TRUE(fs::exists(out + "/model/model.json"));
+  // A run's model directories evaluate with the run's config: the last model as the selected one.
+  for (const char* model : {"/last-model", "/model/"}) {
+    const Result e = run("eval --model " + out + model + " --episodes 4");
+    ASSERT_EQ(e.status, 0) << model << ": " << stderr_text();
+    EXPECT_EQ(nlohmann::json::parse(e.out).at("episodes"), 4);
+  }
+  nlohmann::json of_model_dir = nlohmann::json::parse(run("eval --model " + out + "/model").out),
+                 of_run = nlohmann::json::parse(run("eval --model " + out).out);
+  of_model_dir.erase("model"), of_run.erase("model");  // the path given
+  EXPECT_EQ(of_model_dir, of_run);
   // The training curve shows the validations and marks the update chosen.
   ASSERT_EQ(run("figures --curve " + out).status, 0) << stderr_text();
   const std::string svg = file_text(out + "/curve.svg");
