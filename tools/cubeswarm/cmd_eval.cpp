@@ -24,7 +24,7 @@ int run_eval(int argc, char** argv) {
       "planner's, the first --planner-episodes starts), and counts frozen_starts (no legal move at all).",
       [] {
         std::vector<cli::Option> options = {
-            {"model", "DIR", "trained model directory"},
+            {"model", "DIR", "trained run directory, or a model directory of one (RUN/model, RUN/last-model)"},
             {"target", "NAME|FILE", "evaluate on this target instead of the model's (line:N, rect:WxH, SHAPE*k, ...)"},
             {"swarm", "NAME", "the model's swarm (default; another is refused with an error)"},
             {"planner-episodes", "K", "starts also solved by the planner, above 11 cubes", "50"},
