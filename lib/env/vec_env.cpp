@@ -49,9 +49,7 @@ void VecEnv::set_shaping(RewardShaping shaping) {
 }
 
 int VecEnv::max_cubes() const {
-  int largest = 0;
-  for (const Target& t : targets_) largest = std::max(largest, t.size());
-  return largest;
+  return largest_target(targets_).size();
 }
 
 void VecEnv::start_episode(int e) {

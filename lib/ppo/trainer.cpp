@@ -236,6 +236,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   // Model selection: a copy of the best weights so far on the validation starts. Every rank evaluates
   // (their weights are equal), so none waits at the next exchange for rank 0's evaluation.
   const bool selects = config.select_every > 0;
+  const env::Target& validation_target = env::largest_target(targets);
   gnn::PolicyNet selected = selects ? gnn::PolicyNet(config.model) : nullptr;
   std::vector<std::uint8_t> episode_start(share.count, 1);
   const int window = config.revisit_window, slots = revisit_slots(window);
@@ -528,7 +529,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.validation_success = nan;
     if (selects && (update % config.select_every == 0 || update == num_updates)) {
       const auto t = Clock::now();
-      log.validation_success = validation_success(*policy.net, env::largest_target(targets), config);
+      log.validation_success = validation_success(*policy.net, validation_target, config);
       log.validation_seconds = seconds_since(t);
       if (summary.selected_update == 0 || log.validation_success >= summary.selected_success) {
         copy_weights(*policy.net, *selected);
@@ -583,7 +584,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   // The model last: the sweep takes its presence for a finished training.
   if (writes_files && selects) {
     gnn::save_model(policy.net, (fs::path(options.out_dir) / "last-model").string());
-    write_json_file(options.out_dir + "/selection.json", selection_json(summary, config, env::largest_target(targets)));
+    write_json_file(options.out_dir + "/selection.json", selection_json(summary, config, validation_target));
     save_trained_model(options.out_dir, selected);
   } else if (writes_files) {
     save_trained_model(options.out_dir, policy.net);
