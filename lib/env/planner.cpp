@@ -114,6 +114,20 @@ Planner::Planner(Target target, PlannerOptions options)
                                 target_.swarm->name());
 }
 
+void Planner::next_move_labels(const graph::Ensemble& ensemble, const std::uint8_t* legal, std::uint8_t* out) {
+  std::fill_n(out, target_.swarm->num_actions(target_.size()), std::uint8_t(0));
+  const std::vector<Cell>& cells = ensemble.positions();
+  std::string key(reinterpret_cast<const char*>(cells.data()), cells.size() * sizeof(Cell));
+  auto known = next_move_memo_.find(key);
+  if (known == next_move_memo_.end()) {
+    const Plan p = plan(cells);
+    const int action = p.reached && !p.moves.empty() ? action_of(p.moves.front().cube, p.moves.front().direction) : -1;
+    if (next_move_memo_.size() >= (std::size_t(1) << 17)) next_move_memo_.clear();
+    known = next_move_memo_.emplace(std::move(key), action).first;
+  }
+  if (known->second >= 0 && legal[known->second]) out[known->second] = 1;
+}
+
 Plan Planner::plan(const std::vector<Cell>& cells) {
   if (cells.size() != target_.cells.size())
     throw std::invalid_argument("planner: " + std::to_string(cells.size()) + " cubes, but target '" + target_.name +

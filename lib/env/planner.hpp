@@ -18,11 +18,13 @@
 // pivot can enter, at about twice a line's cost (~N²/2 moves). Cost per walk: O(N) for the cut vertices
 // plus O(perimeter) per walking cube.
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "env/lower_bound.hpp"
 #include "env/moves.hpp"
 #include "env/target.hpp"
+#include "graph/ensemble.hpp"
 
 namespace cubeswarm::env {
 
@@ -50,6 +52,13 @@ class Planner {
   explicit Planner(Target target, PlannerOptions options = {});
   /// Throws std::invalid_argument for a wrong number of cubes or an invalid configuration.
   Plan plan(const std::vector<graph::Cell>& cells);
+  /// Demonstration labels (the format of OptimalSolver::optimal_actions): out[a] = 1 for the first move of
+  /// plan(ensemble's cells) when `legal` allows it, all A·N bytes 0 otherwise (at the target, no plan
+  /// found, or a move the local mask forbids). Replanning after every move is itself a policy; it reached
+  /// the target from 10 of 10 random-growth line:25 starts, in 132 moves on average against 138 for the
+  /// first plans (docs/SCALING.md, "The planner as demonstrator"). The planned move of the last 2^17
+  /// configurations (cube for cube) is remembered: a looping arg-max policy revisits its states.
+  void next_move_labels(const graph::Ensemble& ensemble, const std::uint8_t* legal, std::uint8_t* out);
   const Target& target() const { return target_; }
 
  private:
@@ -65,6 +74,7 @@ class Planner {
   Target target_;
   PlannerOptions options_;
   MoveLowerBound bound_;
+  std::unordered_map<std::string, int> next_move_memo_;  // cells' bytes → next_move_labels' action (−1: none)
 };
 
 }  // namespace cubeswarm::env

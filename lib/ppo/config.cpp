@@ -20,7 +20,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, epis
                                                 vf_coef, max_grad_norm, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, shaping_coef, init_model, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, shaping_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -54,6 +54,15 @@ void validate(const TrainConfig& c) {
   require(c.imitation_coef >= 0, "imitation_coef must be non-negative");
   require(c.imitation_greedy_rows >= 0, "imitation_greedy_rows must be non-negative");
   require(c.imitation_greedy_rows == 0 || c.imitation_coef > 0, "imitation_greedy_rows needs imitation_coef > 0");
+  require(c.imitation_source == "solver" || c.imitation_source == "planner" || c.imitation_source == "planner-revisits",
+          "imitation_source must be solver, planner or planner-revisits, got '" + c.imitation_source + "'");
+  const bool from_planner = c.imitation_source != "solver";
+  require(!from_planner || c.imitation_greedy_rows > 0,
+          "imitation_source " + c.imitation_source + " labels the greedy shadow's states: it needs imitation_greedy_rows > 0");
+  require(!from_planner || c.swarm == "pivot2d",
+          "imitation_source " + c.imitation_source + " needs the pivot2d planner (env/planner.hpp); swarm " + c.swarm + " has none");
+  require(c.imitation_source != "planner-revisits" || c.greedy_revisit_rows > 0,
+          "imitation_source planner-revisits labels the shadow's moves back: it needs greedy_revisit_rows > 0");
   require(c.reversal_coef >= 0, "reversal_coef must be non-negative");
   require(c.revisit_window >= 1 && c.revisit_window <= 64, "revisit_window must be from 1 to 64");
   require(c.greedy_revisit_rows >= 0, "greedy_revisit_rows must be non-negative");
@@ -75,12 +84,16 @@ void validate(const TrainConfig& c) {
 TrainConfig with_target_budget(TrainConfig config, const env::Target& target) {
   if (config.episode_steps == 0) config.episode_steps = target.max_steps;
   if (config.total_steps == 0) config.total_steps = target.train_steps;
-  if (target.size() > env::max_solver_cubes(target)) config.imitation_coef = 0, config.imitation_greedy_rows = 0;
+  if (config.imitation_source == "solver" && target.size() > env::max_solver_cubes(target))
+    config.imitation_coef = 0, config.imitation_greedy_rows = 0;
   return config;
 }
 
 TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target>& targets) {
   if (targets.size() == 1) return with_target_budget(std::move(config), targets.front());
+  if (config.imitation_source != "solver")
+    throw std::invalid_argument("invalid training config: imitation_source " + config.imitation_source +
+                                " trains on one target, not a range");
   if (config.total_steps == 0) config.total_steps = env::largest_target(targets).train_steps;
   config.imitation_coef = 0, config.imitation_greedy_rows = 0;
   return config;
@@ -106,6 +119,7 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (config.greedy_advantage_coef == 0) j.erase("greedy_advantage_coef");
   if (!config.greedy_end_loops) j.erase("greedy_end_loops");
   if (!config.greedy_random_starts) j.erase("greedy_random_starts");
+  if (config.imitation_source == "solver") j.erase("imitation_source");
   if (config.select_every == 0)
     for (const char* key : {"select_every", "select_episodes", "select_seed"}) j.erase(key);
   return j;

@@ -63,6 +63,16 @@ struct TrainConfig {
   /// deployed policy); each minibatch gets this many of its labelled states as imitation-only rows
   /// (DAgger on the states greedy evaluation visits; needs imitation_coef > 0). 0 = off.
   int imitation_greedy_rows = 0;
+  /// Who labels: "solver" (the exact optimum's moves, every state; N <= 11) or "planner" (the first move of
+  /// env::Planner's plan, any N: the shadow's states only, as the imitation_greedy_rows rows; the planner
+  /// takes ~25 ms a state at 25 cubes). With the planner the imitation loss is −log π(a_planner|s), the
+  /// mean over the shadow rows: it says which move to take where the arg-max policy goes, which the
+  /// revisit loss (which moves not to take) does not. "planner" needs imitation_greedy_rows > 0, one
+  /// target, pivot2d. "planner-revisits": the planner's label only on the shadow rows whose arg-max move
+  /// went back to one of the last revisit_window configurations (the others get no imitation loss): where
+  /// the revisit loss says which move not to take, the planner says which to take (needs
+  /// greedy_revisit_rows > 0). A saved config.json omits the key when it is "solver".
+  std::string imitation_source = "solver";
 
   // --- reversals ---
   /// Weight of the loss −log(1 − π(reverse | s)) on every rollout state whose previous move is in the
@@ -142,11 +152,13 @@ void validate(const TrainConfig& config);
 void set_swarm(TrainConfig& config, const std::string& swarm);
 
 /// `config` with the budgets left at 0 (episode_steps, total_steps) taken from `target`, and without
-/// demonstrations for targets beyond the exact solver (more than 11 cubes: imitation_coef and
-/// imitation_greedy_rows become 0), as train() runs it and writes it to config.json.
+/// solver demonstrations for targets beyond the exact solver (more than 11 cubes: imitation_coef and
+/// imitation_greedy_rows become 0 unless the planner labels), as train() runs it and writes
+/// it to config.json.
 TrainConfig with_target_budget(TrainConfig config, const env::Target& target);
 /// The same for training on several sizes at once: steps from the largest target; episode_steps stays
-/// 0 so that every size keeps its own S_max; no imitation (the labels come from one target's solver).
+/// 0 so that every size keeps its own S_max; no imitation (the labels come from one target's solver);
+/// throws std::invalid_argument when the planner labels (its labels are one target's).
 TrainConfig with_target_budget(TrainConfig config, const std::vector<env::Target>& targets);
 
 /// JSON with every field ("model" nested; "swarm" only when not pivot2d, so pivot2d's config.json stay as

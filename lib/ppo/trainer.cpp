@@ -7,11 +7,13 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <tuple>
 #include <utility>
 
 #include <torch/torch.h>
 
+#include "env/planner.hpp"
 #include "env/solver.hpp"
 #include "env/target.hpp"
 #include "env/vec_env.hpp"
@@ -209,9 +211,19 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   env::VecEnv envs(targets, share.count, config.seed, config.episode_steps,
                    config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth(), share.first);
   envs.set_shaping({config.shaping_coef});
-  // Demonstrations: the exact solver labels every rollout state with its optimal moves.
+  // Demonstrations: the exact solver labels every rollout state with its optimal moves, or the planner
+  // the shadow's states with its next move.
+  const bool planner_labels = config.imitation_coef > 0 && config.imitation_source != "solver";
+  const bool labels_on_revisits_only = planner_labels && config.imitation_source == "planner-revisits";
   const std::shared_ptr<const env::OptimalSolver> labeller =
-      config.imitation_coef > 0 ? env::cached_solver(target) : nullptr;
+      config.imitation_coef > 0 && !planner_labels ? env::cached_solver(target) : nullptr;
+  std::optional<env::Planner> planner;
+  if (planner_labels) {
+    env::PlannerOptions direct;  // a detour's first move heads for a line, not the target, and is slow
+    direct.detour = false;
+    planner.emplace(target, direct);
+  }
+  const bool labelled = labeller || planner_labels;
   ActorCritic policy{gnn::PolicyNet(config.model), config.path == "dense"};
   gnn::orthogonal_init(*policy.net, config.seed);
   if (!config.init_model.empty()) start_from(*policy.net, config.init_model);
@@ -222,7 +234,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   // and the reversal loss (greedy_revisit_rows). Their count makes a shadow state serve about as many
   // minibatches as a rollout sample; imitation alone keeps the one environment it always had.
   const int revisit_rows = config.greedy_revisit_rows;
-  const int greedy_rows = std::max(labeller ? config.imitation_greedy_rows : 0, revisit_rows);
+  const int greedy_rows = std::max(labelled ? config.imitation_greedy_rows : 0, revisit_rows);
   const int shadow_envs =
       revisit_rows > 0 ? int((1LL * revisit_rows * num_envs + config.batch_size - 1) / config.batch_size) : 1;
   env::VecEnv greedy_envs(targets, shadow_envs, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
@@ -232,7 +244,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   const bool greedy_advantages = config.greedy_advantage_coef > 0;
   if (greedy_advantages) greedy_envs.set_shaping({config.shaping_coef});  // the shadow's rewards are then the rollout's
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
-                                      greedy_advantages};
+                                      greedy_advantages, planner ? &*planner : nullptr};
   // Model selection: a copy of the best weights so far on the validation starts. Every rank evaluates
   // (their weights are equal), so none waits at the next exchange for rank 0's evaluation.
   const bool selects = config.select_every > 0;
@@ -303,13 +315,14 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       const torch::Tensor a = torch::from_blob(greedy_buffer.advantages.data(), {greedy_buffer.size()});
       a.sub_(a.mean()).div_(a.std() + 1e-8);
     }
-    // The samples whose action went back to a recent configuration.
-    auto count_revisits = [slots](const RolloutBuffer& from, const std::vector<std::int64_t>& labels_of) {
+    // Whether sample i's action went back to a recent configuration, and how many did.
+    auto went_back = [slots](const RolloutBuffer& from, const std::vector<std::int64_t>& labels_of, int i) {
+      const std::int64_t* labels = labels_of.data() + std::size_t(i) * slots;
+      return std::find(labels, labels + slots, from.actions[i]) != labels + slots;
+    };
+    auto count_revisits = [&](const RolloutBuffer& from, const std::vector<std::int64_t>& labels_of) {
       int count = 0;
-      for (int i = 0; i < from.size(); ++i) {
-        const std::int64_t* labels = labels_of.data() + std::size_t(i) * slots;
-        count += std::find(labels, labels + slots, from.actions[i]) != labels + slots;
-      }
+      for (int i = 0; i < from.size(); ++i) count += went_back(from, labels_of, i);
       return count;
     };
     label_revisits(buffer, swarm, window, revisit);
@@ -388,7 +401,11 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + n));
           masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + per_cube * n);
-          if (labeller) optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + per_cube * n);
+          if (labelled) {
+            const bool unlabelled = labels_on_revisits_only && !went_back(greedy_buffer, greedy_revisit, i);
+            const std::uint8_t* labels = unlabelled ? greedy_buffer.mask(i) : greedy_buffer.optimal(i);
+            optimal.insert(optimal.end(), labels, labels + per_cube * n);
+          }
           if (revisit_rows > 0)
             std::copy_n(greedy_revisit.data() + std::size_t(i) * slots, slots,
                         revisit_actions.data_ptr<std::int64_t>() + b * slots);
@@ -424,13 +441,15 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           const torch::Tensor value_loss = torch::mse_loss(out.value.narrow(0, 0, own), returns) * share_of_minibatch;
           const torch::Tensor entropy_loss = -dist.entropy().narrow(0, 0, own).mean() * share_of_minibatch;
           torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
-          // Imitation: raise the probability of the set of optimal moves (any shortest path will do).
+          // Imitation: raise the probability of the set of optimal moves (any shortest path will do); with
+          // the planner, of its next move, on the shadow rows alone (the mean over them).
           torch::Tensor imitation_loss;
-          if (labeller) {
+          if (labelled) {
             // One target when labelled (with_target_budget): rows of equal width, as dist.log_probs().
-            const torch::Tensor not_optimal = mask_tensor(optimal.data(), rows, per_cube * target.size()).logical_not();
-            imitation_loss =
-                -dist.log_probs().masked_fill(not_optimal, -INFINITY).logsumexp(1).mean() * share_of_minibatch;
+            const int first = labeller ? 0 : own, count = rows - first;
+            const torch::Tensor not_optimal = mask_tensor(optimal.data(), count, per_cube * target.size()).logical_not();
+            imitation_loss = -dist.log_probs().narrow(0, first, count).masked_fill(not_optimal, -INFINITY).logsumexp(1).mean() *
+                             (labeller ? share_of_minibatch : 1.0);
             loss = loss + imitation_coef * imitation_loss;
           }
           // Reversals: lower the probability of the moves back to recent configurations (rows that have
@@ -469,7 +488,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                         policy_loss.item<double>(),
                         value_loss.item<double>(),
                         entropy_loss.item<double>(),
-                        labeller ? imitation_loss.item<double>() : 0,
+                        labelled ? imitation_loss.item<double>() : 0,
                         config.reversal_coef > 0 ? reversal_loss.item<double>() : 0,
                         greedy_advantages ? greedy_policy_loss.item<double>() : 0};
           ratio_error = (ratio - 1).abs().max().item<double>();
@@ -520,9 +539,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.success_rate = log.episodes ? successes / log.episodes : nan;
     summary.steps += steps_per_update;
     log.steps = summary.steps;
-    log.optimal_action_share = labeller ? counts[1].item<double>() / double(steps_per_update) : nan;
+    const long long shadow_states = greedy_rows > 0 ? greedy_buffer.size() : 0;
+    log.optimal_action_share = labeller  ? counts[1].item<double>() / double(steps_per_update)
+                               : planner ? counts[1].item<double>() / double(shadow_states)
+                                         : nan;
     log.labelled_states = (summary.log.empty() ? 0 : summary.log.back().labelled_states) +
-                          (labeller ? steps_per_update + (greedy_rows > 0 ? greedy_buffer.size() : 0) : 0);
+                          (labeller ? steps_per_update + shadow_states : planner ? shadow_states : 0);
     log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
     log.greedy_loop_rate = rollout.greedy_episodes ? double(rollout.greedy_loops) / rollout.greedy_episodes : nan;
     // ---- model selection: greedy success on the validation starts; the best policy is kept (ties: the later) ----
@@ -560,6 +582,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                    log.explained_variance);
       if (config.curriculum) std::fprintf(stderr, " | random starts %.0f%%", 100 * log.start_random_share);
       if (labeller) std::fprintf(stderr, " | optimal moves %.0f%%", 100 * log.optimal_action_share);
+      if (planner) std::fprintf(stderr, " | greedy = planner %.0f%%", 100 * log.optimal_action_share);
       std::fprintf(stderr, " | moved back %.1f%%", 100 * log.reversal_share);
       if (revisit_rows > 0)
         std::fprintf(stderr, " | greedy: back %.1f%%, success %.0f%%, looped %.0f%% of %d",

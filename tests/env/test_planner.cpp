@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 
+#include "env/environment.hpp"
 #include "env/initial.hpp"
 #include "env/overlap.hpp"
 #include "env/solver.hpp"
@@ -84,6 +86,46 @@ TEST(Planner, LargerTargetsAreReachedLegally) {
       EXPECT_TRUE(legal_and_reaches(start, plan, target)) << name;
       EXPECT_GE(int(plan.moves.size()), bound(start).moves) << name;
     }
+  }
+}
+
+// The demonstration labels: the first move of the plan, nothing at the target or where the mask forbids
+// it, the same from the memo; and following them, replanning after every move, reaches the target.
+TEST(Planner, NextMoveLabelsAreThePlansFirstMoveAndReplanningReachesTheTarget) {
+  const Target target = resolve_target("line:14");
+  PlannerOptions direct;  // walks alone, as above 16 cubes (and quick)
+  direct.detour = false;
+  direct.search_cubes = 0;
+  Planner labels(target, direct), fresh(target, direct);
+  const int width = target.swarm->num_actions(target.size());
+  std::vector<std::uint8_t> out(width), again(width);
+  Rng rng(11);
+  for (int start = 0; start < 3; ++start) {
+    Environment env(target, 1000);
+    env.reset(random_growth(target, rng));
+    const long long first_plan = static_cast<long long>(fresh.plan(env.ensemble().positions()).moves.size());
+    long long moves = 0;
+    while (!env.done() && moves <= 2 * first_plan) {
+      const std::vector<std::uint8_t> legal = env.legal_mask();
+      labels.next_move_labels(env.ensemble(), legal.data(), out.data());
+      ASSERT_EQ(std::count(out.begin(), out.end(), 1), 1) << "start " << start << " move " << moves;
+      const int action = int(std::find(out.begin(), out.end(), 1) - out.begin());
+      const Plan plan = fresh.plan(env.ensemble().positions());
+      ASSERT_FALSE(plan.moves.empty());
+      EXPECT_EQ(action, action_of(plan.moves.front().cube, plan.moves.front().direction));
+      labels.next_move_labels(env.ensemble(), legal.data(), again.data());
+      EXPECT_EQ(again, out) << "the remembered label";
+      std::vector<std::uint8_t> forbidden = legal;
+      forbidden[action] = 0;
+      labels.next_move_labels(env.ensemble(), forbidden.data(), again.data());
+      EXPECT_EQ(std::count(again.begin(), again.end(), 1), 0) << "a label the mask forbids is dropped";
+      ASSERT_TRUE(env.step(action).legal);
+      ++moves;
+    }
+    EXPECT_TRUE(env.terminated()) << "start " << start << ": " << moves << " moves, first plan " << first_plan;
+    const std::vector<std::uint8_t> legal = env.legal_mask();
+    labels.next_move_labels(env.ensemble(), legal.data(), out.data());
+    EXPECT_EQ(std::count(out.begin(), out.end(), 1), 0) << "no move at the target";
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "env/target.hpp"
+
 namespace cubeswarm::ppo {
 namespace {
 
@@ -63,6 +65,38 @@ TEST(TrainConfig, RejectsUnknownKeysAndBadValues) {
   c = TrainConfig{};  // n_steps · num_envs beyond int (found by the fuzzer: signed overflow)
   c.n_steps = 1306452608;
   EXPECT_THROW(validate(c), std::invalid_argument);
+}
+
+// The planner as demonstrator: unwritten when "solver", kept beyond the solver's sizes, refused without
+// shadow rows, for other swarms and for a range of sizes.
+TEST(TrainConfig, ImitationSourcePlanner) {
+  TrainConfig c;
+  EXPECT_EQ(c.imitation_source, "solver");
+  EXPECT_FALSE(to_json(c).contains("imitation_source"));
+  c.imitation_source = "oracle";
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.imitation_source = "planner";
+  EXPECT_THROW(validate(c), std::invalid_argument) << "no imitation_greedy_rows";
+  c.imitation_greedy_rows = 16;
+  EXPECT_NO_THROW(validate(c));
+  EXPECT_EQ(to_json(c).at("imitation_source"), "planner");
+  EXPECT_EQ(train_config_from_json(to_json(c)).imitation_source, "planner");
+  const TrainConfig at25 = with_target_budget(c, env::resolve_target("line:25"));
+  EXPECT_DOUBLE_EQ(at25.imitation_coef, c.imitation_coef);
+  EXPECT_EQ(at25.imitation_greedy_rows, 16);
+  TrainConfig solver = c;
+  solver.imitation_source = "solver";
+  EXPECT_EQ(with_target_budget(solver, env::resolve_target("line:25")).imitation_greedy_rows, 0);
+  EXPECT_THROW(with_target_budget(c, env::resolve_targets("line:9-12")), std::invalid_argument);
+  TrainConfig revisits = c;
+  revisits.imitation_source = "planner-revisits";
+  EXPECT_THROW(validate(revisits), std::invalid_argument) << "no greedy_revisit_rows";
+  revisits.greedy_revisit_rows = 16;
+  EXPECT_NO_THROW(validate(revisits));
+  EXPECT_EQ(train_config_from_json(to_json(revisits)).imitation_source, "planner-revisits");
+  TrainConfig sliding = c;
+  set_swarm(sliding, "slide2d");
+  EXPECT_THROW(validate(sliding), std::invalid_argument);
 }
 
 // Numbers that do not fit their field used to be read as other numbers (tests/fuzz/regressions/train_config).

@@ -265,6 +265,60 @@ TEST(Train, ImitationIsOffBeyondTheSolver) {
   fs::remove(shape);
 }
 
+// Beyond the solver the planner labels the shadow's states: its imitation loss is logged and changes
+// the model, the labelled states are the shadow's, and a resumed run continues exactly (the labels are a
+// function of the state alone).
+TEST(Train, PlannerImitationLabelsTheShadowsStatesBeyondTheSolver) {
+  TrainConfig c = tiny_config_with_demonstrations();
+  c.target = "line:17";  // above 16 cubes the planner walks alone, without its A* (quick)
+  c.imitation_source = "planner";
+  const std::string dir = fresh_dir("planner_imitation"), without = fresh_dir("planner_imitation_off"),
+                    interrupted = fresh_dir("planner_imitation_resumed");
+  const TrainSummary with = train(c, {dir, false, false, {}});
+  const TrainConfig resolved = load_train_config(dir);
+  EXPECT_EQ(resolved.imitation_source, "planner");
+  EXPECT_DOUBLE_EQ(resolved.imitation_coef, 1);
+  EXPECT_EQ(resolved.imitation_greedy_rows, 4);
+  for (const UpdateLog& row : with.log) {
+    EXPECT_GT(row.imitation_loss, 0) << "update " << row.update;
+    EXPECT_TRUE(std::isfinite(row.imitation_loss)) << "update " << row.update;
+    EXPECT_GE(row.optimal_action_share, 0);
+    EXPECT_LE(row.optimal_action_share, 1);
+    EXPECT_EQ(row.labelled_states, row.update * c.n_steps) << "one shadow environment's states, not the rollout's";
+  }
+  c.imitation_source = "solver";  // beyond the solver: no demonstrations
+  const TrainSummary plain = train(c, {without, false, false, {}});
+  EXPECT_EQ(plain.log.back().labelled_states, 0);
+  EXPECT_TRUE(parameters_differ(dir, without));
+  c.imitation_source = "planner";
+  TrainOptions crash{interrupted, false, false, [](const UpdateLog& row) {
+                       if (row.update == 3) throw std::runtime_error("simulated crash");
+                     }};
+  EXPECT_THROW(train(c, crash), std::runtime_error);
+  const TrainSummary resumed = train(c, {interrupted, true, false, {}});
+  ASSERT_EQ(resumed.log.size(), with.log.size());
+  for (std::size_t i = 0; i < with.log.size(); ++i)
+    EXPECT_FLOAT_EQ(float(resumed.log[i].imitation_loss), float(with.log[i].imitation_loss)) << "update " << i + 1;
+  expect_same_parameters(dir, interrupted);
+  // Labels only where the shadow moved back: no loss in an update without a move back, some with them.
+  const std::string revisits = fresh_dir("planner_revisits");
+  c.greedy_revisit_rows = 4;
+  c.revisit_window = 8;
+  c.imitation_source = "planner-revisits";
+  const TrainSummary on_revisits = train(c, {revisits, false, false, {}});
+  double most = 0;
+  for (const UpdateLog& row : on_revisits.log) {
+    EXPECT_GE(row.imitation_loss, -1e-6) << "update " << row.update;  // −log of a sum that is 1 up to rounding
+    if (row.greedy_revisit_share == 0) EXPECT_NEAR(row.imitation_loss, 0, 1e-6) << "update " << row.update;
+    most = std::max(most, row.imitation_loss);
+  }
+  EXPECT_GT(most, 1e-3) << "no shadow row that moved back got the planner's label";
+  fs::remove_all(revisits);
+  c.target = "line:9-17";
+  EXPECT_THROW(train(c, {fresh_dir("planner_range"), false, false, {}}), std::invalid_argument);
+  for (const auto& d : {dir, without, interrupted}) fs::remove_all(d);
+}
+
 TEST(Train, SeveralSizesResolveWithoutImitationAndEachSizeItsOwnLimit) {
   const std::string dir = fresh_dir("sizes");
   TrainConfig c = tiny_config_of_sizes();

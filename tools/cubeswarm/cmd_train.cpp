@@ -85,7 +85,8 @@ int run_train(int argc, char** argv) {
        {"threads", "N", "intra-op threads"},
        {"n-steps", "N", "rollout length per environment (steps per update = n-steps × envs)"},
        {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
-       {"imitation", "COEF", "weight of the imitation loss on solver-labelled states (0 = off; N <= 11)"},
+       {"imitation", "COEF", "weight of the imitation loss on labelled states (0 = off; N <= 11 with the solver)"},
+       {"imitation-source", "solver|planner|planner-revisits", "who labels: the exact solver (every state, N <= 11) or the planner's next move (the greedy shadow's states, any N; needs --greedy-rows; planner-revisits: only where the shadow moved back, needs --greedy-revisit-rows)", "solver"},
        {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
        {"anneal-lr", "on|off", "learning rate falls linearly to 0 over the run"},
        {"greedy-rows", "N", "imitation rows per minibatch from a greedy shadow environment (0 = off)"},
@@ -149,6 +150,7 @@ int run_train(int argc, char** argv) {
   on_off("greedy-random-starts", config.greedy_random_starts);
   if (args.has("imitation")) config.imitation_coef = args.get_double("imitation");
   if (args.has("greedy-rows")) config.imitation_greedy_rows = int(args.get_int("greedy-rows"));
+  if (args.has("imitation-source")) config.imitation_source = args.get("imitation-source");
   if (args.has("reversal")) config.reversal_coef = args.get_double("reversal");
   if (args.has("greedy-revisit-rows")) config.greedy_revisit_rows = int(args.get_int("greedy-revisit-rows"));
   if (args.has("greedy-advantage")) config.greedy_advantage_coef = args.get_double("greedy-advantage");
