@@ -58,6 +58,9 @@ GlooCommunicator::GlooCommunicator(const RankAddress& address) : group_(std::mak
     else
       options->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
     group_->gloo = c10::make_intrusive<c10d::ProcessGroupGloo>(group_->store, address.rank, address.world_size, options);
+    // No rank returns before every rank has joined: one that leaves at once (say, refusing its config)
+    // closed its connections while another was still making them, which failed that one's join.
+    group_->gloo->barrier()->wait();
   } catch (const std::exception& e) {
     throw std::runtime_error("rank " + std::to_string(address.rank) + " of " + std::to_string(address.world_size) +
                              ": could not join the other ranks at " + where + ": " + first_line(e.what()));
