@@ -15,7 +15,6 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   torch::NoGradGuard no_grad;
   policy.net->eval();
   const env::OptimalSolver* labeller = demonstrations.labeller;
-  env::Planner* planner = demonstrations.planner;
   env::VecEnv* greedy = demonstrations.greedy_envs;
   RolloutBuffer* shadow = demonstrations.greedy_buffer;
   const int num_envs = envs.num_envs(), num_greedy = greedy ? greedy->num_envs() : 0;
@@ -26,7 +25,6 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   std::vector<const graph::Ensemble*> current(num_envs + num_greedy), finals;
   std::vector<std::uint8_t> masks;  // both kinds of environment's masks side by side (with greedy rows)
   std::vector<std::int64_t> greedy_actions(num_greedy);
-  std::vector<std::uint8_t> greedy_labelled(num_greedy);
   // The shadow's episode starts as this rollout sees them (a step's start is the previous step's end):
   // label_revisits never looks before a rollout's first step, so nothing needs to carry over.
   std::vector<std::uint8_t> greedy_start(num_greedy, 1);
@@ -74,22 +72,16 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     }
     result.env_seconds += seconds_since(t);
 
-    if (labeller || planner) {
+    if (labeller) {
       t = Clock::now();
-      // Whether the state got a label; one without gets its legal mask (imitation loss 0).
       auto label = [&](const env::VecEnv& from, int e, std::uint8_t* optimal) {
         const int width = from.num_actions(e);
-        if (labeller)
-          labeller->optimal_actions(from.ensemble(e), from.mask(e), optimal);
-        else
-          planner->next_move_labels(from.ensemble(e), from.mask(e), optimal);
-        if (std::find(optimal, optimal + width, std::uint8_t(1)) != optimal + width) return true;
-        std::copy(from.mask(e), from.mask(e) + width, optimal);
-        return false;
+        labeller->optimal_actions(from.ensemble(e), from.mask(e), optimal);
+        if (std::find(optimal, optimal + width, std::uint8_t(1)) == optimal + width)
+          std::copy(from.mask(e), from.mask(e) + width, optimal);
       };
-      if (labeller)
-        for (int e = 0; e < num_envs; ++e) label(envs, e, buffer.optimal(buffer.index(step, e)));
-      for (int g = 0; g < num_greedy; ++g) greedy_labelled[g] = label(*greedy, g, shadow->optimal(shadow->index(step, g)));
+      for (int e = 0; e < num_envs; ++e) label(envs, e, buffer.optimal(buffer.index(step, e)));
+      for (int g = 0; g < num_greedy; ++g) label(*greedy, g, shadow->optimal(shadow->index(step, g)));
       result.label_seconds += seconds_since(t);
     }
 
@@ -123,11 +115,6 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       std::copy(modes.data_ptr<std::int64_t>() + num_envs, modes.data_ptr<std::int64_t>() + num_envs + num_greedy,
                 greedy_actions.begin());
       std::copy(greedy_actions.begin(), greedy_actions.end(), &shadow->actions[shadow->index(step, 0)]);
-      if (planner)
-        for (int g = 0; g < num_greedy; ++g) {
-          const int i = shadow->index(step, g);
-          result.optimal_actions += greedy_labelled[g] && shadow->optimal(i)[shadow->actions[i]];
-        }
       if (demonstrations.greedy_advantages) {
         const torch::Tensor greedy_log_prob = dist.log_prob(modes).to(torch::kFloat).contiguous();
         for (int g = 0; g < num_greedy; ++g) {

@@ -6,7 +6,6 @@
 
 #include <ATen/core/Generator.h>
 
-#include "env/planner.hpp"
 #include "env/solver.hpp"
 #include "env/vec_env.hpp"
 #include "ppo/actor_critic.hpp"
@@ -21,8 +20,7 @@ struct RolloutResult {
   std::vector<float> greedy_last_values, greedy_last_dones;  ///< the same for the shadow (with greedy_advantages)
   std::vector<env::EpisodeStats> finished;  ///< episodes finished during the rollout, in order
   std::vector<int> finished_steps;  ///< the rollout step each of them finished in
-  long long optimal_actions = 0;   ///< sampled actions that were optimal (with `labeller`); the shadow's
-                                   ///< arg-max actions that were the planner's (with `planner`)
+  long long optimal_actions = 0;   ///< sampled actions that were optimal (with `labeller`)
   int greedy_episodes = 0;         ///< episodes of the greedy environments finished during the rollout
   double greedy_successes = 0;
   int greedy_loops = 0;            ///< of those, the ones ended by a return to an earlier configuration
@@ -45,14 +43,11 @@ struct RolloutResult {
 /// the shadow's rewards (truncations bootstrapped as above), values and the log-probabilities of its
 /// arg-max actions are stored too, and its last values and dones returned, for its own GAE
 /// (TrainConfig::greedy_advantage_coef).
-/// With a `planner` instead of a labeller (TrainConfig::imitation_source "planner…"), only the shadow's
-/// states are labelled, with the planner's next move (env::Planner::next_move_labels).
 struct Demonstrations {
   const env::OptimalSolver* labeller = nullptr;
   env::VecEnv* greedy_envs = nullptr;
   RolloutBuffer* greedy_buffer = nullptr;
   bool greedy_advantages = false;
-  env::Planner* planner = nullptr;
 };
 /// Data-parallel rollouts (ppo/communicator.hpp): `envs` are environments [share.first, share.first +
 /// share.count) of share.total, and their actions are those one process stepping all of them would

@@ -244,7 +244,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   const bool greedy_advantages = config.greedy_advantage_coef > 0;
   if (greedy_advantages) greedy_envs.set_shaping({config.shaping_coef});  // the shadow's rewards are then the rollout's
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
-                                      greedy_advantages, planner ? &*planner : nullptr};
+                                      greedy_advantages};
   // Model selection: a copy of the best weights so far on the validation starts. Every rank evaluates
   // (their weights are equal), so none waits at the next exchange for rank 0's evaluation.
   const bool selects = config.select_every > 0;
@@ -332,6 +332,30 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       label_revisits(greedy_buffer, swarm, window, greedy_revisit);
       log.greedy_revisit_share = double(count_revisits(greedy_buffer, greedy_revisit)) / greedy_buffer.size();
     }
+    // The planner's labels of the shadow's states (of those that moved back, with planner-revisits), once
+    // the moves back are known; the others get their legal mask (no imitation loss). `agreed`: labelled
+    // states whose arg-max move was the planner's.
+    long long planner_labelled = 0, agreed = 0;
+    if (planner) {
+      const auto t = Clock::now();
+      for (int i = 0; i < greedy_buffer.size(); ++i) {
+        const int width = per_cube * greedy_buffer.num_cubes(i);
+        std::uint8_t* labels = greedy_buffer.optimal(i);
+        const bool labelled_here = !labels_on_revisits_only || went_back(greedy_buffer, greedy_revisit, i);
+        if (labelled_here) {
+          const graph::Ensemble state(std::vector<graph::Cell>(greedy_buffer.positions(i),
+                                                               greedy_buffer.positions(i) + greedy_buffer.num_cubes(i)));
+          planner->next_move_labels(state, greedy_buffer.mask(i), labels);
+        }
+        if (labelled_here && std::find(labels, labels + width, std::uint8_t(1)) != labels + width) {
+          ++planner_labelled;
+          agreed += labels[greedy_buffer.actions[i]];
+        } else {
+          std::copy(greedy_buffer.mask(i), greedy_buffer.mask(i) + width, labels);
+        }
+      }
+      log.label_seconds += seconds_since(t);
+    }
 
     // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
     const double imitation_coef =
@@ -401,11 +425,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + n));
           masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + per_cube * n);
-          if (labelled) {
-            const bool unlabelled = labels_on_revisits_only && !went_back(greedy_buffer, greedy_revisit, i);
-            const std::uint8_t* labels = unlabelled ? greedy_buffer.mask(i) : greedy_buffer.optimal(i);
-            optimal.insert(optimal.end(), labels, labels + per_cube * n);
-          }
+          if (labelled) optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + per_cube * n);
           if (revisit_rows > 0)
             std::copy_n(greedy_revisit.data() + std::size_t(i) * slots, slots,
                         revisit_actions.data_ptr<std::int64_t>() + b * slots);
@@ -541,10 +561,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.steps = summary.steps;
     const long long shadow_states = greedy_rows > 0 ? greedy_buffer.size() : 0;
     log.optimal_action_share = labeller  ? counts[1].item<double>() / double(steps_per_update)
-                               : planner ? counts[1].item<double>() / double(shadow_states)
+                               : planner ? (planner_labelled ? double(agreed) / double(planner_labelled) : nan)
                                          : nan;
     log.labelled_states = (summary.log.empty() ? 0 : summary.log.back().labelled_states) +
-                          (labeller ? steps_per_update + shadow_states : planner ? shadow_states : 0);
+                          (labeller ? steps_per_update + shadow_states : planner_labelled);
     log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
     log.greedy_loop_rate = rollout.greedy_episodes ? double(rollout.greedy_loops) / rollout.greedy_episodes : nan;
     // ---- model selection: greedy success on the validation starts; the best policy is kept (ties: the later) ----

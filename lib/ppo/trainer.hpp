@@ -38,7 +38,7 @@ struct UpdateLog {
   // Demonstrations (imitation_coef > 0).
   double imitation_loss = 0;           ///< mean −log Σ_{a optimal} π(a|s) over the minibatches
   double optimal_action_share = 0;     ///< share of the rollout's sampled actions that were optimal; with the
-                                       ///< planner's labels, of the shadow's arg-max actions that were its (NaN: off)
+                                       ///< planner's labels, of the labelled shadow states whose arg-max action was its (NaN: off)
   long long labelled_states = 0;       ///< labelled states so far (training cost beside the steps)
   double greedy_success_rate = 0;      ///< episodes of the greedy shadow environment that succeeded (NaN: none)
   double greedy_loop_rate = 0;         ///< those ended by a loop (greedy_end_loops; NaN: none finished)

@@ -279,12 +279,16 @@ TEST(Train, PlannerImitationLabelsTheShadowsStatesBeyondTheSolver) {
   EXPECT_EQ(resolved.imitation_source, "planner");
   EXPECT_DOUBLE_EQ(resolved.imitation_coef, 1);
   EXPECT_EQ(resolved.imitation_greedy_rows, 4);
+  long long labelled_before = 0;
   for (const UpdateLog& row : with.log) {
     EXPECT_GT(row.imitation_loss, 0) << "update " << row.update;
     EXPECT_TRUE(std::isfinite(row.imitation_loss)) << "update " << row.update;
     EXPECT_GE(row.optimal_action_share, 0);
     EXPECT_LE(row.optimal_action_share, 1);
-    EXPECT_EQ(row.labelled_states, row.update * c.n_steps) << "one shadow environment's states, not the rollout's";
+    // One shadow environment's states (not the rollout's), but for any at the target.
+    EXPECT_GT(row.labelled_states, labelled_before) << "update " << row.update;
+    EXPECT_LE(row.labelled_states - labelled_before, c.n_steps) << "update " << row.update;
+    labelled_before = row.labelled_states;
   }
   c.imitation_source = "solver";  // beyond the solver: no demonstrations
   const TrainSummary plain = train(c, {without, false, false, {}});
@@ -307,6 +311,7 @@ TEST(Train, PlannerImitationLabelsTheShadowsStatesBeyondTheSolver) {
   c.imitation_source = "planner-revisits";
   const TrainSummary on_revisits = train(c, {revisits, false, false, {}});
   double most = 0;
+  ASSERT_EQ(on_revisits.log.size(), with.log.size());
   for (const UpdateLog& row : on_revisits.log) {
     EXPECT_GE(row.imitation_loss, -1e-6) << "update " << row.update;  // −log of a sum that is 1 up to rounding
     if (row.greedy_revisit_share == 0) EXPECT_NEAR(row.imitation_loss, 0, 1e-6) << "update " << row.update;
