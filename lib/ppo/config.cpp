@@ -17,7 +17,7 @@ namespace cubeswarm::ppo {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, episode_steps, total_steps, num_envs, model, path, n_steps, batch_size, n_epochs,
                                                 learning_rate, anneal_lr, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
-                                                vf_coef, max_grad_norm, curriculum, curriculum_max,
+                                                vf_coef, max_grad_norm, target_kl, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, imitation_coef,
                                                 imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, shaping_coef, init_model, seed, threads, checkpoint_every)
@@ -43,6 +43,7 @@ void validate(const TrainConfig& c) {
   require(c.gamma > 0 && c.gamma <= 1 && c.gae_lambda >= 0 && c.gae_lambda <= 1, "gamma in (0, 1], gae_lambda in [0, 1]");
   require(c.clip_range > 0, "clip_range must be positive");
   require(c.max_grad_norm > 0, "max_grad_norm must be positive");
+  require(c.target_kl >= 0, "target_kl must be non-negative (0 = off)");
   require(c.curriculum_max >= 1 && c.curriculum_max <= 64 && (c.curriculum_max & (c.curriculum_max - 1)) == 0,
           "curriculum_max must be a power of two from 1 to 64 (the levels are 1, 2, 4, …, curriculum_max)");
   require(c.curriculum_window >= 1, "curriculum_window must be positive");
@@ -117,6 +118,7 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (config.revisit_window == 1) j.erase("revisit_window");
   if (config.greedy_revisit_rows == 0) j.erase("greedy_revisit_rows");
   if (config.greedy_advantage_coef == 0) j.erase("greedy_advantage_coef");
+  if (config.target_kl == 0) j.erase("target_kl");
   if (!config.greedy_end_loops) j.erase("greedy_end_loops");
   if (!config.greedy_random_starts) j.erase("greedy_random_starts");
   if (config.imitation_source == "solver") j.erase("imitation_source");

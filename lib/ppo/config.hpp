@@ -41,6 +41,12 @@ struct TrainConfig {
   double ent_coef = 0.0;
   double vf_coef = 0.5;
   double max_grad_norm = 0.5;
+  /// > 0: an update stops taking minibatch steps once a minibatch's approx KL (measured before its step,
+  /// against the rollout's policy) exceeds 1.5 · target_kl, as sb3's target_kl does. At 25 cubes and up the
+  /// mean approx KL of an update reached 0.1–0.6 mid-run, where the policy (and greedy success) collapsed for
+  /// tens of updates (docs/SCALING.md); this bounds how far one rollout moves the policy. 0 = off, every
+  /// update takes n_epochs passes (a saved config.json omits the key when 0).
+  double target_kl = 0;
 
   // --- start distribution: the adaptive reverse curriculum (ppo/start_curriculum.hpp) ---
   bool curriculum = true;               ///< false: every episode starts from random growth (SPEC §3)

@@ -41,7 +41,7 @@ const std::vector<Column>& columns() {
       CUBESWARM_COLUMN(seconds),        CUBESWARM_COLUMN(policy_loss),
       CUBESWARM_COLUMN(value_loss),     CUBESWARM_COLUMN(entropy_loss),
       CUBESWARM_COLUMN(approx_kl),      CUBESWARM_COLUMN(clip_fraction),
-      CUBESWARM_COLUMN(first_ratio_error),
+      CUBESWARM_COLUMN(first_ratio_error), CUBESWARM_COLUMN(minibatch_steps),
       CUBESWARM_COLUMN(explained_variance), CUBESWARM_COLUMN(episodes),
       CUBESWARM_COLUMN(episode_return), CUBESWARM_COLUMN(episode_length),
       CUBESWARM_COLUMN(success_rate),   CUBESWARM_COLUMN(steps_per_second),

@@ -357,12 +357,13 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       log.label_seconds += seconds_since(t);
     }
 
-    // ---- update: n_epochs passes of shuffled minibatches through the batched forward ----
+    // ---- update: n_epochs passes of shuffled minibatches through the batched forward (fewer: target_kl) ----
     const double imitation_coef =
         config.imitation_decay ? config.imitation_coef * double(num_updates - update) / double(std::max(1, num_updates - 1))
                                : config.imitation_coef;
     policy.net->train();
     int minibatches = 0;
+    bool kl_stop = false;
     gnn::GraphBatch batch;
     std::vector<graph::Ensemble> observations;
     std::vector<const graph::Ensemble*> observation_ptrs;
@@ -514,12 +515,6 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           ratio_error = (ratio - 1).abs().max().item<double>();
         }
 
-        t = Clock::now();
-        sum_gradients(ranks, policy.net->parameters());
-        torch::nn::utils::clip_grad_norm_(policy.net->parameters(), config.max_grad_norm);
-        optimizer.step();
-        log.optimizer_seconds += seconds_since(t);
-
         torch::Tensor summed = torch::tensor(std::vector<double>(statistics.begin(), statistics.end()), torch::kFloat64);
         ranks.sum(summed);
         double* const totals[] = {&log.approx_kl,      &log.clip_fraction,  &log.policy_loss,
@@ -533,7 +528,18 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         }
         log.flops += 3 * forward_flops_per_node * double(nodes);
         ++minibatches;
+        // sb3's target_kl: the policy has moved far enough from the rollout's; every rank sees the same sum.
+        kl_stop = config.target_kl > 0 && summed.data_ptr<double>()[0] > 1.5 * config.target_kl;
+        if (kl_stop) break;
+
+        t = Clock::now();
+        sum_gradients(ranks, policy.net->parameters());
+        torch::nn::utils::clip_grad_norm_(policy.net->parameters(), config.max_grad_norm);
+        optimizer.step();
+        log.optimizer_seconds += seconds_since(t);
+        ++log.minibatch_steps;
       }
+      if (kl_stop) break;
     }
     for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss,
                       &log.imitation_loss, &log.reversal_loss, &log.greedy_policy_loss})

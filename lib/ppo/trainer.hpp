@@ -25,6 +25,7 @@ struct UpdateLog {
   double approx_kl = 0;    ///< mean of (r − 1) − log r over minibatches (sb3's estimator)
   double clip_fraction = 0;
   double first_ratio_error = 0;   ///< max |ratio − 1| in the first minibatch (parameters unchanged: 0)
+  int minibatch_steps = 0;        ///< optimizer steps taken: n_epochs · ceil(rollout / batch_size) unless target_kl stopped the update
   double explained_variance = 0;  ///< 1 − Var(returns − values) / Var(returns) over the rollout
   int episodes = 0;        ///< episodes finished during this update's rollout
   double episode_return = 0, episode_length = 0, success_rate = 0;  ///< means over those episodes (NaN if none)

@@ -460,6 +460,48 @@ TEST(Train, GreedyAdvantagesAreSavedAndLogTheirLoss) {
   fs::remove_all(off), fs::remove_all(on);
 }
 
+// target_kl: off and unwritten by default, every update then takes n_epochs passes of minibatch steps;
+// so small that one step of a large constant learning rate exceeds it, each update stops after its first
+// step (the first minibatch's KL is float rounding, below 1.5e-7: the policy is the rollout's; the
+// second's was 2e-6 or more); logged, read back from metrics.csv and written to config.json; a crashed
+// run resumes exactly; negative refused.
+TEST(Train, TargetKlStopsAnUpdateOnceThePolicyHasMoved) {
+  TrainConfig c = tiny_config();
+  c.anneal_lr = false;
+  c.learning_rate = 3e-3;
+  EXPECT_EQ(c.target_kl, 0);
+  EXPECT_FALSE(to_json(c).contains("target_kl"));
+  const int full_steps = c.n_epochs * (c.n_steps * c.num_envs / c.batch_size);
+  const std::string off = fresh_dir("target_kl_off"), on = fresh_dir("target_kl_on"), crashed = fresh_dir("target_kl_crashed");
+  for (const UpdateLog& row : train(c, {off, false, false, {}}).log) EXPECT_EQ(row.minibatch_steps, full_steps);
+  c.target_kl = 3e-7;
+  EXPECT_EQ(to_json(c).at("target_kl"), 3e-7);
+  const TrainSummary stopped = train(c, {on, false, false, {}});
+  for (const UpdateLog& row : stopped.log) EXPECT_EQ(row.minibatch_steps, 1) << "update " << row.update;
+  EXPECT_EQ(load_train_config(on).target_kl, 3e-7);
+  EXPECT_EQ(read_metrics_csv(on + "/metrics.csv", 1 << 30).back().minibatch_steps, 1);
+  EXPECT_TRUE(parameters_differ(off, on));
+  c.target_kl = 1e-4;  // in between (5 to 13 of 16 steps): the stop depends on the run, and a resumed run repeats it
+  const std::string between = fresh_dir("target_kl_between");
+  const TrainSummary full = train(c, {between, false, false, {}});
+  TrainOptions crash{crashed, false, false, [](const UpdateLog& row) {
+                       if (row.update == 3) throw std::runtime_error("simulated crash");
+                     }};
+  EXPECT_THROW(train(c, crash), std::runtime_error);
+  const TrainSummary resumed = train(c, {crashed, true, false, {}});
+  ASSERT_EQ(resumed.log.size(), full.log.size());
+  for (std::size_t i = 0; i < full.log.size(); ++i) {
+    EXPECT_GT(full.log[i].minibatch_steps, 1);
+    EXPECT_LT(full.log[i].minibatch_steps, full_steps);
+    EXPECT_EQ(resumed.log[i].minibatch_steps, full.log[i].minibatch_steps) << "update " << i + 1;
+    EXPECT_FLOAT_EQ(float(resumed.log[i].policy_loss), float(full.log[i].policy_loss)) << "update " << i + 1;
+  }
+  expect_same_parameters(between, crashed);
+  c.target_kl = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  for (const auto& d : {off, on, crashed, between}) fs::remove_all(d);
+}
+
 // Shadow episodes that end on loops and start from random growth: off and unwritten by default; on,
 // written and read back, the shadow's loops logged (always 0 when off, some when on: an untrained
 // arg-max policy cycles), each option a different model; either without shadow rows refused.

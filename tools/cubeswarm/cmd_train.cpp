@@ -89,6 +89,7 @@ int run_train(int argc, char** argv) {
        {"imitation-source", "solver|planner|planner-revisits", "who labels: the exact solver (every state, N <= 11) or the planner's next move (the greedy shadow's states, any N; needs --greedy-rows; planner-revisits: only where the shadow moved back, needs --greedy-revisit-rows)", "solver"},
        {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
        {"anneal-lr", "on|off", "learning rate falls linearly to 0 over the run"},
+       {"target-kl", "KL", "an update stops its minibatch steps once a minibatch's approx KL exceeds 1.5·KL (sb3's target_kl; 0 = off)"},
        {"greedy-rows", "N", "imitation rows per minibatch from a greedy shadow environment (0 = off)"},
        {"reversal", "COEF", "weight of the loss −log(1 − π(move straight back)) on every state after a move (default 1; 0 = off)"},
        {"greedy-revisit-rows", "N", "reversal-loss rows per minibatch from greedy shadow environments: the arg-max policy's own moves back (0 = off)"},
@@ -148,6 +149,7 @@ int run_train(int argc, char** argv) {
   on_off("anneal-lr", config.anneal_lr);
   on_off("greedy-end-loops", config.greedy_end_loops);
   on_off("greedy-random-starts", config.greedy_random_starts);
+  if (args.has("target-kl")) config.target_kl = args.get_double("target-kl");
   if (args.has("imitation")) config.imitation_coef = args.get_double("imitation");
   if (args.has("greedy-rows")) config.imitation_greedy_rows = int(args.get_int("greedy-rows"));
   if (args.has("imitation-source")) config.imitation_source = args.get("imitation-source");
