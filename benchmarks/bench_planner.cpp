@@ -45,7 +45,7 @@ void run(const std::string& name, int starts) {
     while (!environment.terminated() && moves < 4 * first) {
       const std::vector<std::uint8_t> legal = environment.legal_mask();
       const auto t = Clock::now();
-      labels.next_move_labels(environment.ensemble(), legal.data(), out.data());
+      labels.next_move_labels(environment.ensemble().positions(), legal.data(), out.data());
       call_seconds += seconds_since(t), ++calls;
       int action = -1;
       for (int a = 0; a < width && action < 0; ++a)

@@ -114,9 +114,8 @@ Planner::Planner(Target target, PlannerOptions options)
                                 target_.swarm->name());
 }
 
-void Planner::next_move_labels(const graph::Ensemble& ensemble, const std::uint8_t* legal, std::uint8_t* out) {
+void Planner::next_move_labels(const std::vector<Cell>& cells, const std::uint8_t* legal, std::uint8_t* out) {
   std::fill_n(out, target_.swarm->num_actions(target_.size()), std::uint8_t(0));
-  const std::vector<Cell>& cells = ensemble.positions();
   std::string key(reinterpret_cast<const char*>(cells.data()), cells.size() * sizeof(Cell));
   auto known = next_move_memo_.find(key);
   if (known == next_move_memo_.end()) {
@@ -347,7 +346,8 @@ Plan Planner::plan_for(const std::vector<Cell>& cells, const Placement& placemen
       walks.explore(*target_.swarm, ensemble, cube);
       for (Cell to : walks.reached()) {
         if (to == start || visited.count(here ^ cell_hash(start) ^ cell_hash(to))) continue;
-        Walk w{cube, to, walks.length(to)};
+        Walk w;
+        w.cube = cube, w.to = to, w.length = walks.length(to);
         w.enclosure = enclosure(ensemble, to, cube);
         w.distance = distance_to_empty(to);
         const int fills = int(in_placement.count(to));

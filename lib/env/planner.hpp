@@ -53,12 +53,12 @@ class Planner {
   /// Throws std::invalid_argument for a wrong number of cubes or an invalid configuration.
   Plan plan(const std::vector<graph::Cell>& cells);
   /// Demonstration labels (the format of OptimalSolver::optimal_actions): out[a] = 1 for the first move of
-  /// plan(ensemble's cells) when `legal` allows it, all A·N bytes 0 otherwise (at the target, no plan
+  /// plan(cells) when `legal` allows it, all A·N bytes 0 otherwise (at the target, no plan
   /// found, or a move the local mask forbids). Replanning after every move is itself a policy; it reached
   /// the target from 10 of 10 random-growth line:25 starts, in 132 moves on average against 138 for the
   /// first plans (docs/SCALING.md, "The planner as demonstrator"). The planned move of the last 2^17
   /// configurations (cube for cube) is remembered: a looping arg-max policy revisits its states.
-  void next_move_labels(const graph::Ensemble& ensemble, const std::uint8_t* legal, std::uint8_t* out);
+  void next_move_labels(const std::vector<graph::Cell>& cells, const std::uint8_t* legal, std::uint8_t* out);
   const Target& target() const { return target_; }
 
  private:

@@ -20,7 +20,7 @@ namespace {
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("checkpoint file missing: '" + path.string() + "'");
+  if (!in) throw std::runtime_error("cannot read '" + path.string() + "'");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -153,6 +153,8 @@ void save_trained_model(const std::string& out_dir, const gnn::PolicyNet& net) {
 
 TrainConfig load_train_config(const std::string& out_dir) {
   const fs::path path = fs::path(out_dir) / "config.json";
+  if (!fs::exists(path))
+    throw std::runtime_error("'" + out_dir + "' has no config.json: not a run directory of cubeswarm train");
   try {
     nlohmann::json saved = nlohmann::json::parse(read_text(path));
     // to_json omits reversal_coef exactly when it is 0 (also in runs from before it existed).

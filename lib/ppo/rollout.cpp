@@ -77,8 +77,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
       auto label = [&](const env::VecEnv& from, int e, std::uint8_t* optimal) {
         const int width = from.num_actions(e);
         labeller->optimal_actions(from.ensemble(e), from.mask(e), optimal);
-        if (std::find(optimal, optimal + width, std::uint8_t(1)) == optimal + width)
-          std::copy(from.mask(e), from.mask(e) + width, optimal);
+        labels_or_legal_mask(optimal, from.mask(e), width);
       };
       for (int e = 0; e < num_envs; ++e) label(envs, e, buffer.optimal(buffer.index(step, e)));
       for (int g = 0; g < num_greedy; ++g) label(*greedy, g, shadow->optimal(shadow->index(step, g)));
@@ -157,6 +156,12 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     result.greedy_last_dones.assign(greedy_start.begin(), greedy_start.end());
   }
   return result;
+}
+
+bool labels_or_legal_mask(std::uint8_t* labels, const std::uint8_t* legal, int width) {
+  if (std::find(labels, labels + width, std::uint8_t(1)) != labels + width) return true;
+  std::copy(legal, legal + width, labels);
+  return false;
 }
 
 }  // namespace cubeswarm::ppo

@@ -60,4 +60,9 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
                               std::vector<std::uint8_t>& episode_start, at::Generator& generator, float gamma,
                               const Demonstrations& demonstrations = {}, const RolloutRanks& ranks = {});
 
+/// A state's demonstration labels (`width` bytes, 1 = a move to imitate) as the imitation loss reads them:
+/// where they name no move, its legal mask instead, so that −log Σ over the labelled moves is 0 there.
+/// Returns whether they named a move.
+bool labels_or_legal_mask(std::uint8_t* labels, const std::uint8_t* legal, int width);
+
 }  // namespace cubeswarm::ppo

@@ -341,17 +341,15 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       for (int i = 0; i < greedy_buffer.size(); ++i) {
         const int width = per_cube * greedy_buffer.num_cubes(i);
         std::uint8_t* labels = greedy_buffer.optimal(i);
-        const bool labelled_here = !labels_on_revisits_only || went_back(greedy_buffer, greedy_revisit, i);
-        if (labelled_here) {
-          const graph::Ensemble state(std::vector<graph::Cell>(greedy_buffer.positions(i),
-                                                               greedy_buffer.positions(i) + greedy_buffer.num_cubes(i)));
-          planner->next_move_labels(state, greedy_buffer.mask(i), labels);
-        }
-        if (labelled_here && std::find(labels, labels + width, std::uint8_t(1)) != labels + width) {
+        if (!labels_on_revisits_only || went_back(greedy_buffer, greedy_revisit, i))
+          planner->next_move_labels(
+              std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + greedy_buffer.num_cubes(i)),
+              greedy_buffer.mask(i), labels);
+        else
+          std::fill_n(labels, width, std::uint8_t(0));
+        if (labels_or_legal_mask(labels, greedy_buffer.mask(i), width)) {
           ++planner_labelled;
           agreed += labels[greedy_buffer.actions[i]];
-        } else {
-          std::copy(greedy_buffer.mask(i), greedy_buffer.mask(i) + width, labels);
         }
       }
       log.label_seconds += seconds_since(t);

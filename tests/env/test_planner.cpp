@@ -107,24 +107,24 @@ TEST(Planner, NextMoveLabelsAreThePlansFirstMoveAndReplanningReachesTheTarget) {
     long long moves = 0;
     while (!env.done() && moves <= 2 * first_plan) {
       const std::vector<std::uint8_t> legal = env.legal_mask();
-      labels.next_move_labels(env.ensemble(), legal.data(), out.data());
+      labels.next_move_labels(env.ensemble().positions(), legal.data(), out.data());
       ASSERT_EQ(std::count(out.begin(), out.end(), 1), 1) << "start " << start << " move " << moves;
       const int action = int(std::find(out.begin(), out.end(), 1) - out.begin());
       const Plan plan = fresh.plan(env.ensemble().positions());
       ASSERT_FALSE(plan.moves.empty());
       EXPECT_EQ(action, action_of(plan.moves.front().cube, plan.moves.front().direction));
-      labels.next_move_labels(env.ensemble(), legal.data(), again.data());
+      labels.next_move_labels(env.ensemble().positions(), legal.data(), again.data());
       EXPECT_EQ(again, out) << "the remembered label";
       std::vector<std::uint8_t> forbidden = legal;
       forbidden[action] = 0;
-      labels.next_move_labels(env.ensemble(), forbidden.data(), again.data());
+      labels.next_move_labels(env.ensemble().positions(), forbidden.data(), again.data());
       EXPECT_EQ(std::count(again.begin(), again.end(), 1), 0) << "a label the mask forbids is dropped";
       ASSERT_TRUE(env.step(action).legal);
       ++moves;
     }
     EXPECT_TRUE(env.terminated()) << "start " << start << ": " << moves << " moves, first plan " << first_plan;
     const std::vector<std::uint8_t> legal = env.legal_mask();
-    labels.next_move_labels(env.ensemble(), legal.data(), out.data());
+    labels.next_move_labels(env.ensemble().positions(), legal.data(), out.data());
     EXPECT_EQ(std::count(out.begin(), out.end(), 1), 0) << "no move at the target";
   }
 }

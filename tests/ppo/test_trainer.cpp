@@ -314,7 +314,9 @@ TEST(Train, PlannerImitationLabelsTheShadowsStatesBeyondTheSolver) {
   ASSERT_EQ(on_revisits.log.size(), with.log.size());
   for (const UpdateLog& row : on_revisits.log) {
     EXPECT_GE(row.imitation_loss, -1e-6) << "update " << row.update;  // −log of a sum that is 1 up to rounding
-    if (row.greedy_revisit_share == 0) EXPECT_NEAR(row.imitation_loss, 0, 1e-6) << "update " << row.update;
+    if (row.greedy_revisit_share == 0) {
+      EXPECT_NEAR(row.imitation_loss, 0, 1e-6) << "update " << row.update;
+    }
     most = std::max(most, row.imitation_loss);
   }
   EXPECT_GT(most, 1e-3) << "no shadow row that moved back got the planner's label";
@@ -622,6 +624,25 @@ TEST(Train, ResumeWithoutCheckpointStartsFromTheBeginning) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "parameter " << i;
   fs::remove_all(resumed);
   fs::remove_all(fresh);
+}
+
+// A directory without config.json is named as not a run directory (it used to read "checkpoint file
+// missing"); one with a damaged config.json says so.
+TEST(Train, LoadTrainConfigNamesWhatIsWrongWithTheDirectory) {
+  const std::string dir = fresh_dir("no_config");
+  fs::create_directories(dir);
+  auto message_of = [&] {
+    try {
+      load_train_config(dir);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message_of().find("has no config.json"), std::string::npos) << message_of();
+  std::ofstream(dir + "/config.json") << "{\"n_epochs\": \"ten\"}";
+  EXPECT_NE(message_of().find("is not a training config"), std::string::npos) << message_of();
+  fs::remove_all(dir);
 }
 
 }  // namespace
