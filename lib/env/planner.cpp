@@ -105,6 +105,14 @@ class SoloWalks {
   std::vector<Cell> order_;
 };
 
+// A plan without moves: reached (the start is the target already) or failed, and why.
+Plan without_moves(bool reached, std::string failure = {}) {
+  Plan plan;
+  plan.reached = reached;
+  plan.failure = std::move(failure);
+  return plan;
+}
+
 }  // namespace
 
 Planner::Planner(Target target, PlannerOptions options)
@@ -134,7 +142,7 @@ Plan Planner::plan(const std::vector<Cell>& cells) {
   if (const std::string error = graph::validate_cells(cells, true); !error.empty())
     throw std::invalid_argument("planner: " + error);
   const long long max_moves = options_.max_moves > 0 ? options_.max_moves : 4LL * target_.max_steps;
-  if (overlap(cells, target_.cells) == target_.size()) return Plan{true};
+  if (overlap(cells, target_.cells) == target_.size()) return without_moves(true);
 
   // The best placement of each symmetry, best first, without repeating a set of cells.
   std::vector<std::pair<int, Placement>> ranked;
@@ -205,7 +213,7 @@ Plan Planner::via_line(const std::vector<Cell>& cells, const Placement& placemen
       if ((p = liner.plan_for(from, line, strategy, max_moves, true)).reached) break;
     return p;
   };
-  Plan plan{false, {}, "no order tried"}, unbuild;
+  Plan plan = without_moves(false, "no order tried"), unbuild;
   for (int order = 0; order < 2 && !plan.reached; ++order) {
     const std::vector<Cell>& free_side = order == 0 ? placed : cells;
     const Plan free_plan = liner.plan(free_side);
@@ -226,7 +234,7 @@ Plan Planner::via_line(const std::vector<Cell>& cells, const Placement& placemen
   graph::Ensemble ensemble(end_of(cells, plan));
   for (auto m = unbuild.moves.rbegin(); m != unbuild.moves.rend(); ++m) {
     const std::optional<Move> inverse = target_.swarm->move_back(ensemble, ensemble.cube_at(m->to), m->from);
-    if (!inverse) return {false, {}, "a move without a legal inverse"};
+    if (!inverse) return without_moves(false, "a move without a legal inverse");
     apply(ensemble, *inverse);
     plan.moves.push_back(*inverse);
   }

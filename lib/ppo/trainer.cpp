@@ -440,6 +440,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         // policy, value, entropy, imitation, reversal and greedy policy loss; and max |ratio − 1| over its rows.
         std::array<double, 8> statistics{};
         double ratio_error = 0;
+        torch::Tensor loss;
         optimizer.zero_grad();
         if (own > 0) {  // a rank without samples in the minibatch adds zero gradients
           // PPO's terms on the first `own` rows (the rollout's samples); imitation on every row.
@@ -459,7 +460,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           const torch::Tensor policy_loss = rollout_objective * share_of_minibatch;
           const torch::Tensor value_loss = torch::mse_loss(out.value.narrow(0, 0, own), returns) * share_of_minibatch;
           const torch::Tensor entropy_loss = -dist.entropy().narrow(0, 0, own).mean() * share_of_minibatch;
-          torch::Tensor loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
+          loss = policy_loss + config.ent_coef * entropy_loss + config.vf_coef * value_loss;
           // Imitation: raise the probability of the set of optimal moves (any shortest path will do); with
           // the planner, of its next move, on the shadow rows alone (the mean over them).
           torch::Tensor imitation_loss;
@@ -495,10 +496,6 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           }
           log.update_forward_seconds += seconds_since(t);
 
-          t = Clock::now();
-          loss.backward();
-          log.backward_seconds += seconds_since(t);
-
           torch::NoGradGuard no_grad;
           const torch::Tensor log_ratio = log_prob - old_log_prob;
           statistics = {((torch::exp(log_ratio) - 1) - log_ratio).mean().item<double>() * share_of_minibatch,
@@ -524,12 +521,19 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           ranks.max(largest);
           log.first_ratio_error = largest.item<double>();
         }
-        log.flops += 3 * forward_flops_per_node * double(nodes);
+        log.flops += forward_flops_per_node * double(nodes);
         ++minibatches;
-        // sb3's target_kl: the policy has moved far enough from the rollout's; every rank sees the same sum.
+        // sb3's target_kl: the policy has moved far enough from the rollout's; every rank sees the same sum,
+        // known after the forward, so the stopped minibatch needs no backward.
         kl_stop = config.target_kl > 0 && summed.data_ptr<double>()[0] > 1.5 * config.target_kl;
         if (kl_stop) break;
 
+        if (own > 0) {
+          t = Clock::now();
+          loss.backward();
+          log.backward_seconds += seconds_since(t);
+        }
+        log.flops += 2 * forward_flops_per_node * double(nodes);  // the backward's
         t = Clock::now();
         sum_gradients(ranks, policy.net->parameters());
         torch::nn::utils::clip_grad_norm_(policy.net->parameters(), config.max_grad_norm);

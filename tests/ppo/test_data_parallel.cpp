@@ -105,6 +105,7 @@ void expect_same_log(const std::vector<UpdateLog>& ranks, const std::vector<Upda
     EXPECT_EQ(a.episodes, b.episodes) << update;
     EXPECT_EQ(a.labelled_states, b.labelled_states);
     EXPECT_EQ(a.flops, b.flops) << update;
+    EXPECT_EQ(a.minibatch_steps, b.minibatch_steps) << update;
     using Column = std::tuple<double, double, const char*>;
     for (const auto& [x, y, what] : std::initializer_list<Column>{{a.episode_return, b.episode_return, "episode_return"},
                               {a.episode_length, b.episode_length, "episode_length"},
@@ -175,22 +176,47 @@ TEST(DataParallel, EveryRankSelectsTheSameModel) {
   EXPECT_FALSE(fs::exists(dirs[1]));
 }
 
-TEST(DataParallel, UnevenSharesAndARankWithoutSamplesInSomeMinibatches) {
-  // 3 environments on 2 ranks (2 + 1) and minibatches of 2: rank 1 often has no sample in one.
+// 3 environments on 2 ranks (2 + 1) and minibatches of 2: rank 1 often has no sample in one.
+TrainConfig uneven_config() {
   TrainConfig config = small_config();
   config.num_envs = 3;
   config.batch_size = 2;
   config.n_steps = 16;
   config.n_epochs = 1;
   config.total_steps = 2 * 16 * 3;
-  const std::string alone = fresh_dir("uneven_alone");
+  return config;
+}
+
+// The ranks' log and parameters against one process's, for `config`; returns the one process's log.
+std::vector<UpdateLog> expect_ranks_train_what_one_process_trains(const TrainConfig& config, const std::string& name) {
+  const std::string alone = fresh_dir(name + "_alone");
   TrainOptions options;
   options.out_dir = alone;
   options.progress = false;
   const TrainSummary reference = train(config, options);
-  const std::vector<std::string> dirs{fresh_dir("uneven_rank0"), fresh_dir("uneven_rank1")};
+  const std::vector<std::string> dirs{fresh_dir(name + "_rank0"), fresh_dir(name + "_rank1")};
   expect_same_log(train_on_ranks(config, dirs)[0].log, reference.log);
   expect_same_parameters(dirs[0], alone);
+  return reference.log;
+}
+
+TEST(DataParallel, UnevenSharesAndARankWithoutSamplesInSomeMinibatches) {
+  expect_ranks_train_what_one_process_trains(uneven_config(), "uneven");
+}
+
+// target_kl: the KL summed over the ranks stops every rank at the minibatch where one process stops,
+// also where the rank without samples in it has nothing to add (a large constant learning rate, so that
+// the updates do stop before their last step).
+TEST(DataParallel, TargetKlStopsEveryRankWhereOneProcessStops) {
+  TrainConfig config = uneven_config();
+  config.anneal_lr = false;
+  config.learning_rate = 3e-3;
+  config.target_kl = 1e-4;
+  const int full_steps = config.n_steps * config.num_envs / config.batch_size;
+  int stopped = 0;
+  for (const UpdateLog& row : expect_ranks_train_what_one_process_trains(config, "target_kl"))
+    stopped += row.minibatch_steps < full_steps;
+  EXPECT_GT(stopped, 0) << "no update stopped early: the test does not reach target_kl";
 }
 
 TEST(DataParallel, UnsupportedSettingsAreRefusedOnEveryRank) {
