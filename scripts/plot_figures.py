@@ -636,6 +636,54 @@ def curve(args):
     return written
 
 
+def differing_settings(configs):
+    """For each config, its settings that not every config shares (seed first), as "key value" strings: the
+    labels that tell runs of one comparison apart. Nested settings (the model) count as one value; a
+    setting a config lacks (unwritten: its default) shows as "–"."""
+    keys = sorted({key for config in configs for key in config}, key=lambda k: (k != "seed", k))
+    differing = [k for k in keys if len({json.dumps(c.get(k), sort_keys=True) for c in configs}) > 1]
+    def shown(value):
+        return "–" if value is None else json.dumps(value) if isinstance(value, (dict, list)) else str(value)
+    return [", ".join(f"{k} {shown(c.get(k))}" for k in differing) for c in configs]
+
+
+def comparison_figure(logs, labels, title):
+    """Runs side by side against steps: greedy success on the validation starts (runs that selected) and
+    the share of random-growth starts the sampled policy solved in training, a series per run."""
+    shown = [("validation_success", "validation starts: greedy success"),
+             ("random_growth_success", "random-growth starts solved in training (sampled)")]
+    fig, axes = panels(len(shown), title)
+    for ax, (column, panel_title) in zip(axes, shown):
+        for k, (log, label) in enumerate(zip(logs, labels)):
+            points = [(s, v) for s, v in zip(log["steps"], log.get(column, [])) if math.isfinite(v)]
+            ax.plot([s for s, _ in points], [v for _, v in points], color=PALETTE[k % len(PALETTE)],
+                    marker="." if column == "validation_success" else None, label=label)  # in the legend even without points
+        ax.set(title=panel_title, ylabel="fraction")
+        steps_axis(ax)
+        rate_axis(ax)
+    return legend_below(fig, axes, labels)
+
+
+def compare(args):
+    """--out/NAME.svg comparing the runs."""
+    if len(args.runs) < 2:
+        raise InputError("compare needs two or more runs")
+    if "/" in args.name or not args.name:
+        raise InputError(f"--name {args.name!r}: a file name without folders")
+    logs, configs = [], []
+    for run in args.runs:
+        log = read_metrics(os.path.join(run, "metrics.csv"))
+        if "steps" not in log:
+            raise InputError(f"{run}/metrics.csv has no column steps")
+        logs.append(log)
+        configs.append(read_json(os.path.join(run, "config.json"), "the run's config"))
+    labels = differing_settings(configs)
+    labels = [label or run for label, run in zip(labels, args.runs)]  # identical settings: the directory
+    targets = sorted({str(c.get("target")) for c in configs})
+    return [save(comparison_figure(logs, labels, "cubeswarm training: " + ", ".join(targets)), args.out,
+                 args.name + ".svg")]
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="plot_figures.py", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -661,6 +709,11 @@ def main(argv=None):
     p = commands.add_parser("curve", help="RUN/curve.svg from RUN/metrics.csv")
     p.add_argument("runs", nargs="+", metavar="RUN", help="a training run's directory (cubeswarm train --out)")
     p.set_defaults(draw=curve)
+    p = commands.add_parser("compare", help="runs side by side: validation and random-growth success against steps")
+    p.add_argument("runs", nargs="+", metavar="RUN", help="training runs' directories (cubeswarm train --out)")
+    p.add_argument("--out", required=True, help="where the figure goes")
+    p.add_argument("--name", default="compare", help="the figure's file name without .svg")
+    p.set_defaults(draw=compare)
     args = parser.parse_args(argv)
     try:
         written = args.draw(args)

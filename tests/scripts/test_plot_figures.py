@@ -263,5 +263,52 @@ class TrainingCurve(unittest.TestCase):
         self.assertNotIn("m = 64", svg)  # never drawn from
 
 
+class Comparison(unittest.TestCase):
+    """Three runs: seeds 0 and 1 with target_kl, seed 0 without it (unwritten); validation every 2 updates."""
+
+    def write_run(self, root, name, config, validations):
+        run = os.path.join(root, name)
+        os.makedirs(run)
+        with open(os.path.join(run, "metrics.csv"), "w") as f:
+            f.write("update,steps,validation_success,random_growth_success\n")
+            for u, v in enumerate(validations, start=1):
+                f.write(f"{u},{2048 * u},{v},{0.25 * u}\n")
+        with open(os.path.join(run, "config.json"), "w") as f:
+            json.dump(config, f)
+        return run
+
+    def test_labels_name_the_settings_that_differ_and_every_run_is_drawn(self):
+        self.assertEqual(pf.differing_settings([{"seed": 0, "target": "line:25", "target_kl": 0.02},
+                                                {"seed": 1, "target": "line:25", "target_kl": 0.02},
+                                                {"seed": 0, "target": "line:25"}]),
+                         ["seed 0, target_kl 0.02", "seed 1, target_kl 0.02", "seed 0, target_kl –"])
+        self.assertEqual(pf.differing_settings([{"seed": 3, "model": {"kernel": 3}}, {"seed": 3, "model": {"kernel": 5}}]),
+                         ['model {"kernel": 3}', 'model {"kernel": 5}'])
+        with tempfile.TemporaryDirectory() as root:
+            runs = [self.write_run(root, "a", {"seed": 0, "target": "line:25", "target_kl": 0.02}, ["nan", 0.5, "nan", 0.9]),
+                    self.write_run(root, "b", {"seed": 1, "target": "line:25", "target_kl": 0.02}, ["nan", 0.0, "nan", 0.1]),
+                    self.write_run(root, "c", {"seed": 0, "target": "line:25"}, ["nan", 0.2, "nan", 0.3])]
+            logs = [pf.read_metrics(os.path.join(run, "metrics.csv")) for run in runs]
+            fig = pf.comparison_figure(logs, ["seed 0", "seed 1", "seed 0 off"], "t")
+            validation, random_growth = fig.axes[:2]
+            self.assertEqual(list(line_labelled(validation, "seed 1").get_ydata()), [0.0, 0.1])  # NaN rows skipped
+            self.assertEqual(list(line_labelled(validation, "seed 1").get_xdata()), [4096, 8192])
+            self.assertEqual(list(line_labelled(random_growth, "seed 0 off").get_ydata()), [0.25, 0.5, 0.75, 1.0])
+            self.assertFalse(legend_overlaps_a_panel(fig))
+            r = run_script("compare", "--out", root, "--name", "seeds", *runs)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            svg = pathlib.Path(root, "seeds.svg").read_text()
+            for text in ("cubeswarm training: line:25", "seed 1, target_kl 0.02", "seed 0, target_kl –",
+                         "validation starts: greedy success"):
+                self.assertIn(text, svg)
+            r = run_script("compare", "--out", root, runs[0])
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("two or more runs", r.stderr)
+            r = run_script("compare", "--out", root, runs[0], os.path.join(root, "missing"))
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("missing/metrics.csv", r.stderr)
+            self.assertFalse(os.path.exists(os.path.join(root, "compare.svg")))
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -53,6 +53,19 @@ TEST(CliFigures, DrawsATrainingCurveFromTheMetrics) {
     EXPECT_NE(svg.find(text), std::string::npos) << text;
 }
 
+// Runs side by side go to --out/NAME.svg; runs of the same settings are labelled by their directories.
+TEST(CliFigures, ComparesRunsInOneFigure) {
+  const std::string& dir = trained_dir();
+  const std::string out = fs::path(dir).parent_path().string() + "/compared";
+  const Result r = run("figures --compare " + dir + "," + dir + " --out " + out + " --name seeds");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(r.out)["written"], nlohmann::json::array({out + "/seeds.svg"}));
+  const std::string svg = file_text(out + "/seeds.svg");
+  for (const std::string& text : {std::string("validation starts: greedy success"), dir})
+    EXPECT_NE(svg.find(text), std::string::npos) << text;
+  EXPECT_NE(run("figures --compare " + dir + " --out " + out).status, 0) << "one run is no comparison";
+}
+
 // A run killed before its first checkpoint leaves nothing to resume: --resume then starts from the
 // beginning and ends exactly where a run without it does.
 TEST(CliTrain, ResumeWithNothingToResumeStartsFromTheBeginning) {

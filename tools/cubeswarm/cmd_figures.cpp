@@ -22,7 +22,9 @@ int run_figures(int argc, char** argv) {
       "summary.md. Training curves read the run directories' metrics.csv under --runs, the morph their models.\n"
       "--scaling draws the figures against the number of cubes instead (scale-*.svg, scaling.md; docs/SCALING.md)\n"
       "from one or more results tables and the `cubeswarm eval --out` files in --zero-shot; --swarm the\n"
-      "decentralised runtime; --curve a training run's curve.svg from its metrics.csv.\n"
+      "decentralised runtime; --curve a training run's curve.svg from its metrics.csv; --compare runs side by\n"
+      "side (greedy validation and sampled random-growth success against steps, labelled by the settings that\n"
+      "differ) into --out/NAME.svg.\n"
       "The line charts are drawn by scripts/plot_figures.py with matplotlib (Debian's python3-matplotlib,\n"
       "installed by scripts/setup; CUBESWARM_PYTHON names another Python); the tables and the morph by cubeswarm.\n"
       "Prints {\"written\": [paths]} on stdout.",
@@ -30,6 +32,8 @@ int run_figures(int argc, char** argv) {
        {"scaling", "", "figures against N: success, moves, moves / lower bound and / planner, training cost"},
        {"swarm", "DIR", "the decentralised runtime against N from the `cubeswarm swarm` results DIR/scale-*.json (docs/swarm.md)"},
        {"curve", "RUN[,…]", "RUN/curve.svg (success, return, episode length, validations of model selection, demonstrations, start distribution) from RUN/metrics.csv"},
+       {"compare", "RUN,RUN[,…]", "training runs side by side into --out/NAME.svg (seeds or settings of one study)"},
+       {"name", "NAME", "with --compare: the figure's file name without .svg", "compare"},
        {"zero-shot", "DIR", "with --scaling: eval results (eval --out) of models run on other sizes, *.json"},
        {"runs", "DIR", "the sweep's --out holding the run directories (default: the folder of --results)"},
        {"out", "DIR", "where the figures go", "docs/figures"},
@@ -41,12 +45,15 @@ int run_figures(int argc, char** argv) {
     std::cout << nlohmann::json{{"written", written}}.dump() << "\n";
     return 0;
   };
-  if (auto runs = args.get_optional("curve")) {
-    std::vector<std::string> arguments{"curve"};
-    std::stringstream list(*runs);
+  // The script's arguments, then the run directories of a comma-separated list.
+  auto draw_runs = [&](std::vector<std::string> arguments, const std::string& runs) {
+    std::stringstream list(runs);
     for (std::string run; std::getline(list, run, ',');) arguments.push_back(run);
     return print_written(cli::run_plot_script(arguments));
-  }
+  };
+  if (auto runs = args.get_optional("curve")) return draw_runs({"curve"}, *runs);
+  if (auto runs = args.get_optional("compare"))
+    return draw_runs({"compare", "--out", args.get("out"), "--name", args.get("name")}, *runs);
   if (auto dir = args.get_optional("swarm"))
     return print_written(cli::run_plot_script({"swarm", "--results", *dir, "--out", args.get("out")}));
   if (args.has("scaling")) {
