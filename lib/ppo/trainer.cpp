@@ -266,7 +266,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                                                        selects ? selected.get() : nullptr);
     first_update = state.update + 1;
     summary.selected_update = state.selected_update, summary.selected_success = state.selected_success;
-    if (config.curriculum) curriculum.load_state(state.curriculum);
+    curriculum.load_state(state.curriculum);
     greedy_envs.load_state(state.greedy_environments);  // also when unused: the next checkpoint saves it
     episode_start = state.episode_start;
     summary.log = read_metrics_csv(options.out_dir + "/metrics.csv", state.update);
@@ -590,8 +590,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.steps_per_second = double(steps_per_update) / seconds_since(update_start);
     summary.flops += log.flops;
 
+    // The curriculum's success estimates are logged with or without it (without: of random growth alone).
+    for (const env::EpisodeStats& episode : finished) curriculum.record(episode.start_moves, episode.success);
     if (config.curriculum) {
-      for (const env::EpisodeStats& episode : finished) curriculum.record(episode.start_moves, episode.success);
       envs.set_start_distribution(curriculum.distribution());
       if (!config.greedy_random_starts) greedy_envs.set_start_distribution(curriculum.distribution());
     }

@@ -31,7 +31,8 @@ struct UpdateLog {
   double episode_return = 0, episode_length = 0, success_rate = 0;  ///< means over those episodes (NaN if none)
   double steps_per_second = 0;
   // The start distribution this update's rollout drew from (shares of episodes) and the curriculum's
-  // success estimates after it (NaN for levels not in the curriculum or not yet measured).
+  // success estimates after it (NaN for levels not in the curriculum or not yet measured; logged also
+  // without the curriculum, where every start is random growth).
   double start_random_share = 1;                 ///< random-growth starts
   std::array<double, kLoggedLevels> start_share{};  ///< starts perturbed by m = 2^k moves
   std::array<double, kLoggedLevels> level_success{};

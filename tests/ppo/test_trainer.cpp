@@ -628,6 +628,41 @@ TEST(Train, ResumeWithoutCheckpointStartsFromTheBeginning) {
 
 // A directory without config.json is named as not a run directory (it used to read "checkpoint file
 // missing"); one with a damaged config.json says so.
+// Without the curriculum every start is random growth, and its windowed success estimate (successes over
+// the last `curriculum_window` episodes, unfilled slots counted as failures) is still logged; a crashed
+// run resumes it exactly.
+TEST(Train, RandomGrowthSuccessIsLoggedWithoutTheCurriculum) {
+  TrainConfig c = tiny_config();
+  c.curriculum = false;
+  const std::string full_dir = fresh_dir("random_growth_full"), crashed = fresh_dir("random_growth_crashed");
+  const TrainSummary full = train(c, {full_dir, false, false, {}});
+  double successes = 0;
+  int episodes = 0, checked = 0;
+  for (const UpdateLog& row : full.log) {
+    EXPECT_EQ(row.start_random_share, 1) << "update " << row.update;
+    if (row.episodes > 0) successes += std::round(row.success_rate * row.episodes);
+    episodes += row.episodes;
+    if (episodes == 0) {
+      EXPECT_TRUE(std::isnan(row.random_growth_success)) << "update " << row.update;
+    } else if (episodes <= c.curriculum_window) {
+      EXPECT_DOUBLE_EQ(row.random_growth_success, successes / c.curriculum_window) << "update " << row.update;
+      ++checked;
+    }
+  }
+  ASSERT_GT(checked, 0) << "episodes of 30 steps end within a rollout of 64, fewer than a window in the first";
+  TrainOptions crash{crashed, false, false, [](const UpdateLog& row) {
+                       if (row.update == 3) throw std::runtime_error("simulated crash");
+                     }};
+  EXPECT_THROW(train(c, crash), std::runtime_error);
+  const TrainSummary resumed = train(c, {crashed, true, false, {}});
+  ASSERT_EQ(resumed.log.size(), full.log.size());
+  for (std::size_t i = 0; i < full.log.size(); ++i)
+    EXPECT_TRUE(resumed.log[i].random_growth_success == full.log[i].random_growth_success ||
+                (std::isnan(resumed.log[i].random_growth_success) && std::isnan(full.log[i].random_growth_success)))
+        << "update " << i + 1;
+  fs::remove_all(full_dir), fs::remove_all(crashed);
+}
+
 TEST(Train, LoadTrainConfigNamesWhatIsWrongWithTheDirectory) {
   const std::string dir = fresh_dir("no_config");
   fs::create_directories(dir);
