@@ -78,6 +78,18 @@ bool parameters_differ(const std::string& a, const std::string& b) {
   return pa.size() != pb.size();
 }
 
+// Trains `c` into `dir`, killed after update 3 (the checkpoint of update 2 remains), then resumed there.
+TrainSummary crashed_and_resumed(const TrainConfig& c, const std::string& dir) {
+  TrainOptions crash{dir, false, false, [](const UpdateLog& row) {
+                       if (row.update == 3) throw std::runtime_error("simulated crash");
+                     }};
+  EXPECT_THROW(train(c, crash), std::runtime_error);
+  return train(c, {dir, true, false, {}});
+}
+
+// Equal, or both NaN (a statistic of no episode).
+bool same_or_both_nan(double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); }
+
 TEST(Train, FirstMinibatchRatioIsOneAndStatisticsAreLogged) {
   const std::string dir = fresh_dir("ratio");
   TrainOptions options{dir, false, false, {}};
@@ -168,15 +180,14 @@ TEST_P(TrainPaths, SameSeedSameResult) {
   const std::string a = fresh_dir("seed_a"), b = fresh_dir("seed_b");
   const TrainSummary sa = train(config(), {a, false, false, {}});
   const TrainSummary sb = train(config(), {b, false, false, {}});
-  auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };  // NaN: no episode
   for (std::size_t i = 0; i < sa.log.size(); ++i) {
     EXPECT_EQ(sa.log[i].policy_loss, sb.log[i].policy_loss);
     EXPECT_EQ(sa.log[i].value_loss, sb.log[i].value_loss);
     EXPECT_EQ(sa.log[i].episodes, sb.log[i].episodes);
-    EXPECT_TRUE(same(sa.log[i].episode_return, sb.log[i].episode_return)) << "update " << i + 1;
+    EXPECT_TRUE(same_or_both_nan(sa.log[i].episode_return, sb.log[i].episode_return)) << "update " << i + 1;
     EXPECT_EQ(sa.log[i].reversal_loss, sb.log[i].reversal_loss);
-    EXPECT_TRUE(same(sa.log[i].greedy_revisit_share, sb.log[i].greedy_revisit_share)) << "update " << i + 1;
-    EXPECT_TRUE(same(sa.log[i].greedy_policy_loss, sb.log[i].greedy_policy_loss)) << "update " << i + 1;
+    EXPECT_TRUE(same_or_both_nan(sa.log[i].greedy_revisit_share, sb.log[i].greedy_revisit_share)) << "update " << i + 1;
+    EXPECT_TRUE(same_or_both_nan(sa.log[i].greedy_policy_loss, sb.log[i].greedy_policy_loss)) << "update " << i + 1;
     EXPECT_EQ(sa.log[i].imitation_loss, sb.log[i].imitation_loss);
     EXPECT_EQ(sa.log[i].start_share, sb.log[i].start_share);
   }
@@ -193,11 +204,7 @@ TEST_P(TrainPaths, ResumeFromCheckpointContinuesExactly) {
   const std::string straight = fresh_dir("straight"), interrupted = fresh_dir("interrupted");
   const TrainSummary full = train(config(), {straight, false, false, {}});
   // Stop after update 3: the last checkpoint is update 2, so update 3 is redone after resuming.
-  TrainOptions crash{interrupted, false, false, [](const UpdateLog& row) {
-                       if (row.update == 3) throw std::runtime_error("simulated crash");
-                     }};
-  EXPECT_THROW(train(config(), crash), std::runtime_error);
-  const TrainSummary resumed = train(config(), {interrupted, true, false, {}});
+  const TrainSummary resumed = crashed_and_resumed(config(), interrupted);
   ASSERT_EQ(resumed.log.size(), full.log.size());
   for (std::size_t i = 0; i < full.log.size(); ++i) {
     EXPECT_EQ(resumed.log[i].update, full.log[i].update);
@@ -295,11 +302,7 @@ TEST(Train, PlannerImitationLabelsTheShadowsStatesBeyondTheSolver) {
   EXPECT_EQ(plain.log.back().labelled_states, 0);
   EXPECT_TRUE(parameters_differ(dir, without));
   c.imitation_source = "planner";
-  TrainOptions crash{interrupted, false, false, [](const UpdateLog& row) {
-                       if (row.update == 3) throw std::runtime_error("simulated crash");
-                     }};
-  EXPECT_THROW(train(c, crash), std::runtime_error);
-  const TrainSummary resumed = train(c, {interrupted, true, false, {}});
+  const TrainSummary resumed = crashed_and_resumed(c, interrupted);
   ASSERT_EQ(resumed.log.size(), with.log.size());
   for (std::size_t i = 0; i < with.log.size(); ++i)
     EXPECT_FLOAT_EQ(float(resumed.log[i].imitation_loss), float(with.log[i].imitation_loss)) << "update " << i + 1;
@@ -486,11 +489,7 @@ TEST(Train, TargetKlStopsAnUpdateOnceThePolicyHasMoved) {
   c.target_kl = 1e-4;  // in between (5 to 13 of 16 steps): the stop depends on the run, and a resumed run repeats it
   const std::string between = fresh_dir("target_kl_between");
   const TrainSummary full = train(c, {between, false, false, {}});
-  TrainOptions crash{crashed, false, false, [](const UpdateLog& row) {
-                       if (row.update == 3) throw std::runtime_error("simulated crash");
-                     }};
-  EXPECT_THROW(train(c, crash), std::runtime_error);
-  const TrainSummary resumed = train(c, {crashed, true, false, {}});
+  const TrainSummary resumed = crashed_and_resumed(c, crashed);
   ASSERT_EQ(resumed.log.size(), full.log.size());
   for (std::size_t i = 0; i < full.log.size(); ++i) {
     EXPECT_GT(full.log[i].minibatch_steps, 1);
@@ -535,8 +534,7 @@ TEST(Train, GreedyEndLoopsAndRandomStartsAreSavedAndLogTheShadowsLoops) {
   }
   EXPECT_GT(looped, 0);
   const std::vector<UpdateLog> read = read_metrics_csv(loops + "/metrics.csv", 1 << 30);
-  EXPECT_TRUE(read.back().greedy_loop_rate == with.log.back().greedy_loop_rate ||
-              (std::isnan(read.back().greedy_loop_rate) && std::isnan(with.log.back().greedy_loop_rate)));
+  EXPECT_TRUE(same_or_both_nan(read.back().greedy_loop_rate, with.log.back().greedy_loop_rate));
   EXPECT_TRUE(parameters_differ(off, loops));
   EXPECT_TRUE(parameters_differ(loops, random));
   c.greedy_revisit_rows = 0;
@@ -597,11 +595,7 @@ TEST(Train, ModelSelectionKeepsTheBestValidatedPolicyAndLeavesTrainingUnchanged)
   EXPECT_NEAR(read.back().validation_success, selected.log.back().validation_success, 1e-9);
 
   // Killed after update 3 (resumed from the checkpoint of update 2): the same selection and the same model.
-  TrainOptions crash{interrupted, false, false, [](const UpdateLog& row) {
-                       if (row.update == 3) throw std::runtime_error("simulated crash");
-                     }};
-  EXPECT_THROW(train(c, crash), std::runtime_error);
-  const TrainSummary resumed = train(c, {interrupted, true, false, {}});
+  const TrainSummary resumed = crashed_and_resumed(c, interrupted);
   EXPECT_EQ(resumed.selected_update, selected.selected_update);
   EXPECT_EQ(resumed.selected_success, selected.selected_success);
   expect_same_parameters(on, interrupted);
@@ -626,8 +620,6 @@ TEST(Train, ResumeWithoutCheckpointStartsFromTheBeginning) {
   fs::remove_all(fresh);
 }
 
-// A directory without config.json is named as not a run directory (it used to read "checkpoint file
-// missing"); one with a damaged config.json says so.
 // Without the curriculum every start is random growth, and its windowed success estimate (successes over
 // the last `curriculum_window` episodes, unfilled slots counted as failures) is still logged; a crashed
 // run resumes it exactly.
@@ -650,19 +642,16 @@ TEST(Train, RandomGrowthSuccessIsLoggedWithoutTheCurriculum) {
     }
   }
   ASSERT_GT(checked, 0) << "episodes of 30 steps end within a rollout of 64, fewer than a window in the first";
-  TrainOptions crash{crashed, false, false, [](const UpdateLog& row) {
-                       if (row.update == 3) throw std::runtime_error("simulated crash");
-                     }};
-  EXPECT_THROW(train(c, crash), std::runtime_error);
-  const TrainSummary resumed = train(c, {crashed, true, false, {}});
+  const TrainSummary resumed = crashed_and_resumed(c, crashed);
   ASSERT_EQ(resumed.log.size(), full.log.size());
   for (std::size_t i = 0; i < full.log.size(); ++i)
-    EXPECT_TRUE(resumed.log[i].random_growth_success == full.log[i].random_growth_success ||
-                (std::isnan(resumed.log[i].random_growth_success) && std::isnan(full.log[i].random_growth_success)))
+    EXPECT_TRUE(same_or_both_nan(resumed.log[i].random_growth_success, full.log[i].random_growth_success))
         << "update " << i + 1;
   fs::remove_all(full_dir), fs::remove_all(crashed);
 }
 
+// A directory without config.json is named as not a run directory (it used to read "checkpoint file
+// missing"); one with a damaged config.json says so.
 TEST(Train, LoadTrainConfigNamesWhatIsWrongWithTheDirectory) {
   const std::string dir = fresh_dir("no_config");
   fs::create_directories(dir);
