@@ -44,8 +44,10 @@ void validate(const TrainConfig& c) {
   require(c.clip_range > 0, "clip_range must be positive");
   require(c.max_grad_norm > 0, "max_grad_norm must be positive");
   require(c.target_kl >= 0, "target_kl must be non-negative (0 = off)");
-  require(c.curriculum_max >= 1 && c.curriculum_max <= 64 && (c.curriculum_max & (c.curriculum_max - 1)) == 0,
-          "curriculum_max must be a power of two from 1 to 64 (the levels are 1, 2, 4, …, curriculum_max)");
+  require(c.curriculum_max >= 1 && c.curriculum_max <= kMaxCurriculumLevel &&
+              (c.curriculum_max & (c.curriculum_max - 1)) == 0,
+          "curriculum_max must be a power of two from 1 to " + std::to_string(kMaxCurriculumLevel) +
+              " (the levels are 1, 2, 4, …, curriculum_max)");
   require(c.curriculum_window >= 1, "curriculum_window must be positive");
   require(c.curriculum_floor > 0, "curriculum_floor must be positive");
   require(c.curriculum_random_min >= 0 && c.curriculum_random_min <= c.curriculum_random_max &&

@@ -15,6 +15,11 @@ struct Target;
 
 namespace cubeswarm::ppo {
 
+/// The largest curriculum level, curriculum_max's bound. m random moves drift slowly from the target: at
+/// line:25 the move bound of a start m moves away averages 8.9 at m = 32, 34 at 256 and 89 at 2048, where
+/// random growth's is 116 (docs/SCALING.md), so the levels that reach random growth's distance go to 4096.
+inline constexpr int kMaxCurriculumLevel = 4096;
+
 struct TrainConfig {
   // --- environment (SPEC §3) ---
   std::string swarm = "pivot2d";  ///< the swarm model (env/swarm_model.hpp): pivot2d | slide2d | pivot3d; set with set_swarm
@@ -50,7 +55,7 @@ struct TrainConfig {
 
   // --- start distribution: the adaptive reverse curriculum (ppo/start_curriculum.hpp) ---
   bool curriculum = true;               ///< false: every episode starts from random growth (SPEC §3)
-  int curriculum_max = 32;              ///< largest perturbation level m (levels 1, 2, 4, …)
+  int curriculum_max = 32;              ///< largest perturbation level m (levels 1, 2, 4, …; a power of two ≤ kMaxCurriculumLevel)
   int curriculum_window = 20;           ///< episodes per level in its success estimate
   double curriculum_floor = 0.05;       ///< weight every level keeps
   double curriculum_random_min = 0.1;   ///< random-growth share once anything is learned

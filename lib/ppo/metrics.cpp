@@ -58,7 +58,7 @@ const std::vector<Column>& columns() {
   };
   static const std::vector<Column> with_levels = [] {
     std::vector<Column> all = table;
-    for (int k = 0; k < kLoggedLevels; ++k) {  // start_share_m1, …, start_share_m64, then success_m1, …
+    for (int k = 0; k < kLoggedLevels; ++k) {  // start_share_m1, …, start_share_m4096, then success_m1, …
       all.push_back({"start_share_m" + std::to_string(1 << k),
                      [k](const UpdateLog& r) { return r.start_share[k]; },
                      [k](UpdateLog& r, double v) { return assign(r.start_share[k], v); }});

@@ -13,8 +13,9 @@ namespace cubeswarm::ppo {
 
 class Communicator;
 
-/// Perturbation levels logged in metrics.csv: m = 1, 2, 4, …, 64 (curriculum_max is at most 64).
-inline constexpr int kLoggedLevels = 7;
+/// Perturbation levels logged in metrics.csv: m = 1, 2, 4, …, kMaxCurriculumLevel (curriculum_max's bound).
+inline constexpr int kLoggedLevels = 13;
+static_assert(1 << (kLoggedLevels - 1) == kMaxCurriculumLevel, "every curriculum level has its columns");
 
 /// One row of metrics.csv, logged after every update.
 struct UpdateLog {

@@ -67,6 +67,19 @@ TEST(TrainConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(validate(c), std::invalid_argument);
 }
 
+// The curriculum's levels reach 4096 random moves (random growth's distance at 25 cubes), each a power of two.
+TEST(TrainConfig, CurriculumMaxIsAPowerOfTwoUpTo4096) {
+  TrainConfig c;
+  for (int m : {1, 64, 4096}) {
+    c.curriculum_max = m;
+    EXPECT_NO_THROW(validate(c)) << m;
+  }
+  for (int m : {0, 48, 8192}) {
+    c.curriculum_max = m;
+    EXPECT_THROW(validate(c), std::invalid_argument) << m;
+  }
+}
+
 // The planner as demonstrator: unwritten when "solver", kept beyond the solver's sizes, refused without
 // shadow rows, for other swarms and for a range of sizes.
 TEST(TrainConfig, ImitationSourcePlanner) {

@@ -97,6 +97,8 @@ TEST(CliTrain, BadOptionsAreUsageErrors) {
   EXPECT_EQ(run("train --bogus 1").status, 2);
   EXPECT_EQ(run("train --curriculum maybe --out /tmp/never").status, 2);
   EXPECT_NE(stderr_text().find("on or off"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --curriculum-max 48 --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("curriculum_max must be a power of two from 1 to 4096"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --imitation -1 --out /tmp/never").status, 2);
   EXPECT_NE(stderr_text().find("imitation_coef"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --help").status, 0);
@@ -139,33 +141,6 @@ TEST(CliTrain, ModelSelectionWritesTheSelectedAndTheLastModel) {
   EXPECT_FALSE(fs::exists("/tmp/never"));
 }
 
-TEST(CliTrain, CurriculumAndDemonstrationsAreLoggedAndEvaluated) {
-  const std::string root = ::testing::TempDir() + "cubeswarm_cli_demo_" + std::to_string(::getpid());
-  fs::remove_all(root);
-  fs::create_directories(root);
-  std::ofstream(root + "/square.txt") << "##\n##\n";
-  const Result r = run("train --target " + root + "/square.txt --family rot --kernel 3 --channels 1,8,8 --steps 256"
-                       " --n-steps 64 --episode 20 --threads 1 --curriculum on --imitation 0.5 --quiet --out " + root + "/run");
-  ASSERT_EQ(r.status, 0) << stderr_text();
-  std::ifstream config(root + "/run/config.json");
-  const nlohmann::json resolved = nlohmann::json::parse(config);
-  EXPECT_EQ(resolved["curriculum"], true);
-  EXPECT_EQ(resolved["imitation_coef"], 0.5);
-  EXPECT_EQ(resolved["n_steps"], 64);
-  std::ifstream metrics(root + "/run/metrics.csv");
-  std::string header;
-  std::getline(metrics, header);
-  for (const char* column : {"start_random_share", "start_share_m1", "success_m32", "imitation_loss", "labelled_states"})
-    EXPECT_NE(header.find(column), std::string::npos) << column;
-  const Result e = run("eval --model " + root + "/run --episodes 10");
-  ASSERT_EQ(e.status, 0) << stderr_text();
-  const nlohmann::json summary = nlohmann::json::parse(e.out);
-  ASSERT_TRUE(summary["optimal_move_share"].is_number());
-  EXPECT_GE(summary["optimal_move_share"].get<double>(), 0);
-  EXPECT_LE(summary["optimal_move_share"].get<double>(), 1);
-  fs::remove_all(root);
-}
-
 // metrics.csv as columns by name.
 std::map<std::string, std::vector<double>> metrics_columns(const std::string& path) {
   std::ifstream in(path);
@@ -183,6 +158,36 @@ std::map<std::string, std::vector<double>> metrics_columns(const std::string& pa
     }
   }
   return columns;
+}
+
+TEST(CliTrain, CurriculumAndDemonstrationsAreLoggedAndEvaluated) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_demo_" + std::to_string(::getpid());
+  fs::remove_all(root);
+  fs::create_directories(root);
+  std::ofstream(root + "/square.txt") << "##\n##\n";
+  const Result r = run("train --target " + root + "/square.txt --family rot --kernel 3 --channels 1,8,8 --steps 256"
+                       " --n-steps 64 --episode 20 --threads 1 --curriculum on --curriculum-max 4096 --imitation 0.5 --quiet"
+                       " --out " + root + "/run");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  std::ifstream config(root + "/run/config.json");
+  const nlohmann::json resolved = nlohmann::json::parse(config);
+  EXPECT_EQ(resolved["curriculum"], true);
+  EXPECT_EQ(resolved["curriculum_max"], 4096);
+  EXPECT_EQ(resolved["imitation_coef"], 0.5);
+  EXPECT_EQ(resolved["n_steps"], 64);
+  const auto columns = metrics_columns(root + "/run/metrics.csv");
+  for (const char* column : {"start_random_share", "start_share_m1", "success_m32", "imitation_loss", "labelled_states"})
+    EXPECT_EQ(columns.count(column), 1u) << column;
+  // The top level is drawn (its weight ε from the first update on) and logged in its own column.
+  ASSERT_EQ(columns.count("start_share_m4096"), 1u);
+  EXPECT_GT(columns.at("start_share_m4096").front(), 0);
+  const Result e = run("eval --model " + root + "/run --episodes 10");
+  ASSERT_EQ(e.status, 0) << stderr_text();
+  const nlohmann::json summary = nlohmann::json::parse(e.out);
+  ASSERT_TRUE(summary["optimal_move_share"].is_number());
+  EXPECT_GE(summary["optimal_move_share"].get<double>(), 0);
+  EXPECT_LE(summary["optimal_move_share"].get<double>(), 1);
+  fs::remove_all(root);
 }
 
 std::string data_parallel_config(const std::string& root) {

@@ -85,6 +85,7 @@ int run_train(int argc, char** argv) {
        {"threads", "N", "intra-op threads"},
        {"n-steps", "N", "rollout length per environment (steps per update = n-steps × envs)"},
        {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
+       {"curriculum-max", "M", "the curriculum's largest level: starts perturbed by 1, 2, 4, …, M random moves (a power of two up to 4096)", "32"},
        {"imitation", "COEF", "weight of the imitation loss on labelled states (0 = off; N <= 11 with the solver)"},
        {"imitation-source", "solver|planner|planner-revisits", "who labels: the exact solver (every state, N <= 11) or the planner's next move (the greedy shadow's states, any N; needs --greedy-rows; planner-revisits: only where the shadow moved back, needs --greedy-revisit-rows)", "solver"},
        {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
@@ -149,6 +150,7 @@ int run_train(int argc, char** argv) {
   on_off("anneal-lr", config.anneal_lr);
   on_off("greedy-end-loops", config.greedy_end_loops);
   on_off("greedy-random-starts", config.greedy_random_starts);
+  if (args.has("curriculum-max")) config.curriculum_max = int(args.get_int("curriculum-max"));
   if (args.has("target-kl")) config.target_kl = args.get_double("target-kl");
   if (args.has("imitation")) config.imitation_coef = args.get_double("imitation");
   if (args.has("greedy-rows")) config.imitation_greedy_rows = int(args.get_int("greedy-rows"));
