@@ -61,6 +61,10 @@ struct TrainConfig {
   double curriculum_random_min = 0.1;   ///< random-growth share once anything is learned
   double curriculum_random_max = 0.9;   ///< random-growth share when every level is mastered
   int curriculum_steps_per_move = 20;   ///< a start m moves away ends after min(S_max, this · m) steps (0: S_max)
+  /// Level k's weight p_{k−1}(ε + 1 − p_k) instead of ε + p_{k−1}(1 − p_k): levels beyond the frontier wait
+  /// for their predecessor's successes (for curriculum_max in the thousands; ppo/start_curriculum.hpp).
+  /// Off by default (a saved config.json omits it when off).
+  bool curriculum_gated = false;
 
   // --- demonstrations from the exact optimum (SPEC §4, N <= 11) ---
   /// Weight of the imitation loss −log Σ_{a optimal} π(a|s) over the rollout's own states, labelled

@@ -51,7 +51,7 @@ env::StartDistribution StartCurriculum::distribution() const {
   double previous = 1, mean = 0;
   for (std::size_t k = 0; k < levels_.size(); ++k) {
     const double p = level_success(int(k));
-    d.weights.push_back(settings_.floor + previous * (1 - p));
+    d.weights.push_back(settings_.gated ? previous * (settings_.floor + 1 - p) : settings_.floor + previous * (1 - p));
     previous = p;
     mean += p / double(levels_.size());
   }

@@ -11,11 +11,15 @@
 //   random growth with probability  ρ = 0                                  if L = 0 (nothing learned)
 //                                   ρ = ρ_min + (ρ_max − ρ_min) · L         otherwise,  L = mean_k p_k
 //   level k otherwise, with weight   w_k = ε + p_{k−1} · (1 − p_k)          (p_{−1} = 1)
+//                      or, gated,    w_k = p_{k−1} · (ε + 1 − p_k)
 //
 // so the mass sits on the first level not yet mastered whose predecessor is (the frontier), moves on
 // smoothly as p_k rises (no single jump), keeps ε on every level (mastered ones are replayed, harder
 // ones probed), and random-growth starts are always in the mix once anything is learned, their share
-// rising with success. A start perturbed by m moves ends after min(S_max, steps_per_move · m) steps:
+// rising with success. Gated, a level is drawn only in proportion to its predecessor's success: with
+// levels up to thousands of moves, ε on every level would put most environment steps into S_max-long
+// episodes of levels nothing solves yet (at line:25 with 13 levels no episode finished for updates on
+// end). A start perturbed by m moves ends after min(S_max, steps_per_move · m) steps:
 // with one environment and S_max = 2000, a failed one-move start would otherwise fill a whole rollout.
 // No torch here.
 #include <string>
@@ -32,6 +36,7 @@ struct CurriculumSettings {
   double random_min = 0.1;      ///< ρ_min: random-growth share once anything is learned
   double random_max = 0.9;      ///< ρ_max: random-growth share when every level is mastered
   int steps_per_move = 20;      ///< step limit of a perturbed start per move of perturbation (0: S_max)
+  bool gated = false;           ///< w_k = p_{k−1} · (ε + 1 − p_k): no level before its predecessor has successes
 };
 
 class StartCurriculum {

@@ -78,6 +78,12 @@ TEST(TrainConfig, CurriculumMaxIsAPowerOfTwoUpTo4096) {
     c.curriculum_max = m;
     EXPECT_THROW(validate(c), std::invalid_argument) << m;
   }
+  // Gating: off and unwritten by default, read back when on.
+  c = TrainConfig{};
+  EXPECT_FALSE(c.curriculum_gated);
+  EXPECT_FALSE(to_json(c).contains("curriculum_gated"));
+  c.curriculum_gated = true;
+  EXPECT_TRUE(train_config_from_json(to_json(c)).curriculum_gated);
 }
 
 // The planner as demonstrator: unwritten when "solver", kept beyond the solver's sizes, refused without

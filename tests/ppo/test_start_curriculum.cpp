@@ -52,6 +52,25 @@ TEST(StartCurriculum, MassFollowsTheFrontierAsLevelsAreMastered) {
   EXPECT_GT(next.random_growth_share, d.random_growth_share);
 }
 
+// Gated: w_k = p_{k−1}(ε + 1 − p_k). Nothing beyond level 1 before its successes; a mastered level keeps ε
+// only while its predecessor stays mastered; the frontier's successor is probed in proportion to the frontier.
+TEST(StartCurriculum, GatedLevelsWaitForTheirPredecessorsSuccesses) {
+  CurriculumSettings s = settings();
+  s.gated = true;
+  StartCurriculum c(s);
+  const env::StartDistribution first = c.distribution();
+  EXPECT_DOUBLE_EQ(first.weights[0], 1.05);
+  for (std::size_t k = 1; k < 4; ++k) EXPECT_EQ(first.weights[k], 0) << k;
+  for (int i = 0; i < 10; ++i) c.record(1, true);   // level 1 mastered
+  for (int i = 0; i < 10; ++i) c.record(2, i < 5);  // level 2 half solved
+  const env::StartDistribution d = c.distribution();
+  EXPECT_NEAR(d.weights[0], 0.05, 1e-12);        // 1 · (ε + 1 − 1)
+  EXPECT_NEAR(d.weights[1], 1.05 - 0.5, 1e-12);  // 1 · (ε + 1 − 0.5)
+  EXPECT_NEAR(d.weights[2], 0.5 * 1.05, 1e-12);  // 0.5 · (ε + 1 − 0)
+  EXPECT_EQ(d.weights[3], 0);                  // level 4 has no success yet
+  EXPECT_DOUBLE_EQ(d.random_growth_share, 0.1 + 0.8 * 1.5 / 4);  // as ungated
+}
+
 TEST(StartCurriculum, EstimatesUseTheLastWindowOnly) {
   StartCurriculum c(settings());
   for (int i = 0; i < 10; ++i) c.record(1, false);

@@ -160,6 +160,22 @@ std::map<std::string, std::vector<double>> metrics_columns(const std::string& pa
   return columns;
 }
 
+// --curriculum-gated: written to config.json; the first update draws level 1 only (no level has successes).
+TEST(CliTrain, GatedCurriculumStartsAtTheFirstLevelOnly) {
+  const std::string root = ::testing::TempDir() + "cubeswarm_cli_gated_" + std::to_string(::getpid());
+  fs::remove_all(root);
+  const Result r = run("train --target line --channels 1,8,8 --steps 128 --n-steps 64 --envs 2 --episode 20"
+                       " --threads 1 --curriculum-max 4096 --curriculum-gated on --quiet --out " + root);
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(file_text(root + "/config.json")).at("curriculum_gated"), true);
+  const auto columns = metrics_columns(root + "/metrics.csv");
+  EXPECT_EQ(columns.at("start_share_m1").front(), 1);
+  EXPECT_EQ(columns.at("start_share_m2").front(), 0);
+  EXPECT_EQ(columns.at("start_share_m4096").front(), 0);
+  EXPECT_EQ(run("train --curriculum-gated maybe --out /tmp/never").status, 2);
+  fs::remove_all(root);
+}
+
 TEST(CliTrain, CurriculumAndDemonstrationsAreLoggedAndEvaluated) {
   const std::string root = ::testing::TempDir() + "cubeswarm_cli_demo_" + std::to_string(::getpid());
   fs::remove_all(root);
