@@ -93,7 +93,7 @@ StepResult Environment::step(int action) {
   }
   ++steps_;
   result.overlap = overlap();
-  result.reward = reward(result.overlap, previous, num_cubes(), max_steps_);
+  result.reward = reward(result.overlap, previous, num_cubes(), full_budget_reward_ ? step_limit_ : max_steps_);
   if (shaping_.enabled()) {
     const double next = result.legal ? compute_potential() : potential_;
     result.reward += shaping_.coef * (next - potential_);

@@ -35,8 +35,13 @@ class Environment {
   void reset_random_growth(Rng& rng);            // SPEC §3 random growth
   void reset_perturbed(int moves, Rng& rng);     // the target after `moves` random legal moves
   /// This episode ends after min(max_steps, the configured S_max) steps (a reset restores S_max); the
-  /// reward's S_max is this limit. For curriculum starts close to the target.
+  /// reward's S_max is this limit unless set_full_budget_reward. For curriculum starts close to the target.
   void limit_episode(int max_steps);
+  /// On: the per-step reward keeps the configured S_max when limit_episode shortens an episode, so that a
+  /// state's reward does not depend on how far from the target its episode started (env/reward.hpp). Off
+  /// (default): SPEC §3 read literally, S_max the episode's limit.
+  void set_full_budget_reward(bool on) { full_budget_reward_ = on; }
+  bool full_budget_reward() const { return full_budget_reward_; }
   /// Continues an episode saved after `steps` steps in configuration `cells` (checkpoints), with its
   /// limit `max_steps` (0: the configured S_max).
   void resume(const std::vector<graph::Cell>& cells, int steps, int max_steps = 0);
@@ -82,6 +87,7 @@ class Environment {
   std::vector<std::uint8_t> global_mask_, local_mask_;
   bool global_mask_valid_ = false;
   RewardShaping shaping_;
+  bool full_budget_reward_ = false;
   std::optional<MoveLowerBound> bound_;  // only with shaping
   double potential_ = 0;
   double compute_potential();

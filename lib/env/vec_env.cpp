@@ -48,6 +48,11 @@ void VecEnv::set_shaping(RewardShaping shaping) {
   shaping_ = shaping;
 }
 
+void VecEnv::set_full_budget_reward(bool on) {
+  for (Environment& env : envs_) env.set_full_budget_reward(on);
+  full_budget_reward_ = on;
+}
+
 int VecEnv::max_cubes() const {
   return largest_target(targets_).size();
 }
@@ -63,6 +68,7 @@ void VecEnv::use_target(int e, int k) {
   if (k == target_of_[e]) return;
   envs_[e] = Environment(targets_[k], max_steps_);
   envs_[e].set_shaping(shaping_);
+  envs_[e].set_full_budget_reward(full_budget_reward_);
   target_of_[e] = k;
 }
 

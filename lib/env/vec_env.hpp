@@ -45,6 +45,8 @@ class VecEnv {
   const StartDistribution& start_distribution() const { return start_; }
   /// Potential-based reward shaping for every environment (env/reward.hpp), from now on; off by default.
   void set_shaping(RewardShaping shaping);
+  /// Environment::set_full_budget_reward for every environment, from now on; off by default.
+  void set_full_budget_reward(bool on);
 
   /// On: an episode that returns to a configuration it had (cube for cube) ends there, truncated, with
   /// loop_lengths() set for that step and the episode counted as looped. For environments stepped by an
@@ -94,7 +96,7 @@ class VecEnv {
 
  private:
   void start_episode(int e);
-  void use_target(int e, int k);  // environment e on target k from now on, with this VecEnv's shaping
+  void use_target(int e, int k);  // environment e on target k from now on, with this VecEnv's reward settings
   void write_masks();  // lays the masks out again when a size changed, then copies every environment's
 
   std::vector<Target> targets_;
@@ -103,6 +105,7 @@ class VecEnv {
   std::vector<std::size_t> mask_offset_;
   StartDistribution start_;
   RewardShaping shaping_;
+  bool full_budget_reward_ = false;
   std::vector<Environment> envs_;
   std::vector<Rng> rngs_;
   std::vector<graph::Ensemble> finals_;

@@ -19,7 +19,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, epis
                                                 learning_rate, anneal_lr, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
                                                 vf_coef, max_grad_norm, target_kl, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
-                                                curriculum_random_max, curriculum_steps_per_move, curriculum_gated, imitation_coef,
+                                                curriculum_random_max, curriculum_steps_per_move, curriculum_gated, curriculum_full_budget_reward, imitation_coef,
                                                 imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, shaping_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
@@ -122,6 +122,7 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (config.greedy_advantage_coef == 0) j.erase("greedy_advantage_coef");
   if (config.target_kl == 0) j.erase("target_kl");
   if (!config.curriculum_gated) j.erase("curriculum_gated");
+  if (!config.curriculum_full_budget_reward) j.erase("curriculum_full_budget_reward");
   if (!config.greedy_end_loops) j.erase("greedy_end_loops");
   if (!config.greedy_random_starts) j.erase("greedy_random_starts");
   if (config.imitation_source == "solver") j.erase("imitation_source");

@@ -65,6 +65,10 @@ struct TrainConfig {
   /// for their predecessor's successes (for curriculum_max in the thousands; ppo/start_curriculum.hpp).
   /// Off by default (a saved config.json omits it when off).
   bool curriculum_gated = false;
+  /// Per-step rewards of the curriculum's shortened episodes scaled by the target's S_max, not by the short
+  /// limit (env/reward.hpp: scaled by the limit, staying next to a 25-cube line paid more than reaching
+  /// it). Off by default, SPEC §3 read literally (a saved config.json omits it when off).
+  bool curriculum_full_budget_reward = false;
 
   // --- demonstrations from the exact optimum (SPEC §4, N <= 11) ---
   /// Weight of the imitation loss −log Σ_{a optimal} π(a|s) over the rollout's own states, labelled

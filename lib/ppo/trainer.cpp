@@ -211,6 +211,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   env::VecEnv envs(targets, share.count, config.seed, config.episode_steps,
                    config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth(), share.first);
   envs.set_shaping({config.shaping_coef});
+  envs.set_full_budget_reward(config.curriculum_full_budget_reward);
   // Demonstrations: the exact solver labels every rollout state with its optimal moves, or the planner
   // the shadow's states with its next move.
   const bool planner_labels = config.imitation_coef > 0 && config.imitation_source != "solver";
@@ -242,7 +243,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   greedy_envs.set_end_on_revisit(config.greedy_end_loops);
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, shadow_envs, envs.max_cubes(), per_cube);
   const bool greedy_advantages = config.greedy_advantage_coef > 0;
-  if (greedy_advantages) greedy_envs.set_shaping({config.shaping_coef});  // the shadow's rewards are then the rollout's
+  if (greedy_advantages) {  // the shadow's rewards are then the rollout's
+    greedy_envs.set_shaping({config.shaping_coef});
+    greedy_envs.set_full_budget_reward(config.curriculum_full_budget_reward);
+  }
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
                                       greedy_advantages};
   // Model selection: a copy of the best weights so far on the validation starts. Every rank evaluates

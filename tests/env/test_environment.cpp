@@ -95,6 +95,32 @@ TEST(Environment, OverlapStaysExactOverRandomEpisodes) {
   }
 }
 
+// A shortened episode ends at its own limit either way; its per-step reward is scaled by that limit
+// (SPEC §3 literally) or, with full_budget_reward, by the configured S_max.
+TEST(Environment, FullBudgetRewardKeepsTheConfiguredScaleInAShortenedEpisode) {
+  const Target target = resolve_targets("line:12").front();
+  for (const bool full : {false, true}) {
+    Environment env(target, 400);
+    EXPECT_FALSE(env.full_budget_reward());
+    env.set_full_budget_reward(full);
+    Rng rng(8);
+    env.reset_perturbed(6, rng);
+    env.limit_episode(20);
+    int rewarded = 0;
+    while (!env.done()) {
+      const std::vector<std::uint8_t> mask = env.legal_mask();
+      const int action = int(std::find(mask.begin(), mask.end(), std::uint8_t(1)) - mask.begin());
+      const int before = env.overlap();
+      const StepResult r = env.step(action);
+      if (r.terminated) break;
+      ASSERT_DOUBLE_EQ(r.reward, reward(r.overlap, before, 12, full ? 400 : 20)) << "step " << env.steps();
+      rewarded += r.reward != reward(r.overlap, before, 12, full ? 20 : 400);
+    }
+    EXPECT_TRUE(env.terminated() || env.steps() == 20);
+    EXPECT_GT(rewarded, 0) << "the two scales must differ on the steps seen";
+  }
+}
+
 // Shaping adds coef·(Φ(s') − Φ(s)), Φ = −LB/N, to SPEC §3's reward on every step (legal or not); an
 // episode's shaping terms sum to coef·(Φ(s_T) − Φ(s_0)), and Φ is 0 at the target.
 TEST(Environment, ShapingAddsTheBoundsPotentialDifference) {

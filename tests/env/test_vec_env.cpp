@@ -147,6 +147,7 @@ TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
   const std::vector<Target> sizes = resolve_targets("line:5-7");
   VecEnv shaped(sizes, 3, 9), plain(sizes, 3, 9);
   shaped.set_shaping({1});
+  shaped.set_full_budget_reward(true);
   shaped.reset();
   plain.reset();
   Rng rng(4);
@@ -155,6 +156,8 @@ TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
     std::vector<double> before(3);
     for (int e = 0; e < 3; ++e) {
       ASSERT_TRUE(shaped.environment(e).shaping().enabled());
+      ASSERT_TRUE(shaped.environment(e).full_budget_reward());
+      ASSERT_FALSE(plain.environment(e).full_budget_reward());
       before[e] = shaped.environment(e).potential();
     }
     const std::vector<std::int64_t> actions = random_legal_actions(shaped, rng);

@@ -84,6 +84,11 @@ TEST(TrainConfig, CurriculumMaxIsAPowerOfTwoUpTo4096) {
   EXPECT_FALSE(to_json(c).contains("curriculum_gated"));
   c.curriculum_gated = true;
   EXPECT_TRUE(train_config_from_json(to_json(c)).curriculum_gated);
+  // The full-budget reward likewise.
+  EXPECT_FALSE(c.curriculum_full_budget_reward);
+  EXPECT_FALSE(to_json(c).contains("curriculum_full_budget_reward"));
+  c.curriculum_full_budget_reward = true;
+  EXPECT_TRUE(train_config_from_json(to_json(c)).curriculum_full_budget_reward);
 }
 
 // The planner as demonstrator: unwritten when "solver", kept beyond the solver's sizes, refused without

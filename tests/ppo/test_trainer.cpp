@@ -218,6 +218,24 @@ TEST_P(TrainPaths, ResumeFromCheckpointContinuesExactly) {
   for (const auto& d : {straight, interrupted}) fs::remove_all(d);
 }
 
+// The same first rollout (same seed, weights and draws) with the shortened episodes' rewards at the target's
+// S_max: the actions agree, the returns do not; the setting is written to config.json.
+TEST(Train, FullBudgetRewardRescalesTheCurriculumsShortEpisodes) {
+  TrainConfig c = tiny_config_with_demonstrations();
+  c.imitation_coef = 0, c.imitation_greedy_rows = 0;
+  c.total_steps = 64 * 2;  // one update: level-1 starts end after 20 of S_max 30 steps
+  const std::string off = fresh_dir("full_budget_off"), on = fresh_dir("full_budget_on");
+  const TrainSummary literal = train(c, {off, false, false, {}});
+  c.curriculum_full_budget_reward = true;
+  const TrainSummary full = train(c, {on, false, false, {}});
+  EXPECT_TRUE(load_train_config(on).curriculum_full_budget_reward);
+  ASSERT_GT(literal.log[0].episodes, 0);
+  EXPECT_EQ(full.log[0].episodes, literal.log[0].episodes);
+  EXPECT_EQ(full.log[0].episode_length, literal.log[0].episode_length);
+  EXPECT_NE(full.log[0].episode_return, literal.log[0].episode_return);
+  for (const auto& d : {off, on}) fs::remove_all(d);
+}
+
 TEST(Train, CurriculumStartsAtOneMoveAndImitationLabelsEveryState) {
   TrainConfig c = tiny_config_with_demonstrations();
   c.total_steps = 6 * 64 * 2;

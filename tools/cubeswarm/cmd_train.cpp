@@ -87,6 +87,7 @@ int run_train(int argc, char** argv) {
        {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
        {"curriculum-max", "M", "the curriculum's largest level: starts perturbed by 1, 2, 4, …, M random moves (a power of two up to 4096)", "32"},
        {"curriculum-gated", "on|off", "a level is drawn only in proportion to the success of the level before it (for --curriculum-max in the thousands)"},
+       {"curriculum-full-budget-reward", "on|off", "per-step rewards of the curriculum's shortened episodes scaled by the target's S_max, not by the short limit"},
        {"imitation", "COEF", "weight of the imitation loss on labelled states (0 = off; N <= 11 with the solver)"},
        {"imitation-source", "solver|planner|planner-revisits", "who labels: the exact solver (every state, N <= 11) or the planner's next move (the greedy shadow's states, any N; needs --greedy-rows; planner-revisits: only where the shadow moved back, needs --greedy-revisit-rows)", "solver"},
        {"imitation-decay", "on|off", "imitation weight falls linearly to 0 over the run"},
@@ -148,6 +149,7 @@ int run_train(int argc, char** argv) {
   };
   on_off("curriculum", config.curriculum);
   on_off("curriculum-gated", config.curriculum_gated);
+  on_off("curriculum-full-budget-reward", config.curriculum_full_budget_reward);
   on_off("imitation-decay", config.imitation_decay);
   on_off("anneal-lr", config.anneal_lr);
   on_off("greedy-end-loops", config.greedy_end_loops);
