@@ -9,7 +9,7 @@ inline constexpr double kAlpha0 = 0.7, kAlpha1 = 0.7, kGamma0 = 1.2, kGamma1 = 1
 /// Which S_max when the curriculum shortens an episode (20 steps per move of perturbation): scaled by
 /// the short limit, a state one move from a 25-cube line earned 125× random growth's per-step reward
 /// (2500/20), and a truncated episode bootstraps from the critic, so staying next to the target was worth
-/// ~0.033/(1 − γ) ≈ 3 against 1 for reaching it; the sampled policy solved 25–45% of one-move starts
+/// ~0.033/(1 − γ) ≈ 3 against 1 for reaching it; the sampled policy solved 25–60% of one-move starts
 /// while it solved every random-growth start (docs/SCALING.md). Environment::set_full_budget_reward
 /// scales by the configured S_max instead.
 double reward(int overlap, int previous, int num_cubes, int max_steps);

@@ -54,7 +54,7 @@ double explained_variance(const std::vector<float>& values, const std::vector<fl
 }
 
 CurriculumSettings curriculum_settings(const TrainConfig& c) {
-  return {c.curriculum_max,        c.curriculum_window,     c.curriculum_floor,        c.curriculum_random_min,
+  return {c.curriculum_max,        c.curriculum_window,         c.curriculum_floor, c.curriculum_random_min,
           c.curriculum_random_max, c.curriculum_steps_per_move, c.curriculum_gated};
 }
 

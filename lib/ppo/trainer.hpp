@@ -14,8 +14,8 @@ namespace cubeswarm::ppo {
 class Communicator;
 
 /// Perturbation levels logged in metrics.csv: m = 1, 2, 4, …, kMaxCurriculumLevel (curriculum_max's bound).
-inline constexpr int kLoggedLevels = 13;
-static_assert(1 << (kLoggedLevels - 1) == kMaxCurriculumLevel, "every curriculum level has its columns");
+constexpr int levels_up_to(int max_moves) { return max_moves > 1 ? 1 + levels_up_to(max_moves / 2) : 1; }
+inline constexpr int kLoggedLevels = levels_up_to(kMaxCurriculumLevel);
 
 /// One row of metrics.csv, logged after every update.
 struct UpdateLog {

@@ -78,13 +78,15 @@ TEST(TrainConfig, CurriculumMaxIsAPowerOfTwoUpTo4096) {
     c.curriculum_max = m;
     EXPECT_THROW(validate(c), std::invalid_argument) << m;
   }
-  // Gating: off and unwritten by default, read back when on.
-  c = TrainConfig{};
+}
+
+// The gated curriculum and the full-budget reward: off and unwritten by default, read back when on.
+TEST(TrainConfig, CurriculumOptionsAreOffAndUnwrittenByDefault) {
+  TrainConfig c;
   EXPECT_FALSE(c.curriculum_gated);
   EXPECT_FALSE(to_json(c).contains("curriculum_gated"));
   c.curriculum_gated = true;
   EXPECT_TRUE(train_config_from_json(to_json(c)).curriculum_gated);
-  // The full-budget reward likewise.
   EXPECT_FALSE(c.curriculum_full_budget_reward);
   EXPECT_FALSE(to_json(c).contains("curriculum_full_budget_reward"));
   c.curriculum_full_budget_reward = true;

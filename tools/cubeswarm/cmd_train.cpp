@@ -85,7 +85,7 @@ int run_train(int argc, char** argv) {
        {"threads", "N", "intra-op threads"},
        {"n-steps", "N", "rollout length per environment (steps per update = n-steps × envs)"},
        {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
-       {"curriculum-max", "M", "the curriculum's largest level: starts perturbed by 1, 2, 4, …, M random moves (a power of two up to 4096)", "32"},
+       {"curriculum-max", "M", "the curriculum's largest level: starts perturbed by 1, 2, 4, …, M random moves (a power of two up to " + std::to_string(ppo::kMaxCurriculumLevel) + ")", "32"},
        {"curriculum-gated", "on|off", "a level is drawn only in proportion to the success of the level before it (for --curriculum-max in the thousands)"},
        {"curriculum-full-budget-reward", "on|off", "per-step rewards of the curriculum's shortened episodes scaled by the target's S_max, not by the short limit"},
        {"imitation", "COEF", "weight of the imitation loss on labelled states (0 = off; N <= 11 with the solver)"},
