@@ -36,7 +36,7 @@ VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, in
   visited_.resize(num_envs);
 }
 
-void VecEnv::set_end_on_revisit(bool on) { end_on_revisit_ = on; }
+void VecEnv::set_on_revisit(OnRevisit rule) { on_revisit_ = rule; }
 
 void VecEnv::set_start_distribution(StartDistribution start) {
   start.validate();
@@ -61,7 +61,7 @@ void VecEnv::start_episode(int e) {
   if (targets_.size() > 1) use_target(e, int(uniform_below(rngs_[e], targets_.size())));
   start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e], true);
   returns_[e] = 0;
-  if (end_on_revisit_) visited_[e].clear(), visited_[e].visit(envs_[e].ensemble(), 0);
+  if (on_revisit_ != OnRevisit::kContinue) visited_[e].clear(), visited_[e].visit(envs_[e].ensemble(), 0);
 }
 
 void VecEnv::use_target(int e, int k) {
@@ -100,11 +100,13 @@ void VecEnv::step(const std::int64_t* actions) {
     Environment& env = envs_[e];
     const StepResult r = env.step(int(actions[e]));
     rewards_[e] = float(r.reward);
-    terminated_[e] = r.terminated;
-    const std::optional<int> first =
-        end_on_revisit_ && !r.terminated && !r.truncated ? visited_[e].visit(env.ensemble(), env.steps()) : std::nullopt;
+    const std::optional<int> first = on_revisit_ != OnRevisit::kContinue && !r.terminated && !r.truncated
+                                         ? visited_[e].visit(env.ensemble(), env.steps())
+                                         : std::nullopt;
     loop_lengths_[e] = first ? env.steps() - *first : 0;
-    truncated_[e] = r.truncated || first;
+    const bool loop_terminates = first && on_revisit_ == OnRevisit::kTerminate;
+    terminated_[e] = r.terminated || loop_terminates;
+    truncated_[e] = r.truncated || (first && !loop_terminates);
     returns_[e] += r.reward;
     if (terminated_[e] || truncated_[e]) {
       finals_[e] = env.ensemble();
@@ -166,7 +168,7 @@ void VecEnv::load_state(const std::string& text) {
     envs_[e].resume(cells, steps, limit);
     if (!v4) {  // an earlier format: the episode's configurations before this one are not known
       visited_[e].clear();
-      if (end_on_revisit_) visited_[e].visit(envs_[e].ensemble(), steps);
+      if (on_revisit_ != OnRevisit::kContinue) visited_[e].visit(envs_[e].ensemble(), steps);
     }
     rewards_[e] = 0;
     terminated_[e] = truncated_[e] = loop_lengths_[e] = 0;

@@ -18,12 +18,23 @@
 
 namespace cubeswarm::env {
 
+/// What happens where an episode returns to a configuration it had (cube for cube).
+enum class OnRevisit {
+  kContinue,   ///< nothing: the episode goes on
+  /// It ends there, truncated (training bootstraps the value past it): for environments stepped by an
+  /// arg-max policy, which would repeat the cycle until S_max.
+  kTruncate,
+  /// It ends there as a failure, terminated (nothing is bootstrapped past it), as `eval --end-loops`
+  /// counts it: training under the rule it is evaluated by.
+  kTerminate,
+};
+
 struct EpisodeStats {
   int env = 0;          // which environment
   double return_ = 0;   // undiscounted sum of rewards
   int length = 0;       // steps
   bool success = false; // terminated (reached the target)
-  bool looped = false;  // ended by returning to a configuration it had (set_end_on_revisit)
+  bool looped = false;  // ended by returning to a configuration it had (set_on_revisit)
   int final_overlap = 0;
   int start_moves = 0;  // the start's perturbation m (0 = random growth)
 };
@@ -48,11 +59,11 @@ class VecEnv {
   /// Environment::set_full_budget_reward for every environment, from now on; off by default.
   void set_full_budget_reward(bool on);
 
-  /// On: an episode that returns to a configuration it had (cube for cube) ends there, truncated, with
-  /// loop_lengths() set for that step and the episode counted as looped. For environments stepped by an
-  /// arg-max policy, which would repeat the cycle until S_max; takes effect at each environment's next
-  /// episode (set it before reset()). Off by default.
-  void set_end_on_revisit(bool on);
+  /// Not kContinue: an episode that returns to a configuration it had (cube for cube) ends there,
+  /// truncated or terminated as the rule says, with loop_lengths() set for that step and the episode
+  /// counted as looped (never as a success). Takes effect at each environment's next episode (set it
+  /// before reset()). kContinue by default.
+  void set_on_revisit(OnRevisit rule);
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();
   /// actions[e] in [0, 2·N_e) for every e. Steps all environments, auto-resets the finished ones and fills
@@ -80,7 +91,7 @@ class VecEnv {
   const float* rewards() const { return rewards_.data(); }
   const std::uint8_t* terminated() const { return terminated_.data(); }
   const std::uint8_t* truncated() const { return truncated_.data(); }
-  /// Where the last step returned to a configuration of the episode and ended it (set_end_on_revisit):
+  /// Where the last step returned to a configuration of the episode and ended it (set_on_revisit):
   /// the moves since the episode first had it, the loop's length; 0 elsewhere.
   const int* loop_lengths() const { return loop_lengths_.data(); }
   /// Everything the next step depends on (configurations mid-episode, step counters, returns, random
@@ -111,8 +122,8 @@ class VecEnv {
   std::vector<graph::Ensemble> finals_;
   std::vector<double> returns_;
   std::vector<int> start_moves_;
-  bool end_on_revisit_ = false;
-  std::vector<VisitedConfigurations> visited_;  // per environment, its episode's (with end_on_revisit_)
+  OnRevisit on_revisit_ = OnRevisit::kContinue;
+  std::vector<VisitedConfigurations> visited_;  // per environment, its episode's (unless kContinue)
   std::vector<std::uint8_t> masks_, terminated_, truncated_;
   std::vector<int> loop_lengths_;
   std::vector<float> rewards_;

@@ -10,6 +10,7 @@ add_library(cubeswarm_ppo
   rollout.cpp
   reversals.cpp
   start_curriculum.cpp
+  weights.cpp
   trainer.cpp
   evaluate.cpp
   trained_policy.cpp

@@ -41,7 +41,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) { write_f
 
 void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn::PolicyNetImpl& net,
                      torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator,
-                     gnn::PolicyNetImpl* selected) {
+                     gnn::PolicyNetImpl* selected, gnn::PolicyNetImpl* average) {
   char name[32];
   std::snprintf(name, sizeof name, "update-%05d", state.update);
   const fs::path dir = fs::path(out_dir) / "checkpoints" / name;
@@ -56,6 +56,7 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
   save_weights(dir / "model.pt", net);
   const bool has_selected = selected && state.selected_update > 0;
   if (has_selected) save_weights(dir / "selected.pt", *selected);
+  if (average) save_weights(dir / "average.pt", *average);
   save_archive_atomically(dir / "optimizer.pt", [&](std::ostream& out) { torch::save(optimizer, out); });
   save_archive_atomically(dir / "generator.pt", [&](std::ostream& out) { torch::save(generator.get_state(), out); });
   write_file_atomically((dir / "environments.txt").string(), envs.save_state());
@@ -63,6 +64,7 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
   write_file_atomically((dir / "greedy-environments.txt").string(), state.greedy_environments);
   nlohmann::json state_json = {{"update", state.update}, {"episode_start", state.episode_start}};
   if (has_selected) state_json["selected_update"] = state.selected_update, state_json["selected_success"] = state.selected_success;
+  if (has_selected && state.selected_average) state_json["selected_average"] = true;
   write_json_file((dir / "state.json").string(), state_json);
   // Written last: a checkpoint counts only once everything above is in place.
   write_file_atomically((fs::path(out_dir) / "checkpoints" / "latest").string(), std::string(name) + "\n");
@@ -75,7 +77,8 @@ void remove_checkpoints(const std::string& out_dir) { fs::remove_all(fs::path(ou
 namespace {
 
 // state.json: {"update": u, "episode_start": [0 or 1, ...]} (and with model selection "selected_update",
-// "selected_success"), read without letting a number wrap.
+// "selected_success", and "selected_average": true when that is the weight average), read without letting
+// a number wrap.
 TrainingState read_state_json(const fs::path& path) {
   const nlohmann::json j = nlohmann::json::parse(read_text(path));
   const auto bad = [&](const std::string& what) { return std::runtime_error(path.string() + ": " + what); };
@@ -95,6 +98,10 @@ TrainingState read_state_json(const fs::path& path) {
     if (!j.contains("selected_success") || !j["selected_success"].is_number())
       throw bad("\"selected_update\" needs a number \"selected_success\"");
     state.selected_success = j["selected_success"].get<double>();
+    if (j.contains("selected_average")) {
+      if (!j["selected_average"].is_boolean()) throw bad("\"selected_average\" must be true or false");
+      state.selected_average = j["selected_average"].get<bool>();
+    }
   }
   if (!j["episode_start"].is_array()) throw bad("\"episode_start\" must be an array of 0 and 1");
   for (const nlohmann::json& flag : j["episode_start"]) {
@@ -108,7 +115,7 @@ TrainingState read_state_json(const fs::path& path) {
 
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
                                      torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator,
-                                     gnn::PolicyNetImpl* selected) {
+                                     gnn::PolicyNetImpl* selected, gnn::PolicyNetImpl* average) {
   const fs::path root = fs::path(out_dir) / "checkpoints";
   std::string name = read_text(root / "latest");
   while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
@@ -130,6 +137,7 @@ TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetI
     };
     load_weights(dir / "model.pt", net);
     if (selected && state.selected_update > 0) load_weights(dir / "selected.pt", *selected);
+    if (average) load_weights(dir / "average.pt", *average);
     torch::load(optimizer, (dir / "optimizer.pt").string());
     torch::Tensor generator_state;
     torch::load(generator_state, (dir / "generator.pt").string());

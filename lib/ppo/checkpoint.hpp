@@ -31,23 +31,26 @@ struct TrainingState {
   std::string greedy_environments;         ///< the greedy shadow environment (VecEnv::save_state())
   int selected_update = 0;                 ///< model selection (select_every): the best policy's update (0: none yet)
   double selected_success = 0;             ///< its validation success
+  bool selected_average = false;           ///< the selected weights are that update's weight average (select_average)
 };
 
 /// Writes out_dir/checkpoints/update-NNNNN/ and then points out_dir/checkpoints/latest at it; `selected`,
-/// when given and state.selected_update > 0, the weights model selection keeps (selected.pt).
+/// when given and state.selected_update > 0, the weights model selection keeps (selected.pt); `average`,
+/// when given, the running weight average of select_average (average.pt).
 void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn::PolicyNetImpl& net,
                      torch::optim::Optimizer& optimizer, const env::VecEnv& envs, const at::Generator& generator,
-                     gnn::PolicyNetImpl* selected = nullptr);
+                     gnn::PolicyNetImpl* selected = nullptr, gnn::PolicyNetImpl* average = nullptr);
 /// True when out_dir/checkpoints/latest exists (a run killed before its first checkpoint has none).
 bool has_checkpoint(const std::string& out_dir);
 /// Removes out_dir/checkpoints: a run started afresh must not leave an earlier run's checkpoints where a
 /// later resume would take them for its own (before its first checkpoint, `latest` would name theirs).
 void remove_checkpoints(const std::string& out_dir);
-/// Restores the latest checkpoint into the given objects (built from the same config), and its selected
-/// weights into `selected` when it has them; throws std::runtime_error naming what is missing or inconsistent.
+/// Restores the latest checkpoint into the given objects (built from the same config), its selected
+/// weights into `selected` when it has them, and its weight average into `average` when given (then it
+/// must hold one); throws std::runtime_error naming what is missing or inconsistent.
 TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetImpl& net,
                                      torch::optim::Optimizer& optimizer, env::VecEnv& envs, at::Generator& generator,
-                                     gnn::PolicyNetImpl* selected = nullptr);
+                                     gnn::PolicyNetImpl* selected = nullptr, gnn::PolicyNetImpl* average = nullptr);
 
 /// The trained model, a gnn model directory (model.pt + model.json) at out_dir/model, which
 /// `cubeswarm info/policy/export-dense --model` read directly.

@@ -15,12 +15,12 @@ inline void from_json(const nlohmann::json& j, ModelConfig& m) { m = ModelConfig
 
 namespace cubeswarm::ppo {
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, episode_steps, total_steps, num_envs, model, path, n_steps, batch_size, n_epochs,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, episode_steps, total_steps, num_envs, end_loops, model, path, n_steps, batch_size, n_epochs,
                                                 learning_rate, anneal_lr, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
                                                 vf_coef, max_grad_norm, target_kl, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, curriculum_gated, curriculum_full_budget_reward, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, shaping_coef, init_model, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, select_average, shaping_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -77,6 +77,8 @@ void validate(const TrainConfig& c) {
   require(!c.greedy_random_starts || c.greedy_revisit_rows > 0, "greedy_random_starts needs greedy_revisit_rows > 0");
   require(c.select_every >= 0, "select_every must be non-negative (0 = no model selection)");
   require(c.select_episodes >= 1, "select_episodes must be positive");
+  require(c.select_average >= 0 && c.select_average < 1, "select_average must be in [0, 1) (0 = no weight average)");
+  require(c.select_average == 0 || c.select_every > 0, "select_average needs select_every > 0 (it is validated beside the policy)");
   require(c.shaping_coef >= 0, "shaping_coef must be non-negative");
   require(c.shaping_coef == 0 || c.swarm == "pivot2d",
           "shaping_coef needs the pivot2d move bound (env/lower_bound.hpp); swarm " + c.swarm + " has none");
@@ -124,10 +126,12 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (!config.curriculum_gated) j.erase("curriculum_gated");
   if (!config.curriculum_full_budget_reward) j.erase("curriculum_full_budget_reward");
   if (!config.greedy_end_loops) j.erase("greedy_end_loops");
+  if (!config.end_loops) j.erase("end_loops");
   if (!config.greedy_random_starts) j.erase("greedy_random_starts");
   if (config.imitation_source == "solver") j.erase("imitation_source");
   if (config.select_every == 0)
     for (const char* key : {"select_every", "select_episodes", "select_seed"}) j.erase(key);
+  if (config.select_average == 0) j.erase("select_average");
   return j;
 }
 

@@ -28,6 +28,13 @@ struct TrainConfig {
   long long total_steps = 0;    ///< environment steps; 0 = the target's (40 000 / 100 000 / 120 000)
   int num_envs = 16;            ///< environments stepped together (the paper's stack used one; measured in docs/ppo.md)
 
+  /// Training episodes end where they return to a configuration they had (cube for cube), as a failure
+  /// with nothing bootstrapped past it (env::OnRevisit::kTerminate): the rule `eval --end-loops` and model
+  /// selection judge the policy by. Without it a sampled loop only costs the reversal loss; at 25 cubes
+  /// the runs' collapses began with the sampled policy moving back (docs/SCALING.md). The loop's moves get
+  /// the reversal loss however long it was. Off by default (a saved config.json omits it when off).
+  bool end_loops = false;
+
   // --- policy (SPEC §5) ---
   gnn::ModelConfig model{"cnn", 3, {1, 64, 512, 32}, "exact"};  ///< family, kernel, channels, variant
   std::string path = "graph";  ///< graph (message passing) | dense (bounding-box conv2d reference)
@@ -145,6 +152,14 @@ struct TrainConfig {
   /// (EvalConfig::seed), and differs from evaluation's default 1 000 000 so that the test starts are not the
   /// ones a model was chosen on.
   std::uint64_t select_seed = 2'000'000;
+  /// > 0 (with select_every): the run also keeps θ̄, the exponential moving average of the policy's weights
+  /// (θ̄ ← d·θ̄ + (1 − d)·θ after every update, d this decay; ppo/weights.hpp), and every validation
+  /// evaluates it too, on the same starts; the model is the best of all validated policies and averages
+  /// (ties: the later, and at one update the policy). The greedy policy swings between consecutive
+  /// checkpoints while the sampled one is steady (docs/SCALING.md); an average of the last ~1/(1 − d)
+  /// updates' weights is a candidate that does not hang on one update. Training is unchanged; validation
+  /// takes twice as long. In [0, 1); 0 = off (a saved config.json omits the key when 0).
+  double select_average = 0;
 
   // --- reward shaping ---
   /// Weight of the move bound's shaping (env/reward.hpp): every step gains

@@ -55,6 +55,7 @@ const std::vector<Column>& columns() {
       CUBESWARM_COLUMN(greedy_revisit_share), CUBESWARM_COLUMN(greedy_policy_loss),
       CUBESWARM_COLUMN(start_random_share), CUBESWARM_COLUMN(random_growth_success),
       CUBESWARM_COLUMN(validation_success), CUBESWARM_COLUMN(validation_seconds),
+      CUBESWARM_COLUMN(validation_average_success), CUBESWARM_COLUMN(loop_rate),
   };
   static const std::vector<Column> with_levels = [] {
     std::vector<Column> all = table;

@@ -37,7 +37,7 @@ class RolloutBuffer {
   std::vector<std::int64_t> actions;
   std::vector<float> rewards, values, log_probs, episode_starts, advantages, returns;
   /// Where the action took the environment back to a configuration of its episode, which ended there
-  /// (env::VecEnv::set_end_on_revisit; the greedy shadow's loops, however long): the loop's length, the
+  /// (env::VecEnv::set_on_revisit; the greedy shadow's loops, however long): the loop's length, the
   /// moves since the episode had that configuration, this one included; 0 elsewhere.
   std::vector<int> loop_lengths;
 

@@ -33,6 +33,7 @@
 #include "ppo/rollout_buffer.hpp"
 #include "ppo/start_curriculum.hpp"
 #include "ppo/timing.hpp"
+#include "ppo/weights.hpp"
 
 namespace cubeswarm::ppo {
 namespace {
@@ -126,13 +127,6 @@ std::vector<env::EpisodeStats> episodes_of_all_ranks(Communicator& ranks, const 
   return episodes;
 }
 
-// `from`'s parameters into `to` (the same architecture).
-void copy_weights(const gnn::PolicyNetImpl& from, gnn::PolicyNetImpl& to) {
-  torch::NoGradGuard no_grad;
-  const std::vector<torch::Tensor> source = from.parameters(), destination = to.parameters();
-  for (std::size_t i = 0; i < destination.size(); ++i) destination[i].copy_(source[i]);
-}
-
 // Copies the weights of a trained run's model (DIR/model) or of a model directory into `net`; the
 // architectures (and swarms) must be equal. Throws std::invalid_argument saying which differs.
 void start_from(gnn::PolicyNetImpl& net, const std::string& dir) {
@@ -160,15 +154,21 @@ double validation_success(gnn::PolicyNetImpl& net, const env::Target& target, co
   return std::isnan(success) ? 0 : success;  // NaN: every start frozen
 }
 
-// selection.json: the validations of a run with model selection and the update it chose.
+// selection.json: the validations of a run with model selection and the update it chose; with
+// select_average also the average's validations and whether the model is the policy or the average.
 nlohmann::json selection_json(const TrainSummary& summary, const TrainConfig& config, const env::Target& target) {
+  const bool averages = config.select_average > 0;
   nlohmann::json validations = nlohmann::json::array();
   for (const UpdateLog& log : summary.log)
-    if (!std::isnan(log.validation_success))
+    if (!std::isnan(log.validation_success)) {
       validations.push_back({{"update", log.update}, {"steps", log.steps}, {"success_rate", log.validation_success}});
-  return {{"target", target.name},       {"episodes", config.select_episodes}, {"seed", config.select_seed},
-          {"every", config.select_every}, {"selected_update", summary.selected_update},
-          {"selected_success", summary.selected_success}, {"validations", validations}};
+      if (averages) validations.back()["average_success_rate"] = log.validation_average_success;
+    }
+  nlohmann::json j = {{"target", target.name},       {"episodes", config.select_episodes}, {"seed", config.select_seed},
+                      {"every", config.select_every}, {"selected_update", summary.selected_update},
+                      {"selected_success", summary.selected_success}, {"validations", validations}};
+  if (averages) j["average_decay"] = config.select_average, j["selected_from"] = summary.selected_average ? "average" : "policy";
+  return j;
 }
 
 std::string format_duration(double seconds) {
@@ -212,6 +212,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                    config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth(), share.first);
   envs.set_shaping({config.shaping_coef});
   envs.set_full_budget_reward(config.curriculum_full_budget_reward);
+  envs.set_on_revisit(config.end_loops ? env::OnRevisit::kTerminate : env::OnRevisit::kContinue);
   // Demonstrations: the exact solver labels every rollout state with its optimal moves, or the planner
   // the shadow's states with its next move.
   const bool planner_labels = config.imitation_coef > 0 && config.imitation_source != "solver";
@@ -240,7 +241,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       revisit_rows > 0 ? int((1LL * revisit_rows * num_envs + config.batch_size - 1) / config.batch_size) : 1;
   env::VecEnv greedy_envs(targets, shadow_envs, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
                           config.greedy_random_starts ? env::StartDistribution::random_growth() : envs.start_distribution());
-  greedy_envs.set_end_on_revisit(config.greedy_end_loops);
+  greedy_envs.set_on_revisit(config.greedy_end_loops ? env::OnRevisit::kTruncate : env::OnRevisit::kContinue);
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, shadow_envs, envs.max_cubes(), per_cube);
   const bool greedy_advantages = config.greedy_advantage_coef > 0;
   if (greedy_advantages) {  // the shadow's rewards are then the rollout's
@@ -254,6 +255,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   const bool selects = config.select_every > 0;
   const env::Target& validation_target = env::largest_target(targets);
   gnn::PolicyNet selected = selects ? gnn::PolicyNet(config.model) : nullptr;
+  // With select_average, the running average of the weights (ppo/weights.hpp), validated beside the policy.
+  const bool averages = selects && config.select_average > 0;
+  gnn::PolicyNet average = averages ? gnn::PolicyNet(config.model) : nullptr;
   std::vector<std::uint8_t> episode_start(share.count, 1);
   const int window = config.revisit_window, slots = revisit_slots(window);
   std::vector<std::int64_t> revisit;  // per rollout sample: `window` moves back to recent configurations (−1: none)
@@ -267,9 +271,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   int first_update = 1;
   if (options.resume && has_checkpoint(options.out_dir)) {  // nothing to resume: from the beginning
     const TrainingState state = load_latest_checkpoint(options.out_dir, *policy.net, optimizer, envs, generator,
-                                                       selects ? selected.get() : nullptr);
+                                                       selects ? selected.get() : nullptr, averages ? average.get() : nullptr);
     first_update = state.update + 1;
     summary.selected_update = state.selected_update, summary.selected_success = state.selected_success;
+    summary.selected_average = state.selected_average;
     curriculum.load_state(state.curriculum);
     greedy_envs.load_state(state.greedy_environments);  // also when unused: the next checkpoint saves it
     episode_start = state.episode_start;
@@ -558,17 +563,19 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.reversal_share = counts[0].item<double>() / double(steps_per_update);
     log.flops = counts[2].item<double>();
     const std::vector<env::EpisodeStats> finished = episodes_of_all_ranks(ranks, rollout, share);
-    double return_sum = 0, length_sum = 0, successes = 0;
+    double return_sum = 0, length_sum = 0, successes = 0, loops = 0;
     for (const env::EpisodeStats& episode : finished) {
       return_sum += episode.return_;
       length_sum += episode.length;
       successes += episode.success;
+      loops += episode.looped;
     }
     const double nan = std::nan("");
     log.episodes = int(finished.size());
     log.episode_return = log.episodes ? return_sum / log.episodes : nan;
     log.episode_length = log.episodes ? length_sum / log.episodes : nan;
     log.success_rate = log.episodes ? successes / log.episodes : nan;
+    log.loop_rate = config.end_loops && log.episodes ? loops / log.episodes : nan;
     summary.steps += steps_per_update;
     log.steps = summary.steps;
     const long long shadow_states = greedy_rows > 0 ? greedy_buffer.size() : 0;
@@ -580,14 +587,20 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     log.greedy_success_rate = rollout.greedy_episodes ? rollout.greedy_successes / rollout.greedy_episodes : nan;
     log.greedy_loop_rate = rollout.greedy_episodes ? double(rollout.greedy_loops) / rollout.greedy_episodes : nan;
     // ---- model selection: greedy success on the validation starts; the best policy is kept (ties: the later) ----
-    log.validation_success = nan;
+    log.validation_success = log.validation_average_success = nan;
+    if (averages) blend_weights(*policy.net, *average, update == 1 ? 0 : config.select_average);
     if (selects && (update % config.select_every == 0 || update == num_updates)) {
       const auto t = Clock::now();
       log.validation_success = validation_success(*policy.net, validation_target, config);
+      if (averages) log.validation_average_success = validation_success(*average, validation_target, config);
       log.validation_seconds = seconds_since(t);
-      if (summary.selected_update == 0 || log.validation_success >= summary.selected_success) {
-        copy_weights(*policy.net, *selected);
-        summary.selected_update = update, summary.selected_success = log.validation_success;
+      // The average wins this update only when strictly better than the policy (NaN compares false).
+      const bool from_average = log.validation_average_success > log.validation_success;
+      const double success = from_average ? log.validation_average_success : log.validation_success;
+      if (summary.selected_update == 0 || success >= summary.selected_success) {
+        copy_weights(from_average ? *average : *policy.net, *selected);
+        summary.selected_update = update, summary.selected_success = success;
+        summary.selected_average = from_average;
       }
     }
     log.seconds = seconds_before + seconds_since(run_start);
@@ -613,6 +626,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                    format_duration(double(num_updates - update) * steps_per_update / rate).c_str(),
                    100 * log.success_rate, log.episodes, log.episode_return, log.approx_kl, log.clip_fraction,
                    log.explained_variance);
+      if (config.end_loops) std::fprintf(stderr, " | looped %.0f%%", 100 * log.loop_rate);
       if (config.curriculum) std::fprintf(stderr, " | random starts %.0f%%", 100 * log.start_random_share);
       if (labeller) std::fprintf(stderr, " | optimal moves %.0f%%", 100 * log.optimal_action_share);
       if (planner) std::fprintf(stderr, " | greedy = planner %.0f%%", 100 * log.optimal_action_share);
@@ -621,9 +635,12 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         std::fprintf(stderr, " | greedy: back %.1f%%, success %.0f%%, looped %.0f%% of %d",
                      100 * log.greedy_revisit_share, 100 * log.greedy_success_rate, 100 * log.greedy_loop_rate,
                      rollout.greedy_episodes);
-      if (!std::isnan(log.validation_success))
-        std::fprintf(stderr, " | validation %.1f%% (best %.1f%% at update %d)", 100 * log.validation_success,
-                     100 * summary.selected_success, summary.selected_update);
+      if (!std::isnan(log.validation_success)) {
+        std::fprintf(stderr, " | validation %.1f%%", 100 * log.validation_success);
+        if (averages) std::fprintf(stderr, ", average %.1f%%", 100 * log.validation_average_success);
+        std::fprintf(stderr, " (best %.1f%% at update %d%s)", 100 * summary.selected_success, summary.selected_update,
+                     summary.selected_average ? ", average" : "");
+      }
       std::fputc('\n', stderr);
     }
     // A checkpoint holds one process's environments: none with several ranks.
@@ -631,8 +648,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     if (checkpoint && ranks.world_size() == 1)
       save_checkpoint(options.out_dir,
                       TrainingState{update, episode_start, curriculum.save_state(), greedy_envs.save_state(),
-                                    summary.selected_update, summary.selected_success},
-                      *policy.net, optimizer, envs, generator, selects ? selected.get() : nullptr);
+                                    summary.selected_update, summary.selected_success, summary.selected_average},
+                      *policy.net, optimizer, envs, generator, selects ? selected.get() : nullptr, averages ? average.get() : nullptr);
     if (options.on_update) options.on_update(log);
   }
 

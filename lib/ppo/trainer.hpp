@@ -30,6 +30,7 @@ struct UpdateLog {
   double explained_variance = 0;  ///< 1 − Var(returns − values) / Var(returns) over the rollout
   int episodes = 0;        ///< episodes finished during this update's rollout
   double episode_return = 0, episode_length = 0, success_rate = 0;  ///< means over those episodes (NaN if none)
+  double loop_rate = 0;    ///< the share of them that a loop ended (end_loops; NaN: off or none)
   double steps_per_second = 0;
   // The start distribution this update's rollout drew from (shares of episodes) and the curriculum's
   // success estimates after it (NaN for levels not in the curriculum or not yet measured; logged also
@@ -52,7 +53,8 @@ struct UpdateLog {
   double greedy_policy_loss = 0;       ///< mean clipped objective on the shadow rows' arg-max moves (NaN: no greedy_advantage_coef)
   // Model selection (select_every).
   double validation_success = 0;       ///< greedy success on the validation starts (NaN: not evaluated this update)
-  double validation_seconds = 0;       ///< the time that evaluation took (included in seconds)
+  double validation_average_success = 0;  ///< the same for the weight average (NaN: not evaluated, or no select_average)
+  double validation_seconds = 0;       ///< the time those evaluations took (included in seconds)
   // Where the time went (seconds, this update).
   double env_seconds = 0, label_seconds = 0, rollout_forward_seconds = 0, update_forward_seconds = 0,
          backward_seconds = 0, optimizer_seconds = 0;
@@ -74,6 +76,7 @@ struct TrainSummary {
   std::vector<UpdateLog> log;
   int selected_update = 0;       ///< model selection: the update whose policy is out_dir/model (0: off)
   double selected_success = 0;   ///< its validation success
+  bool selected_average = false; ///< out_dir/model is the weight average of that update (select_average), not its policy
   long long steps = 0;
   double seconds = 0;
   double flops = 0;

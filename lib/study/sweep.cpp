@@ -371,6 +371,7 @@ void execute_run(const SweepRun& run, bool progress) {
     const json selection = read_json_file(run.dir + "/selection.json");
     row["selected_update"] = selection.at("selected_update");
     row["validation_success"] = selection.at("selected_success");
+    if (selection.contains("selected_from")) row["selected_from"] = selection.at("selected_from");  // select_average
   }
   for (std::size_t k = 0; k < grid.eval_modes.size(); ++k) {
     const json e = evaluation(policy, run, grid, grid.eval_modes[k]);

@@ -187,14 +187,14 @@ TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
   }
 }
 
-// With end_on_revisit, an episode ends exactly when it returns to a configuration of its own (cube for
-// cube, checked against a map of every configuration the episode had to the move it came at), truncated,
-// with the loop's length and counted as looped; a batch restored from a checkpoint mid-episode remembers
-// the configurations.
-TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
+// With an OnRevisit rule, an episode ends exactly when it returns to a configuration of its own (cube for
+// cube, checked against a map of every configuration the episode had to the move it came at), truncated
+// or terminated as the rule says, with the loop's length and counted as looped, never as a success; a
+// batch restored from a checkpoint mid-episode remembers the configurations.
+void expect_episodes_end_at_their_first_return(OnRevisit rule) {
   const int envs = 3;
   VecEnv v(builtin_target("line"), envs, 21);
-  v.set_end_on_revisit(true);
+  v.set_on_revisit(rule);
   v.reset();
   std::vector<std::map<std::vector<graph::Cell>, int>> seen(envs);  // configuration -> move it came at
   std::vector<int> moves(envs, 0);
@@ -213,10 +213,11 @@ TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
     for (int e = 0; e < envs; ++e) {
       ++moves[e];
       const auto earlier = seen[e].find(next[e]);
-      const bool back = !v.terminated()[e] && earlier != seen[e].end();
+      const bool back = earlier != seen[e].end();  // never the target: reaching it ends the episode
       ASSERT_EQ(v.loop_lengths()[e], back ? moves[e] - earlier->second : 0) << "env " << e << " step " << t;
       if (back) {
-        ASSERT_TRUE(v.truncated()[e]);
+        ASSERT_EQ(bool(v.truncated()[e]), rule == OnRevisit::kTruncate) << "env " << e << " step " << t;
+        ASSERT_EQ(bool(v.terminated()[e]), rule == OnRevisit::kTerminate) << "env " << e << " step " << t;
         ASSERT_EQ(v.final_ensemble(e).positions(), next[e]);
         ++loops;
         longer_than_two += v.loop_lengths()[e] > 2;
@@ -224,12 +225,15 @@ TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
       if (v.terminated()[e] || v.truncated()[e]) seen[e].clear(), moves[e] = 0, next[e] = v.ensemble(e).positions();
       seen[e].emplace(next[e], moves[e]);
     }
-    for (const EpisodeStats& s : v.finished_episodes()) EXPECT_EQ(s.looped, v.loop_lengths()[s.env] > 0);
+    for (const EpisodeStats& s : v.finished_episodes()) {
+      EXPECT_EQ(s.looped, v.loop_lengths()[s.env] > 0);
+      if (s.looped) EXPECT_FALSE(s.success);
+    }
   }
   EXPECT_GT(loops, 20) << "random walks on the line revisit often";
   EXPECT_GT(longer_than_two, 0);
   VecEnv restored(builtin_target("line"), envs, 1);
-  restored.set_end_on_revisit(true);
+  restored.set_on_revisit(rule);
   restored.load_state(v.save_state());
   int restored_loops = 0;
   for (int t = 0; t < 200; ++t) {
@@ -243,7 +247,7 @@ TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
     }
   }
   EXPECT_GT(restored_loops, 5);
-  // Off (the default), the same walk never ends an episode early.
+  // kContinue (the default), the same walk never ends an episode early.
   VecEnv plain(builtin_target("line"), envs, 21);
   plain.reset();
   for (int t = 0; t < 400; ++t) {
@@ -251,6 +255,10 @@ TEST(VecEnv, EndOnRevisitEndsEpisodesAtTheirFirstReturn) {
     for (int e = 0; e < envs; ++e) ASSERT_EQ(plain.loop_lengths()[e], 0);
   }
 }
+
+TEST(VecEnv, EndOnRevisitTruncatesEpisodesAtTheirFirstReturn) { expect_episodes_end_at_their_first_return(OnRevisit::kTruncate); }
+
+TEST(VecEnv, EndOnRevisitTerminatesEpisodesAtTheirFirstReturn) { expect_episodes_end_at_their_first_return(OnRevisit::kTerminate); }
 
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {
   VecEnv v(builtin_target("line"), 2, 1);

@@ -562,6 +562,40 @@ TEST(Train, GreedyEndLoopsAndRandomStartsAreSavedAndLogTheShadowsLoops) {
   fs::remove_all(off), fs::remove_all(loops), fs::remove_all(random);
 }
 
+// end_loops: a training episode that returns to a configuration ends there as a failure (terminated, not
+// bootstrapped); the run logs the share of episodes loops ended, trains differently, and resumes exactly.
+TEST(Train, EndLoopsEndsTrainingEpisodesAtTheirFirstReturn) {
+  TrainConfig c = tiny_config();
+  EXPECT_FALSE(to_json(c).contains("end_loops"));
+  const std::string off = fresh_dir("end_loops_off"), on = fresh_dir("end_loops_on"), interrupted = fresh_dir("end_loops_resumed");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  c.end_loops = true;
+  EXPECT_EQ(to_json(c).at("end_loops"), true);
+  const TrainSummary looped = train(c, {on, false, false, {}});
+  EXPECT_TRUE(load_train_config(on).end_loops);
+  EXPECT_FALSE(load_train_config(off).end_loops);
+  double loops = 0, shorter = 0;
+  for (std::size_t i = 0; i < looped.log.size(); ++i) {
+    EXPECT_TRUE(std::isnan(plain.log[i].loop_rate)) << "update " << i + 1;
+    const double rate = looped.log[i].loop_rate;
+    if (std::isnan(rate)) continue;  // no episode finished
+    ASSERT_TRUE(rate >= 0 && rate <= 1) << "update " << i + 1;
+    EXPECT_LE(rate + looped.log[i].success_rate, 1 + 1e-12) << "a loop is never a success";
+    loops += rate;
+    shorter += looped.log[i].episode_length < plain.log[i].episode_length;
+  }
+  EXPECT_GT(loops, 0) << "the untrained policy returns to configurations of its episode";
+  EXPECT_GT(shorter, 0);
+  EXPECT_TRUE(parameters_differ(off, on));
+  const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
+  for (std::size_t i = 0; i < read.size(); ++i)  // metrics.csv keeps 10 significant digits
+    if (!same_or_both_nan(read[i].loop_rate, looped.log[i].loop_rate))
+      EXPECT_NEAR(read[i].loop_rate, looped.log[i].loop_rate, 1e-9) << "update " << i + 1;
+  crashed_and_resumed(c, interrupted);  // the episodes' configurations are in the checkpoint
+  expect_same_parameters(on, interrupted);
+  for (const auto& d : {off, on, interrupted}) fs::remove_all(d);
+}
+
 // Model selection evaluates every select_every updates and keeps the best policy (ties: the later) as
 // model/, the final one as last-model/; the training itself is the run without it, also across a resume.
 TEST(Train, ModelSelectionKeepsTheBestValidatedPolicyAndLeavesTrainingUnchanged) {
@@ -621,6 +655,103 @@ TEST(Train, ModelSelectionKeepsTheBestValidatedPolicyAndLeavesTrainingUnchanged)
   c.select_episodes = 0;
   EXPECT_THROW(validate(c), std::invalid_argument);
   c.select_episodes = 1, c.select_every = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  for (const auto& d : {off, on, interrupted}) fs::remove_all(d);
+}
+
+// The weight average (select_average) is validated beside the policy at every validation and chosen
+// when strictly better; training and the policy's validations are those of the run without it, the
+// checkpoints hold θ̄_t = d·θ̄_{t−1} + (1 − d)·θ_t (θ̄_1 = θ_1), and a resumed run ends with the same choice.
+TEST(Train, WeightAverageIsValidatedBesideThePolicyAndLeavesTrainingUnchanged) {
+  TrainConfig c = tiny_config();
+  c.select_every = 1;
+  c.select_episodes = 6;
+  c.checkpoint_every = 1;
+  EXPECT_FALSE(to_json(c).contains("select_average"));
+  const std::string off = fresh_dir("average_off"), on = fresh_dir("average_on"), interrupted = fresh_dir("average_resumed");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  c.select_average = 0.5;
+  EXPECT_EQ(to_json(c).at("select_average"), 0.5);
+  const TrainSummary averaged = train(c, {on, false, false, {}});
+  EXPECT_EQ(load_train_config(on).select_average, 0.5);
+
+  ASSERT_EQ(averaged.log.size(), plain.log.size());
+  int best = 0;
+  double best_success = 0;
+  bool best_average = false;
+  for (std::size_t i = 0; i < plain.log.size(); ++i) {
+    const UpdateLog &with = averaged.log[i], &without = plain.log[i];
+    EXPECT_EQ(with.policy_loss, without.policy_loss) << "update " << i + 1;
+    EXPECT_EQ(with.validation_success, without.validation_success) << "update " << i + 1;
+    EXPECT_TRUE(std::isnan(without.validation_average_success));
+    ASSERT_TRUE(with.validation_average_success >= 0 && with.validation_average_success <= 1) << "update " << i + 1;
+    const bool from_average = with.validation_average_success > with.validation_success;
+    const double success = std::max(with.validation_success, with.validation_average_success);
+    if (best == 0 || success >= best_success) best = int(i) + 1, best_success = success, best_average = from_average;
+  }
+  EXPECT_EQ(averaged.log[0].validation_average_success, averaged.log[0].validation_success);  // θ̄_1 = θ_1
+  EXPECT_EQ(averaged.selected_update, best);
+  EXPECT_EQ(averaged.selected_success, best_success);
+  EXPECT_EQ(averaged.selected_average, best_average);
+  const auto last_plain = gnn::load_model(off + "/last-model")->parameters(),
+             last = gnn::load_model(on + "/last-model")->parameters();
+  ASSERT_EQ(last.size(), last_plain.size());
+  for (std::size_t i = 0; i < last.size(); ++i) EXPECT_TRUE(torch::equal(last[i], last_plain[i])) << "parameter " << i;
+
+  // The checkpoints' averages against their policies.
+  auto weights = [&](const std::string& file) {
+    gnn::PolicyNet net(c.model);
+    torch::serialize::InputArchive archive;
+    archive.load_from(file);
+    net->load(archive);
+    std::vector<torch::Tensor> out;
+    for (const torch::Tensor& p : net->parameters()) out.push_back(p.detach().clone());
+    return out;
+  };
+  auto checkpoint = [&](int update, const char* file) {
+    char name[32];
+    std::snprintf(name, sizeof name, "update-%05d/", update);
+    return weights(on + "/checkpoints/" + name + file);
+  };
+  std::vector<torch::Tensor> expected = checkpoint(1, "model.pt");
+  for (int update = 1; update <= int(plain.log.size()); ++update) {
+    const std::vector<torch::Tensor> theta = checkpoint(update, "model.pt"), average = checkpoint(update, "average.pt");
+    ASSERT_EQ(average.size(), theta.size());
+    for (std::size_t i = 0; i < theta.size(); ++i) {
+      if (update > 1) expected[i] = 0.5 * expected[i] + 0.5 * theta[i];
+      EXPECT_TRUE(torch::allclose(average[i], expected[i], 1e-6, 1e-6)) << "update " << update << " parameter " << i;
+    }
+  }
+
+  // model/ is what was chosen: evaluated again it scores what was logged.
+  EvalConfig validation;
+  validation.episodes = c.select_episodes;
+  validation.seed = c.select_seed;
+  validation.end_loops = true;
+  validation.optimal = false;
+  validation.max_steps = c.episode_steps;
+  gnn::PolicyNet model = gnn::load_model(trained_model_dir(on));
+  validation.radius = model->receptive_radius();
+  EXPECT_EQ(evaluate(*model, env::resolve_target(c.target), validation).success_rate, averaged.selected_success);
+  std::ifstream json_file(on + "/selection.json");
+  const nlohmann::json selection = nlohmann::json::parse(json_file);
+  EXPECT_EQ(selection.at("selected_from"), best_average ? "average" : "policy");
+  EXPECT_EQ(selection.at("average_decay"), 0.5);
+  EXPECT_EQ(selection.at("validations")[1].at("average_success_rate"), averaged.log[1].validation_average_success);
+  const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
+  EXPECT_NEAR(read.back().validation_average_success, averaged.log.back().validation_average_success, 1e-9);
+
+  // Killed after update 3 (resumed from the checkpoint of update 2): the same choice and the same model.
+  const TrainSummary resumed = crashed_and_resumed(c, interrupted);
+  EXPECT_EQ(resumed.selected_update, averaged.selected_update);
+  EXPECT_EQ(resumed.selected_average, averaged.selected_average);
+  expect_same_parameters(on, interrupted);
+
+  for (double bad : {1.0, -0.1}) {
+    c.select_average = bad;
+    EXPECT_THROW(validate(c), std::invalid_argument) << bad;
+  }
+  c.select_average = 0.5, c.select_every = 0;
   EXPECT_THROW(validate(c), std::invalid_argument);
   for (const auto& d : {off, on, interrupted}) fs::remove_all(d);
 }

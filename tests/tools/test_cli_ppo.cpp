@@ -101,8 +101,32 @@ TEST(CliTrain, BadOptionsAreUsageErrors) {
   EXPECT_NE(stderr_text().find("curriculum_max must be a power of two from 1 to 4096"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --imitation -1 --out /tmp/never").status, 2);
   EXPECT_NE(stderr_text().find("imitation_coef"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --end-loops maybe --out /tmp/never").status, 2);
+  EXPECT_EQ(run("train --select-every 1 --select-average 1 --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("select_average must be in [0, 1)"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --select-average 0.5 --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("select_average needs select_every"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --help").status, 0);
   EXPECT_NE(run("train --help").out.find("--imitation"), std::string::npos);
+}
+
+// --end-loops and --select-average reach the run: its config, metrics.csv's columns, selection.json and
+// stdout say which model was kept.
+TEST(CliTrain, EndLoopsAndTheWeightAverageReachTheRun) {
+  const std::string root = fs::path(trained_dir()).parent_path().string(), out = root + "/end-loops-average";
+  const Result r = run("train --config " + root + "/config.json --end-loops on --select-every 1 --select-episodes 4 "
+                       "--select-average 0.5 --out " + out + " --quiet");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json result = nlohmann::json::parse(r.out), config = nlohmann::json::parse(file_text(out + "/config.json"));
+  const nlohmann::json selection = nlohmann::json::parse(file_text(out + "/selection.json"));
+  EXPECT_EQ(config.at("end_loops"), true);
+  EXPECT_EQ(config.at("select_average"), 0.5);
+  EXPECT_EQ(result.at("selected_from"), selection.at("selected_from"));
+  EXPECT_TRUE(selection.at("validations")[0].contains("average_success_rate"));
+  const std::string metrics = file_text(out + "/metrics.csv");
+  const std::string header = metrics.substr(0, metrics.find('\n'));
+  for (const char* column : {",loop_rate", ",validation_average_success"})
+    EXPECT_NE(header.find(column), std::string::npos) << column;
 }
 
 // With --select-every the run's model/ is the best validated policy: stdout names its update, and

@@ -84,6 +84,7 @@ int run_train(int argc, char** argv) {
        {"seed", "S", "random seed"},
        {"threads", "N", "intra-op threads"},
        {"n-steps", "N", "rollout length per environment (steps per update = n-steps × envs)"},
+       {"end-loops", "on|off", "a training episode that returns to a configuration it had ends there as a failure (as eval --end-loops counts it)"},
        {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
        {"curriculum-max", "M", "the curriculum's largest level: starts perturbed by 1, 2, 4, …, M random moves (a power of two up to " + std::to_string(ppo::kMaxCurriculumLevel) + ")", "32"},
        {"curriculum-gated", "on|off", "a level is drawn only in proportion to the success of the level before it (for --curriculum-max in the thousands)"},
@@ -104,6 +105,7 @@ int run_train(int argc, char** argv) {
        {"select-every", "K", "model selection: every K updates and at the end, greedy success (as eval --end-loops) on validation starts; model/ is the best policy, last-model/ the final one (0 = off)"},
        {"select-episodes", "E", "validation starts of model selection (random growth of the largest target)", "200"},
        {"select-seed", "S", "seed of the validation starts (evaluation's test starts use 1000000)", "2000000"},
+       {"select-average", "D", "model selection also validates the running average of the weights (θ̄ ← D·θ̄ + (1 − D)·θ after every update, D in [0, 1)) and keeps it when it is better (0 = off; needs --select-every)"},
        {"init", "DIR", "start from the weights of this trained run (or model directory) of the same architecture: fine-tuning"},
        {"resume", "", "continue from the latest checkpoint in --out (none yet: start from the beginning)"},
        {"ranks", "R", "data-parallel training on R processes of this machine (each --threads threads; see docs/cluster.md)"},
@@ -147,6 +149,7 @@ int run_train(int argc, char** argv) {
     if (v != "on" && v != "off") throw cli::UsageError("--" + name + " must be on or off, got '" + v + "'");
     field = v == "on";
   };
+  on_off("end-loops", config.end_loops);
   on_off("curriculum", config.curriculum);
   on_off("curriculum-gated", config.curriculum_gated);
   on_off("curriculum-full-budget-reward", config.curriculum_full_budget_reward);
@@ -168,6 +171,7 @@ int run_train(int argc, char** argv) {
   if (args.has("select-every")) config.select_every = int(args.get_int("select-every"));
   if (args.has("select-episodes")) config.select_episodes = int(args.get_int("select-episodes"));
   if (args.has("select-seed")) config.select_seed = std::uint64_t(args.get_int("select-seed"));
+  if (args.has("select-average")) config.select_average = args.get_double("select-average");
   try {
     ppo::validate(config);
   } catch (const std::invalid_argument& e) {
@@ -204,6 +208,8 @@ int run_train(int argc, char** argv) {
                                                                                    : nlohmann::json(nullptr)}};
   if (summary.selected_update > 0)
     result["selected_update"] = summary.selected_update, result["selected_validation_success"] = summary.selected_success;
+  if (summary.selected_update > 0 && config.select_average > 0)
+    result["selected_from"] = summary.selected_average ? "average" : "policy";
   std::cout << result.dump() << "\n";
   return 0;
 }
