@@ -87,6 +87,19 @@ TrainSummary crashed_and_resumed(const TrainConfig& c, const std::string& dir) {
   return train(c, {dir, true, false, {}});
 }
 
+// The greedy success of dir's model/ on c's validation starts, evaluated as model selection does.
+double revalidated_success(const TrainConfig& c, const std::string& dir) {
+  EvalConfig validation;
+  validation.episodes = c.select_episodes;
+  validation.seed = c.select_seed;
+  validation.end_loops = true;
+  validation.optimal = false;
+  validation.max_steps = c.episode_steps;
+  gnn::PolicyNet model = gnn::load_model(trained_model_dir(dir));
+  validation.radius = model->receptive_radius();
+  return evaluate(*model, env::resolve_target(c.target), validation).success_rate;
+}
+
 // Equal, or both NaN (a statistic of no episode).
 bool same_or_both_nan(double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); }
 
@@ -629,15 +642,7 @@ TEST(Train, ModelSelectionKeepsTheBestValidatedPolicyAndLeavesTrainingUnchanged)
   // model/ is the policy of the best validation: evaluated again it scores what was logged.
   EXPECT_EQ(selected.selected_update, best);
   EXPECT_EQ(selected.selected_success, selected.log[best - 1].validation_success);
-  EvalConfig validation;
-  validation.episodes = c.select_episodes;
-  validation.seed = c.select_seed;
-  validation.end_loops = true;
-  validation.optimal = false;
-  validation.max_steps = c.episode_steps;
-  gnn::PolicyNet model = gnn::load_model(trained_model_dir(on));
-  validation.radius = model->receptive_radius();
-  EXPECT_EQ(evaluate(*model, env::resolve_target(c.target), validation).success_rate, selected.selected_success);
+  EXPECT_EQ(revalidated_success(c, on), selected.selected_success);
   std::ifstream json_file(on + "/selection.json");
   const nlohmann::json selection = nlohmann::json::parse(json_file);
   EXPECT_EQ(selection.at("selected_update"), best);
@@ -724,15 +729,7 @@ TEST(Train, WeightAverageIsValidatedBesideThePolicyAndLeavesTrainingUnchanged) {
   }
 
   // model/ is what was chosen: evaluated again it scores what was logged.
-  EvalConfig validation;
-  validation.episodes = c.select_episodes;
-  validation.seed = c.select_seed;
-  validation.end_loops = true;
-  validation.optimal = false;
-  validation.max_steps = c.episode_steps;
-  gnn::PolicyNet model = gnn::load_model(trained_model_dir(on));
-  validation.radius = model->receptive_radius();
-  EXPECT_EQ(evaluate(*model, env::resolve_target(c.target), validation).success_rate, averaged.selected_success);
+  EXPECT_EQ(revalidated_success(c, on), averaged.selected_success);
   std::ifstream json_file(on + "/selection.json");
   const nlohmann::json selection = nlohmann::json::parse(json_file);
   EXPECT_EQ(selection.at("selected_from"), best_average ? "average" : "policy");
