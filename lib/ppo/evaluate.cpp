@@ -184,7 +184,8 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   }
 
   int successes = 0, with_optimum = 0, with_bound = 0, with_plan = 0, bounded = 0;
-  double moves = 0, optimal_moves = 0, ratio = 0, bound_ratio = 0, plan_ratio = 0, plan_moves = 0, bound_moves = 0;
+  double moves = 0, optimal_moves = 0, ratio = 0, bound_ratio = 0, bound_moves = 0;
+  double plan_ratio = 0, plan_moves = 0, moves_beside_plan = 0;
   long long executed = 0, executed_optimal = 0;
   for (const EpisodeResult& r : summary.results) {
     summary.globally_illegal_moves += r.globally_illegal;
@@ -196,11 +197,15 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     summary.frozen_starts += r.frozen;
     summary.planner_starts += r.planner >= 0 || r.planner_failed;
     summary.planner_failures += r.planner_failed;
-    if (r.planner >= 0) plan_moves += double(r.planner) / N;
     if (r.lower_bound >= 0 && !r.frozen) ++bounded, bound_moves += double(r.lower_bound) / N;
     if (!r.success) continue;
     if (r.lower_bound > 0) ++with_bound, bound_ratio += double(r.moves) / r.lower_bound;
-    if (r.planner > 0) ++with_plan, plan_ratio += double(r.moves) / r.planner;
+    if (r.planner > 0) {
+      ++with_plan;
+      plan_ratio += double(r.moves) / r.planner;
+      plan_moves += double(r.planner) / N;
+      moves_beside_plan += double(r.moves) / N;
+    }
     ++successes;
     moves += double(r.moves) / N;
     if (r.optimal > 0) {  // (a start on the target has optimum 0 and no ratio)
@@ -210,12 +215,12 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     }
   }
   const double nan = std::nan("");
-  const int planned = summary.planner_starts - summary.planner_failures;
   summary.success_rate = summary.frozen_starts < config.episodes
                              ? double(successes) / (config.episodes - summary.frozen_starts) : nan;
   summary.lower_bound_ratio = with_bound ? bound_ratio / with_bound : nan;
   summary.planner_ratio = with_plan ? plan_ratio / with_plan : nan;
-  summary.planner_moves_per_cube = planned ? plan_moves / planned : nan;
+  summary.planner_moves_per_cube = with_plan ? plan_moves / with_plan : nan;
+  summary.moves_per_cube_planner_starts = with_plan ? moves_beside_plan / with_plan : nan;
   summary.lower_bound_per_cube = bounded ? bound_moves / bounded : nan;
   summary.moves_per_cube = successes ? moves / successes : nan;
   summary.optimal_ratio = with_optimum ? ratio / with_optimum : nan;
@@ -245,6 +250,7 @@ nlohmann::json to_json(const EvalSummary& s) {
     j["lower_bound_ratio"] = number_or_null(s.lower_bound_ratio);
     j["planner_ratio"] = number_or_null(s.planner_ratio);
     j["planner_moves_per_cube"] = number_or_null(s.planner_moves_per_cube);
+    j["moves_per_cube_planner_starts"] = number_or_null(s.moves_per_cube_planner_starts);
     j["lower_bound_per_cube"] = number_or_null(s.lower_bound_per_cube);
     j["planner_starts"] = s.planner_starts;
     j["planner_failures"] = s.planner_failures;

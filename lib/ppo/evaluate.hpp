@@ -81,7 +81,10 @@ struct EvalSummary {
   int frozen_starts = 0;
   double lower_bound_ratio = 0;        ///< mean of moves / lower bound over successes (NaN without bounds)
   double planner_ratio = 0;            ///< mean of moves / planner's moves over successes it planned (NaN: none)
-  double planner_moves_per_cube = 0;   ///< the planner's moves per cube over the starts it planned
+  /// The planner's and the policy's moves per cube over the starts of planner_ratio (successes it
+  /// planned), so that the two compare on the same starts (NaN: none).
+  double planner_moves_per_cube = 0;
+  double moves_per_cube_planner_starts = 0;
   double lower_bound_per_cube = 0;     ///< mean lower bound per cube over all starts (NaN without bounds)
   int planner_starts = 0;              ///< starts given to the planner
   int planner_failures = 0;            ///< of those, the ones it found no plan for
@@ -94,8 +97,8 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
 /// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
 /// radius, seed; without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
-/// planner_starts, planner_failures, lower_bound_per_cube; frozen_starts, and looped_episodes with
-/// longest_loop, when not zero.
+/// moves_per_cube_planner_starts, planner_starts, planner_failures, lower_bound_per_cube; frozen_starts,
+/// and looped_episodes with longest_loop, when not zero.
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace cubeswarm::ppo

@@ -380,7 +380,8 @@ void execute_run(const SweepRun& run, bool progress) {
                               "optimal_move_share", "globally_illegal_moves", "stuck_episodes"})
         row[key] = e.at(key);
       // Above 11 cubes: against the lower bound and the planner (docs/env.md).
-      for (const char* key : {"lower_bound_ratio", "planner_ratio", "planner_moves_per_cube", "planner_starts",
+      for (const char* key : {"lower_bound_ratio", "planner_ratio", "planner_moves_per_cube",
+                              "moves_per_cube_planner_starts", "planner_starts",
                               "planner_failures", "frozen_starts", "looped_episodes"})
         if (e.contains(key)) row[key] = e.at(key);
     } else {

@@ -184,5 +184,39 @@ TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
   EXPECT_THROW(evaluate(*net, target, config), std::invalid_argument);
 }
 
+// The planner's and the policy's moves per cube are taken over the same starts, those of planner_ratio:
+// the successes it planned, not the planned starts the policy failed (seeded: 7 of 8 succeed).
+TEST(Evaluate, PlannerAndPolicyMovesCompareOnTheSameStarts) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::PolicyNet net = untrained(4);
+  EvalConfig config;
+  config.episodes = 8;
+  config.radius = 2;
+  config.planner_episodes = 8;
+  config.start = env::StartDistribution::perturbed(6);
+  config.max_steps = 300;
+  const EvalSummary s = evaluate(*net, target, config);
+  double planner_per_cube = 0, policy_per_cube = 0, ratio = 0;
+  int planned_successes = 0, planned_failures = 0;
+  for (const EpisodeResult& r : s.results) {
+    ASSERT_GT(r.planner, 0);
+    if (!r.success) {
+      ++planned_failures;
+      continue;
+    }
+    ++planned_successes;
+    planner_per_cube += double(r.planner) / target.size();
+    policy_per_cube += double(r.moves) / target.size();
+    ratio += double(r.moves) / r.planner;
+  }
+  ASSERT_GT(planned_successes, 0);
+  ASSERT_GT(planned_failures, 0) << "a failed planned start is what the two would disagree on";
+  EXPECT_DOUBLE_EQ(s.planner_moves_per_cube, planner_per_cube / planned_successes);
+  EXPECT_DOUBLE_EQ(s.moves_per_cube_planner_starts, policy_per_cube / planned_successes);
+  EXPECT_DOUBLE_EQ(s.planner_ratio, ratio / planned_successes);
+  const nlohmann::json j = to_json(s);
+  EXPECT_DOUBLE_EQ(j["moves_per_cube_planner_starts"].get<double>(), s.moves_per_cube_planner_starts);
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo
