@@ -20,6 +20,17 @@ gnn::PolicyNet untrained(std::uint64_t seed) {
   return net;
 }
 
+// Greedy episodes of a large target from starts `perturbation` moves away, the first `planned` planned.
+EvalConfig near_target_config(int episodes, int planned, int perturbation) {
+  EvalConfig config;
+  config.episodes = episodes;
+  config.radius = 2;
+  config.planner_episodes = planned;
+  config.start = env::StartDistribution::perturbed(perturbation);
+  config.max_steps = 300;
+  return config;
+}
+
 // Every recorded path is a chain of single legal moves (local check at the radius), ends on the
 // target exactly for the successes, and is never shorter than the exact optimum.
 TEST(Evaluate, PathsAreLegalMoveChainsAndMetricsFollowFromThem) {
@@ -106,12 +117,7 @@ TEST(Evaluate, SeededAndModeMatters) {
 TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
   const env::Target target = env::resolve_target("line:14");
   gnn::PolicyNet net = untrained(2);
-  EvalConfig config;
-  config.episodes = 6;
-  config.radius = 2;
-  config.planner_episodes = 2;
-  config.start = env::StartDistribution::perturbed(3);
-  config.max_steps = 300;
+  EvalConfig config = near_target_config(6, 2, 3);
   const EvalSummary full = evaluate(*net, target, config);
   config.end_loops = true;
   const EvalSummary cut = evaluate(*net, target, config);
@@ -189,13 +195,7 @@ TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
 TEST(Evaluate, PlannerAndPolicyMovesCompareOnTheSameStarts) {
   const env::Target target = env::resolve_target("line:14");
   gnn::PolicyNet net = untrained(4);
-  EvalConfig config;
-  config.episodes = 8;
-  config.radius = 2;
-  config.planner_episodes = 8;
-  config.start = env::StartDistribution::perturbed(6);
-  config.max_steps = 300;
-  const EvalSummary s = evaluate(*net, target, config);
+  const EvalSummary s = evaluate(*net, target, near_target_config(8, 8, 6));
   double planner_per_cube = 0, policy_per_cube = 0, ratio = 0;
   int planned_successes = 0, planned_failures = 0;
   for (const EpisodeResult& r : s.results) {
