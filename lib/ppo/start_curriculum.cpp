@@ -42,6 +42,8 @@ double StartCurriculum::level_success(int k) const {
   return std::isnan(p) ? 0 : p;
 }
 
+bool StartCurriculum::level_played(int k) const { return !windows_.at(k).outcomes.empty(); }
+
 double StartCurriculum::random_growth_success() const { return random_growth_.rate(settings_.window); }
 
 env::StartDistribution StartCurriculum::distribution() const {

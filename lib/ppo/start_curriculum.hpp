@@ -51,6 +51,7 @@ class StartCurriculum {
 
   const std::vector<int>& levels() const { return levels_; }
   double level_success(int k) const;     ///< p_k (0 before any episode)
+  bool level_played(int k) const;        ///< whether any episode of level k has been recorded
   double random_growth_success() const;  ///< the same estimate for random-growth starts (NaN before any)
 
   /// Exact text form of the windows (checkpoints) and its inverse; load throws std::invalid_argument

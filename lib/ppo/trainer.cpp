@@ -70,11 +70,13 @@ void log_start_distribution(const env::StartDistribution& d, UpdateLog& log) {
       if (d.moves[k] == 1 << level) log.start_share[level] = (1 - d.random_growth_share) * d.weights[k] / total;
 }
 
+// A level with no episode yet is logged as NaN, not as the 0 its sampling weight assumes.
 void log_curriculum_estimates(const StartCurriculum& curriculum, UpdateLog& log) {
   log.level_success.fill(std::nan(""));
   for (std::size_t k = 0; k < curriculum.levels().size(); ++k)
     for (int level = 0; level < kLoggedLevels; ++level)
-      if (curriculum.levels()[k] == 1 << level) log.level_success[level] = curriculum.level_success(int(k));
+      if (curriculum.levels()[k] == 1 << level && curriculum.level_played(int(k)))
+        log.level_success[level] = curriculum.level_success(int(k));
   log.random_growth_success = curriculum.random_growth_success();
 }
 

@@ -73,7 +73,10 @@ TEST(StartCurriculum, GatedLevelsWaitForTheirPredecessorsSuccesses) {
 
 TEST(StartCurriculum, EstimatesUseTheLastWindowOnly) {
   StartCurriculum c(settings());
+  EXPECT_FALSE(c.level_played(0));
+  EXPECT_EQ(c.level_success(0), 0) << "an unplayed level is weighted as unsolved";
   for (int i = 0; i < 10; ++i) c.record(1, false);
+  EXPECT_TRUE(c.level_played(0));
   EXPECT_EQ(c.level_success(0), 0);
   for (int i = 0; i < 7; ++i) c.record(1, true);  // the last 10: 3 failures, 7 successes
   EXPECT_DOUBLE_EQ(c.level_success(0), 0.7);
@@ -82,6 +85,7 @@ TEST(StartCurriculum, EstimatesUseTheLastWindowOnly) {
   c.record(0, true);  // one success of a window of 10: not yet mastered
   EXPECT_DOUBLE_EQ(c.random_growth_success(), 0.1);
   EXPECT_EQ(c.level_success(1), 0);
+  EXPECT_FALSE(c.level_played(1));
 }
 
 TEST(StartCurriculum, RandomGrowthStaysOnceAnythingIsLearnedAndTheSwitchIsGradual) {
