@@ -86,6 +86,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       result.planner_failed = !plan.reached;
     }
     if (config.record_paths) result.path.push_back(start);
+    if (config.record_starts) result.start = start;
     if (track_visits) {
       visited.emplace_back();
       visited[i].visit(episodes[i].ensemble(), 0);

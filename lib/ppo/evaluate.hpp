@@ -45,6 +45,8 @@ struct EvalConfig {
   /// move only the cubes it can change (cost per step independent of N; for N in the thousands). The
   /// same decisions as the batched forward up to float rounding of near-ties (dense float kernels).
   bool incremental = false;
+  /// Keep every episode's start configuration (EpisodeResult::start), e.g. to replay it or plan from it.
+  bool record_starts = false;
 };
 
 struct EpisodeResult {
@@ -61,6 +63,7 @@ struct EpisodeResult {
   int planner = -1;              ///< the planner's moves from the start; -1 when not computed or it failed
   bool planner_failed = false;
   std::vector<std::vector<graph::Cell>> path;  ///< configurations visited (record_paths)
+  std::vector<graph::Cell> start;              ///< the start configuration (record_starts)
 };
 
 struct EvalSummary {

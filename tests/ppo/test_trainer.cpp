@@ -601,9 +601,11 @@ TEST(Train, EndLoopsEndsTrainingEpisodesAtTheirFirstReturn) {
   EXPECT_GT(shorter, 0);
   EXPECT_TRUE(parameters_differ(off, on));
   const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
-  for (std::size_t i = 0; i < read.size(); ++i)  // metrics.csv keeps 10 significant digits
-    if (!same_or_both_nan(read[i].loop_rate, looped.log[i].loop_rate))
+  for (std::size_t i = 0; i < read.size(); ++i) {  // metrics.csv keeps 10 significant digits
+    if (!same_or_both_nan(read[i].loop_rate, looped.log[i].loop_rate)) {
       EXPECT_NEAR(read[i].loop_rate, looped.log[i].loop_rate, 1e-9) << "update " << i + 1;
+    }
+  }
   crashed_and_resumed(c, interrupted);  // the episodes' configurations are in the checkpoint
   expect_same_parameters(on, interrupted);
   for (const auto& d : {off, on, interrupted}) fs::remove_all(d);

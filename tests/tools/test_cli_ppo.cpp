@@ -328,6 +328,35 @@ TEST(CliEval, AnyModelOnAnyTargetWithBoundsAndPlanner) {
   EXPECT_EQ(run("eval --model " + trained_dir() + " --planner-episodes -1").status, 2);
 }
 
+// The starts --write-starts keeps are the evaluated ones: bound and plan, given them, answer with the
+// episodes' own lower bounds and planner lengths.
+TEST(CliEval, WrittenStartsReplayInBoundAndPlan) {
+  const std::string out = temp_path("eval.json");
+  const Result r = run("eval --model " + trained_dir() + " --target line:14 --episodes 3 --planner-episodes 3 --out " +
+                       out + " --write-starts");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json full = nlohmann::json::parse(file_text(out));
+  ASSERT_EQ(full["results"].size(), 3u);
+  std::string queries;
+  for (const nlohmann::json& episode : full["results"]) {
+    ASSERT_EQ(episode["start"]["cells"].size(), 14u);
+    queries += episode["start"].dump() + "\n";
+  }
+  const std::vector<nlohmann::json> bounds = run("bound --target line:14", queries).lines();
+  const std::vector<nlohmann::json> plans = run("plan --target line:14", queries).lines();
+  ASSERT_EQ(bounds.size(), 3u);
+  ASSERT_EQ(plans.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(bounds[i]["lower_bound"], full["results"][i]["lower_bound"]) << i;
+    EXPECT_EQ(plans[i]["length"], full["results"][i]["planner"]) << i;
+  }
+  const Result without = run("eval --model " + trained_dir() + " --target line:14 --episodes 3 --out " + out);
+  EXPECT_FALSE(nlohmann::json::parse(file_text(out))["results"][0].contains("start")) << "starts are opt-in";
+  EXPECT_EQ(without.status, 0);
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --episodes 3 --write-starts").status, 2) << "needs --out";
+  EXPECT_NE(stderr_text().find("--out"), std::string::npos) << stderr_text();
+}
+
 TEST(CliEval, BadInputSaysWhat) {
   EXPECT_NE(run("eval --model /nonexistent/run").status, 0);
   EXPECT_NE(stderr_text().find("/nonexistent/run"), std::string::npos) << stderr_text();

@@ -32,7 +32,8 @@ int run_eval(int argc, char** argv) {
             {"incremental", "", "greedy: recompute after each move only what it changed (large N; episodes one by one)"},
             {"episodes", "N", "episodes", "500"},
             {"perturb", "M", "start from the target perturbed by M random moves instead of random growth"},
-            {"out", "FILE.json", "also write the result (with per-episode results) to this file"}};
+            {"out", "FILE.json", "also write the result (with per-episode results) to this file"},
+            {"write-starts", "", "with --out: each episode's start as {\"cells\": [[x, y], ...]} (the input of bound, plan, render)"}};
         for (cli::Option& o : cli::policy_run_options()) options.push_back(o);
         return options;
       }());
@@ -52,6 +53,8 @@ int run_eval(int argc, char** argv) {
   if (config.planner_episodes < 0) throw cli::UsageError("--planner-episodes must be >= 0");
   config.end_loops = args.has("end-loops");
   config.incremental = args.has("incremental");
+  config.record_starts = args.has("write-starts");
+  if (config.record_starts && !args.has("out")) throw cli::UsageError("--write-starts needs --out");
   if (config.incremental && config.mode != ppo::ActionMode::kGreedy) throw cli::UsageError("--incremental needs --mode greedy");
 
   const ppo::EvalSummary summary =
@@ -64,11 +67,18 @@ int run_eval(int argc, char** argv) {
   result.update(model.config().model.to_json());  // family, kernel, channels, variant
   if (auto out = args.get_optional("out")) {
     nlohmann::json full = result;
-    for (const ppo::EpisodeResult& r : summary.results)
-      full["results"].push_back({{"success", r.success}, {"moves", r.moves}, {"optimal", r.optimal},
-                                 {"lower_bound", r.lower_bound}, {"planner", r.planner}, {"stuck", r.stuck},
-                                 {"looped", r.looped}, {"loop_length", r.loop_length}, {"frozen", r.frozen},
-                                 {"globally_illegal", r.globally_illegal}});
+    for (const ppo::EpisodeResult& r : summary.results) {
+      nlohmann::json episode = {{"success", r.success}, {"moves", r.moves}, {"optimal", r.optimal},
+                                {"lower_bound", r.lower_bound}, {"planner", r.planner}, {"stuck", r.stuck},
+                                {"looped", r.looped}, {"loop_length", r.loop_length}, {"frozen", r.frozen},
+                                {"globally_illegal", r.globally_illegal}};
+      if (config.record_starts) {
+        nlohmann::json cells = nlohmann::json::array();
+        for (graph::Cell c : r.start) cells.push_back(cli::cell_json(c, swarm.lattice().dimension()));
+        episode["start"] = {{"cells", cells}};
+      }
+      full["results"].push_back(episode);
+    }
     write_file_atomically(*out, full.dump(1) + "\n");
   }
   std::cout << result.dump() << "\n";
