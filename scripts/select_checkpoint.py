@@ -8,8 +8,14 @@ sweep's test starts use the default seed 1000000, so the two sets differ); the b
 update) is evaluated on TEST_EPISODES starts of the default seed. Prints one JSON object and writes it to
 RUN/checkpoint-selection.json (training's own model selection, train --select-every, writes RUN/selection.json).
 
+--target T validates and tests on another target (eval --target: the same weights at another size, e.g.
+a line:9-25 range model picked by its success at line:50), and the output file is then
+RUN/checkpoint-selection-T.json. --averages also offers every checkpoint's weight average
+(checkpoints/update-*/average.pt, written with train --select-average) as a candidate.
+
 usage: scripts/select_checkpoint.py RUN [--from 50] [--episodes 100] [--validation-seed 2000000]
-                                        [--test-episodes 200] [--planner-episodes 20]
+                                        [--test-episodes 200] [--planner-episodes 20] [--target T]
+                                        [--averages]
 Uses build/bin/cubeswarm; CUBESWARM_BIN overrides it."""
 import argparse, glob, json, os, shutil, subprocess, sys, tempfile
 
@@ -20,12 +26,15 @@ parser.add_argument("--episodes", type=int, default=100)
 parser.add_argument("--validation-seed", type=int, default=2000000)
 parser.add_argument("--test-episodes", type=int, default=200)
 parser.add_argument("--planner-episodes", type=int, default=20)
+parser.add_argument("--target")
+parser.add_argument("--averages", action="store_true")
 args = parser.parse_args()
+target_options = ["--target", args.target] if args.target else []
 binary = os.environ.get("CUBESWARM_BIN", os.path.join(os.path.dirname(__file__), "..", "build", "bin", "cubeswarm"))
 
 
 def evaluate(model_dir, *options):
-    out = subprocess.run([binary, "eval", "--model", model_dir, "--end-loops", *options],
+    out = subprocess.run([binary, "eval", "--model", model_dir, "--end-loops", *target_options, *options],
                          capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(f"cubeswarm eval failed on {model_dir}: {out.stderr.strip()}")
@@ -40,27 +49,33 @@ validation = []
 with tempfile.TemporaryDirectory() as scratch:
     # A model directory per checkpoint: the run's model.json beside the checkpoint's weights, and the
     # run's config.json, which eval reads for the trained target.
-    def model_of(checkpoint):
-        d = os.path.join(scratch, os.path.basename(checkpoint))
+    def model_of(update, weights):
+        checkpoint = os.path.join(args.run, "checkpoints", f"update-{update:05d}")
+        d = os.path.join(scratch, f"{os.path.basename(checkpoint)}-{weights}")
         os.makedirs(os.path.join(d, "model"), exist_ok=True)
         shutil.copy(os.path.join(args.run, "model", "model.json"), os.path.join(d, "model", "model.json"))
-        shutil.copy(os.path.join(checkpoint, "model.pt"), os.path.join(d, "model", "model.pt"))
+        shutil.copy(os.path.join(checkpoint, weights + ".pt"), os.path.join(d, "model", "model.pt"))
         shutil.copy(os.path.join(args.run, "config.json"), os.path.join(d, "config.json"))
         return d
     for c in checkpoints:
-        r = evaluate(model_of(c), "--episodes", str(args.episodes), "--seed", str(args.validation_seed),
-                     "--planner-episodes", "0")
-        validation.append({"update": int(c.rsplit("-", 1)[1]), "success_rate": r["success_rate"]})
-        print(f"update {validation[-1]['update']}: {100 * r['success_rate']:.1f}% on validation starts", file=sys.stderr)
-    best = max(validation, key=lambda v: (v["success_rate"], v["update"]))
-    test = evaluate(model_of(os.path.join(args.run, "checkpoints", f"update-{best['update']:05d}")),
+        update = int(c.rsplit("-", 1)[1])
+        for weights in ["model", "average"] if args.averages else ["model"]:
+            r = evaluate(model_of(update, weights), "--episodes", str(args.episodes), "--seed",
+                         str(args.validation_seed), "--planner-episodes", "0")
+            validation.append({"update": update, "weights": weights, "success_rate": r["success_rate"]})
+            print(f"update {update} {weights}: {100 * r['success_rate']:.1f}% on validation starts", file=sys.stderr)
+    # Ties: the later update, and at one update the policy (as training's selection).
+    best = max(validation, key=lambda v: (v["success_rate"], v["update"], v["weights"] == "model"))
+    test = evaluate(model_of(best["update"], best["weights"]),
                     "--episodes", str(args.test_episodes), "--planner-episodes", str(args.planner_episodes))
-result = {"run": args.run, "validation_episodes": args.episodes, "validation_seed": args.validation_seed,
-          "validation": validation, "selected_update": best["update"], "test": test}
-with open(os.path.join(args.run, "checkpoint-selection.json") + ".tmp", "w") as f:
+result = {"run": args.run, "target": args.target, "validation_episodes": args.episodes,
+          "validation_seed": args.validation_seed, "validation": validation, "selected_update": best["update"],
+          "selected_weights": best["weights"], "test": test}
+name = "checkpoint-selection" + (f"-{args.target.replace(':', '')}" if args.target else "") + ".json"
+with open(os.path.join(args.run, name) + ".tmp", "w") as f:
     json.dump(result, f, indent=1)
-os.replace(os.path.join(args.run, "checkpoint-selection.json") + ".tmp", os.path.join(args.run, "checkpoint-selection.json"))
-print(json.dumps({"run": args.run, "selected_update": best["update"],
+os.replace(os.path.join(args.run, name) + ".tmp", os.path.join(args.run, name))
+print(json.dumps({"run": args.run, "selected_update": best["update"], "selected_weights": best["weights"],
                   "validation_success": best["success_rate"], "test_success": test["success_rate"],
                   "test_looped": test.get("looped_episodes", 0), "lower_bound_ratio": test.get("lower_bound_ratio"),
                   "planner_ratio": test.get("planner_ratio")}))

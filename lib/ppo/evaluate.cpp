@@ -28,6 +28,27 @@ void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng
 
 }  // namespace
 
+int greedy_action(const float* scores, const std::uint8_t* mask, std::size_t n, TieBreak ties, env::Rng& rng) {
+  int best = -1;
+  for (std::size_t a = 0; a < n; ++a)
+    if (mask[a] && (best < 0 || scores[a] > scores[best])) best = int(a);
+  if (ties == TieBreak::kFirst) return best;
+  std::uint64_t tied = 0;
+  for (std::size_t a = 0; a < n; ++a) tied += mask[a] && scores[a] >= scores[best] - kTieTolerance;
+  std::uint64_t pick = env::uniform_below(rng, tied);
+  for (std::size_t a = 0; a < n; ++a)
+    if (mask[a] && scores[a] >= scores[best] - kTieTolerance && pick-- == 0) return int(a);
+  return best;  // unreachable: `pick` < `tied`
+}
+
+TieBreak parse_tie_break(const std::string& text) {
+  if (text == "first") return TieBreak::kFirst;
+  if (text == "random") return TieBreak::kRandom;
+  throw std::invalid_argument("unknown tie rule '" + text + "' (expected first or random)");
+}
+
+std::string to_string(TieBreak ties) { return ties == TieBreak::kFirst ? "first" : "random"; }
+
 ActionMode parse_action_mode(const std::string& text) {
   if (text == "greedy") return ActionMode::kGreedy;
   if (text == "sample") return ActionMode::kSample;
@@ -142,10 +163,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     for (int i : running) {
       inference.reset(episodes[i].ensemble());
       while (const std::vector<std::uint8_t>* mask = mask_or_stuck(i)) {
-        const std::vector<float>& logits = inference.logits();
-        int action = -1;  // the first maximum, as the batched path's arg-max
-        for (std::size_t a = 0; a < mask->size(); ++a)
-          if ((*mask)[a] && (action < 0 || logits[a] > logits[action])) action = int(a);
+        const int action = greedy_action(inference.logits().data(), mask->data(), mask->size(), config.ties, rngs[i]);
         const int cube = swarm.cube_of(action);
         const graph::Cell from = episodes[i].ensemble().position(cube);
         if (!act(i, action)) break;
@@ -175,12 +193,16 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     const torch::Tensor mask_tensor =
         torch::from_blob(masks.data(), {std::int64_t(acting.size()), std::int64_t(swarm.num_actions(N))}, torch::kUInt8).to(torch::kBool);
     const gnn::MaskedCategorical dist(out.logits, mask_tensor, batch);
-    const torch::Tensor greedy = dist.mode().contiguous();
-    const torch::Tensor sampled = config.mode == ActionMode::kGreedy ? greedy : dist.sample(generator).contiguous();
+    const torch::Tensor log_probs = dist.log_probs().contiguous();  // [acting][actions], the masked ones −inf
+    const std::size_t width = std::size_t(log_probs.size(1));
+    const torch::Tensor sampled = config.mode == ActionMode::kGreedy ? torch::Tensor() : dist.sample(generator).contiguous();
     for (std::size_t k = 0; k < acting.size(); ++k) {
       const int i = acting[k];
       const bool sample = config.mode == ActionMode::kSample || (config.mode == ActionMode::kUnstuck && revisiting[i]);
-      if (act(i, int((sample ? sampled : greedy).data_ptr<std::int64_t>()[k]))) running.push_back(i);
+      const int action = sample ? int(sampled.data_ptr<std::int64_t>()[k])
+                                : greedy_action(log_probs.data_ptr<float>() + k * width, masks.data() + k * width,
+                                                width, config.ties, rngs[i]);
+      if (act(i, action)) running.push_back(i);
     }
   }
 
@@ -246,6 +268,7 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"radius", s.config.radius < 0 ? nlohmann::json("global") : nlohmann::json(s.config.radius)},
       {"seed", s.config.seed},
   };
+  if (s.config.ties != TieBreak::kFirst) j["ties"] = to_string(s.config.ties);
   if (const int m = s.config.start.single_perturbation()) j["perturbation"] = m;
   if (std::isnan(s.optimal_ratio) && !s.results.empty() && s.results[0].lower_bound >= 0) {
     j["lower_bound_ratio"] = number_or_null(s.lower_bound_ratio);

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "env/random.hpp"
 #include "env/target.hpp"
 #include "env/vec_env.hpp"
 #include "graph/cell.hpp"
@@ -24,12 +25,30 @@ enum class ActionMode { kGreedy, kSample, kUnstuck };
 ActionMode parse_action_mode(const std::string& text);  // throws std::invalid_argument
 std::string to_string(ActionMode mode);
 
+/// Which of several best legal actions an arg-max takes. Cubes with the same surroundings get the same
+/// logits, bit for bit, so ties are common in large ensembles: two tips of two arms of a line are one
+/// view. first: the lowest action index (torch's arg-max; every result before this option); the same
+/// cube then wins every tie with its twins, and at 50 cubes that cube walks round the whole ensemble back
+/// to its place (docs/SCALING.md). random: uniformly among the actions whose score is within
+/// kTieTolerance of the best, from the episode's own stream (greedy with ties broken randomly, as
+/// Sutton & Barto define it); every move taken is still an arg-max move.
+enum class TieBreak { kFirst, kRandom };
+TieBreak parse_tie_break(const std::string& text);  // throws std::invalid_argument
+std::string to_string(TieBreak ties);
+/// Scores closer than this count as tied: the same computation in batches of different composition
+/// rounds differently (float), by far less.
+inline constexpr float kTieTolerance = 1e-5f;
+/// The arg-max of `scores` over the legal actions of `mask` (n of each, at least one legal): the first
+/// maximum, or with TieBreak::kRandom one of the legal scores within kTieTolerance of it, uniformly from `rng`.
+int greedy_action(const float* scores, const std::uint8_t* mask, std::size_t n, TieBreak ties, env::Rng& rng);
+
 struct EvalConfig {
   int episodes = 500;
   std::uint64_t seed = 1'000'000;  ///< episode i starts from stream derive_seed(seed, i); distinct from training seeds
   ActionMode mode = ActionMode::kGreedy;
   int radius = -1;       ///< local connectivity radius of the masks; -1 = global check
   int max_steps = 0;     ///< 0 = the target's S_max
+  TieBreak ties = TieBreak::kFirst;  ///< greedy (and unstuck's arg-max): which of tied best actions
   env::StartDistribution start = env::StartDistribution::random_growth();
   std::vector<graph::Cell> start_cells;  ///< when not empty: every episode starts here (morphing)
   bool optimal = true;   ///< compute the exact optimum of each start (N <= 11 only)
@@ -99,7 +118,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
 /// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
-/// radius, seed; without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
+/// radius, seed (ties when random); without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
 /// moves_per_cube_planner_starts, planner_starts, planner_failures, lower_bound_per_cube; frozen_starts,
 /// and looped_episodes with longest_loop, when not zero.
 nlohmann::json to_json(const EvalSummary& summary);

@@ -190,6 +190,48 @@ TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
   EXPECT_THROW(evaluate(*net, target, config), std::invalid_argument);
 }
 
+// The arg-max's tie rule: the first of the legal maxima, or each of them (those within kTieTolerance of
+// the best included) about equally often, and never a masked or a lower score.
+TEST(Evaluate, GreedyActionBreaksTiesFirstOrUniformly) {
+  const float scores[] = {-1.0f, -0.5f, 2.0f, -0.5f, -0.5f - 0.5f * kTieTolerance, -0.6f};
+  const std::uint8_t mask[] = {1, 1, 0, 1, 1, 1};
+  env::Rng rng(7);
+  EXPECT_EQ(greedy_action(scores, mask, 6, TieBreak::kFirst, rng), 1);
+  int count[6] = {};
+  for (int draw = 0; draw < 3000; ++draw) ++count[greedy_action(scores, mask, 6, TieBreak::kRandom, rng)];
+  EXPECT_EQ(count[0] + count[2] + count[5], 0);
+  for (int a : {1, 3, 4}) EXPECT_NEAR(count[a], 1000, 120) << "action " << a;
+  const std::uint8_t one[] = {0, 0, 0, 0, 0, 1};
+  EXPECT_EQ(greedy_action(scores, one, 6, TieBreak::kRandom, rng), 5);
+  EXPECT_EQ(parse_tie_break("random"), TieBreak::kRandom);
+  EXPECT_THROW(parse_tie_break("last"), std::invalid_argument);
+}
+
+// A rotation-tied network gives the two ends of a line the same logits: random ties take other moves
+// than the first maximum in some episodes, seeded per episode (the same in both paths of evaluation).
+TEST(Evaluate, RandomTiesAreSeededPerEpisode) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::PolicyNet net = untrained(5);
+  EvalConfig config = near_target_config(12, 0, 4);
+  config.record_paths = true;
+  const EvalSummary first = evaluate(*net, target, config);
+  config.ties = TieBreak::kRandom;
+  const EvalSummary a = evaluate(*net, target, config), b = evaluate(*net, target, config);
+  config.episodes = 5;  // another batch composition
+  const EvalSummary fewer = evaluate(*net, target, config);
+  int differ = 0;
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_EQ(a.results[i].path, b.results[i].path);
+    if (i < 5) {
+      EXPECT_EQ(fewer.results[i].path, a.results[i].path) << "episode " << i;
+    }
+    differ += a.results[i].path != first.results[i].path;
+  }
+  EXPECT_GT(differ, 0);
+  EXPECT_EQ(to_json(a)["ties"], "random");
+  EXPECT_FALSE(to_json(first).contains("ties"));
+}
+
 // The planner's and the policy's moves per cube are taken over the same starts, those of planner_ratio:
 // the successes it planned, not the planned starts the policy failed (seeded: 7 of 8 succeed).
 TEST(Evaluate, PlannerAndPolicyMovesCompareOnTheSameStarts) {

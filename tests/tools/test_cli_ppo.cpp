@@ -313,6 +313,9 @@ TEST(CliEval, ReportsTheProtocolsFields) {
   EXPECT_EQ(j["globally_illegal_moves"], 0);
   const Result global = run("eval --model " + trained_dir() + " --episodes 5 --radius global");
   EXPECT_EQ(nlohmann::json::parse(global.out)["radius"], "global");
+  const Result random_ties = run("eval --model " + trained_dir() + " --episodes 5 --ties random");
+  ASSERT_EQ(random_ties.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(random_ties.out)["ties"], "random");
 }
 
 TEST(CliEval, AnyModelOnAnyTargetWithBoundsAndPlanner) {
@@ -364,6 +367,8 @@ TEST(CliEval, BadInputSaysWhat) {
   EXPECT_NE(stderr_text().find("best"), std::string::npos);
   EXPECT_EQ(run("eval --model " + trained_dir() + " --radius wide").status, 2);
   EXPECT_EQ(run("eval --model " + trained_dir() + " --episodes 0").status, 2);
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --ties last").status, 2);
+  EXPECT_NE(stderr_text().find("--ties"), std::string::npos) << stderr_text();
 }
 
 // Flattens every number of a JSON document, in order.

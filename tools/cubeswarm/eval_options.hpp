@@ -11,16 +11,22 @@ namespace cubeswarm::cli {
 inline std::vector<Option> policy_run_options() {
   return {{"mode", "greedy|sample|unstuck", "action choice", "greedy"},
           {"radius", "global|R", "connectivity check of the test-time masks (default: the model's receptive-field radius)"},
+          {"ties", "first|random", "arg-max among equal best moves: the lowest index, or uniformly at random (seeded per episode)", "first"},
           {"seed", "S", "seed of the initial configurations and of sampling", "1000000"}};
 }
 
-/// Mode, radius (default `model_radius`) and seed from the options of policy_run_options().
+/// Mode, tie rule, radius (default `model_radius`) and seed from the options of policy_run_options().
 inline ppo::EvalConfig eval_config_from_args(const ArgParser& args, int model_radius) {
   ppo::EvalConfig config;
   try {
     config.mode = ppo::parse_action_mode(args.get("mode"));
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--mode: ") + e.what());
+  }
+  try {
+    config.ties = ppo::parse_tie_break(args.get("ties"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--ties: ") + e.what());
   }
   config.radius = model_radius;
   if (auto radius = args.get_optional("radius")) config.radius = *radius == "global" ? -1 : int(args.get_int("radius"));
