@@ -2,7 +2,9 @@
 """Traces one greedy episode of a trained pivot2d model move by move, as `cubeswarm eval` plays it
 (arg-max of the logits over the moves legal at the local radius, the first maximum on ties), printing
 each move with its probability, the runner-up's, and the admissible lower bound, until the episode
-reaches the target, returns to a configuration it had (the loop, with its length), or runs out of steps.
+reaches the target, returns to a configuration it had (the loop, with its length and the cubes that made
+it), or runs out of steps. A move tied with others (logits within 1e-5, the ties `eval --ties` breaks)
+is marked with their number.
 
 usage: scripts/trace_greedy.py MODEL_DIR START.jsonl TARGET [STEPS] [RADIUS]
   START.jsonl: one line {"cells": [[x, y], ...]}; TARGET as for `cubeswarm bound --target`.
@@ -35,6 +37,7 @@ bound, overlap = server("bound", "--target", target), server("overlap", "--targe
 with open(start_file) as f:
     cells = [list(c) for c in json.loads(f.readline())["cells"]]
 seen = {}
+movers = []  # the cube of every move
 for t in range(steps):
     key = tuple(sorted(map(tuple, cells)))
     lower = ask(bound, cells)["lower_bound"]
@@ -42,7 +45,10 @@ for t in range(steps):
         print(f"{t}: reached the target")
         break
     if key in seen:
-        print(f"{t}: back at the configuration of move {seen[key]}: a loop of {t - seen[key]} moves")
+        loop = movers[seen[key]:]
+        counts = sorted(((loop.count(c), c) for c in set(loop)), reverse=True)
+        print(f"{t}: back at the configuration of move {seen[key]}: a loop of {t - seen[key]} moves by "
+              f"{len(counts)} cube(s): " + ", ".join(f"cube {c} {n}" for n, c in counts[:5]))
         break
     seen[key] = t
     logits = ask(policy, cells)["logits"]
@@ -55,6 +61,8 @@ for t in range(steps):
     norm = sum(math.exp(logits[i][d] - top) for i, d, _, _ in moves)
     p = [math.exp(logits[i][d] - top) / norm for i, d, _, _ in ranked[:2]] + [0]
     i, d, x, y = ranked[0]
+    tied = sum(logits[j][e] >= top - 1e-5 for j, e, _, _ in moves)
     print(f"{t}: bound {lower}, overlap {ask(overlap, cells)['overlap']}: cube {i} {cells[i]} -> {[x, y]} "
-          f"(p {p[0]:.2f}, next best {p[1]:.2f})")
+          f"(p {p[0]:.2f}, next best {p[1]:.2f})" + (f", tied with {tied - 1}" if tied > 1 else ""))
+    movers.append(i)
     cells[i] = [x, y]
