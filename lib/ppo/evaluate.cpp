@@ -86,6 +86,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   // Configurations seen, per episode: unstuck mode, and greedy with end_loops.
   const bool track_visits = config.mode == ActionMode::kUnstuck || (config.mode == ActionMode::kGreedy && config.end_loops);
   std::vector<env::VisitedConfigurations> visited;
+  std::vector<std::vector<int>> movers;  // per episode with visits tracked: the cube of every move
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;
   // The bound and the planner are the square lattice's (issue 11); a 3D target beyond the solver gets neither.
@@ -111,6 +112,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (track_visits) {
       visited.emplace_back();
       visited[i].visit(episodes[i].ensemble(), 0);
+      movers.emplace_back();
     }
     const std::vector<std::uint8_t>& global = episodes[i].legal_mask(env::Connectivity::global());
     result.frozen = std::find(global.begin(), global.end(), 1) == global.end();
@@ -131,6 +133,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       solver->optimal_actions(episode.ensemble(), global_mask->data(), optimal.data());
       result.optimal_moves += optimal[action];
     }
+    if (track_visits) movers[i].push_back(swarm.cube_of(action));
     const env::StepResult step = episode.step(action);
     ++result.moves;
     if (config.record_paths) result.path.push_back(episode.ensemble().positions());
@@ -139,7 +142,12 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (track_visits) {
       const std::optional<int> first = visited[i].visit(episode.ensemble(), result.moves);
       revisiting[i] = first.has_value();
-      if (first) result.loop_length = result.moves - *first;
+      if (first) {
+        result.loop_length = result.moves - *first;
+        std::vector<int> loop(movers[i].end() - result.loop_length, movers[i].end());
+        std::sort(loop.begin(), loop.end());
+        result.loop_cubes = int(std::unique(loop.begin(), loop.end()) - loop.begin());
+      }
     }
     if (revisiting[i] && config.mode == ActionMode::kGreedy) {
       result.looped = true;
@@ -217,6 +225,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     summary.stuck_episodes += r.stuck;
     summary.looped_episodes += r.looped;
     if (r.looped) summary.longest_loop = std::max(summary.longest_loop, r.loop_length);
+    summary.single_cube_loops += r.looped && r.loop_cubes == 1;
     summary.frozen_starts += r.frozen;
     summary.planner_starts += r.planner >= 0 || r.planner_failed;
     summary.planner_failures += r.planner_failed;
@@ -280,7 +289,8 @@ nlohmann::json to_json(const EvalSummary& s) {
     j["planner_failures"] = s.planner_failures;
   }
   if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;
-  if (s.looped_episodes) j["looped_episodes"] = s.looped_episodes, j["longest_loop"] = s.longest_loop;
+  if (s.looped_episodes)
+    j["looped_episodes"] = s.looped_episodes, j["longest_loop"] = s.longest_loop, j["single_cube_loops"] = s.single_cube_loops;
   return j;
 }
 

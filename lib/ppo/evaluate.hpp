@@ -77,6 +77,7 @@ struct EpisodeResult {
   bool stuck = false;            ///< ended early: no locally legal action
   bool looped = false;           ///< ended early: greedy returned to a configuration (end_loops)
   int loop_length = 0;           ///< moves since it first had that configuration (end_loops; unstuck: the last revisit's)
+  int loop_cubes = 0;            ///< distinct cubes that moved in that loop (1: one cube walked round and back)
   bool frozen = false;           ///< the start has no legal move at all (global check): not run
   int lower_bound = -1;          ///< admissible bound from the start; -1 when not computed
   int planner = -1;              ///< the planner's moves from the start; -1 when not computed or it failed
@@ -98,6 +99,7 @@ struct EvalSummary {
   int stuck_episodes = 0;
   int looped_episodes = 0;
   int longest_loop = 0;                ///< the longest loop_length of the looped episodes
+  int single_cube_loops = 0;           ///< looped episodes whose loop was one cube's walk (loop_cubes 1)
   /// Starts without any legal move (possible above 11 cubes: pivot reconfiguration graphs are not
   /// connected in general). They are counted here and left out of success_rate's denominator.
   int frozen_starts = 0;
@@ -120,7 +122,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 /// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
 /// radius, seed (ties when random); without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
 /// moves_per_cube_planner_starts, planner_starts, planner_failures, lower_bound_per_cube; frozen_starts,
-/// and looped_episodes with longest_loop, when not zero.
+/// and looped_episodes with longest_loop and single_cube_loops, when not zero.
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace cubeswarm::ppo

@@ -126,7 +126,7 @@ TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
   EXPECT_EQ(full.frozen_starts, 0);
   EXPECT_TRUE(std::isnan(full.optimal_ratio));
   double bound_ratio = 0;
-  int successes = 0;
+  int successes = 0, single_cube_loops = 0;
   for (int i = 0; i < config.episodes; ++i) {
     const EpisodeResult &r = full.results[i], &c = cut.results[i];
     EXPECT_GE(r.lower_bound, 1);
@@ -138,6 +138,10 @@ TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
     EXPECT_EQ(c.success, r.success) << "a greedy loop never ends in success";
     if (c.looped) {
       EXPECT_LT(c.moves, r.moves);
+      // Every cube of a loop comes back to its cell: at least two moves each.
+      EXPECT_GE(c.loop_cubes, 1);
+      EXPECT_LE(2 * c.loop_cubes, c.loop_length);
+      single_cube_loops += c.loop_cubes == 1;
     }
     if (r.success) ++successes, bound_ratio += double(r.moves) / r.lower_bound;
   }
@@ -149,6 +153,7 @@ TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
   const nlohmann::json j = to_json(cut);
   EXPECT_EQ(j["planner_starts"], 2);
   EXPECT_EQ(j["looped_episodes"], cut.looped_episodes);
+  EXPECT_EQ(j["single_cube_loops"], single_cube_loops);
   double bound_per_cube = 0;
   for (const EpisodeResult& r : full.results) bound_per_cube += double(r.lower_bound) / target.size();
   EXPECT_DOUBLE_EQ(j["lower_bound_per_cube"].get<double>(), bound_per_cube / config.episodes);
