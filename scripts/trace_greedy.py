@@ -6,8 +6,10 @@ reaches the target, returns to a configuration it had (the loop, with its length
 it), or runs out of steps. A move tied with others (logits within 1e-5, the ties `eval --ties` breaks)
 is marked with their number.
 
-usage: scripts/trace_greedy.py MODEL_DIR START.jsonl TARGET [STEPS] [RADIUS]
-  START.jsonl: one line {"cells": [[x, y], ...]}; TARGET as for `cubeswarm bound --target`.
+usage: scripts/trace_greedy.py MODEL_DIR START.jsonl TARGET [STEPS] [RADIUS] [LOOP.jsonl]
+  START.jsonl: one line {"cells": [[x, y], ...]} (e.g. a start of `eval --out F --write-starts`); TARGET
+  as for `cubeswarm bound --target`; LOOP.jsonl, when the episode loops: the loop's configurations, one
+  per line from its first to the repeated one (`cubeswarm render` draws them as an animation).
 Uses build/bin/cubeswarm (policy, legal, bound, overlap) over JSON lines; CUBESWARM_BIN overrides it."""
 import json, math, os, subprocess, sys
 
@@ -17,6 +19,7 @@ binary = os.environ.get("CUBESWARM_BIN", os.path.join(os.path.dirname(__file__),
 model, start_file, target = sys.argv[1:4]
 steps = int(sys.argv[4]) if len(sys.argv) > 4 else 1000
 radius = sys.argv[5] if len(sys.argv) > 5 else "2"
+loop_file = sys.argv[6] if len(sys.argv) > 6 else None
 
 
 def server(*args):
@@ -38,6 +41,7 @@ with open(start_file) as f:
     cells = [list(c) for c in json.loads(f.readline())["cells"]]
 seen = {}
 movers = []  # the cube of every move
+history = []  # every configuration, for LOOP.jsonl
 for t in range(steps):
     key = tuple(sorted(map(tuple, cells)))
     lower = ask(bound, cells)["lower_bound"]
@@ -49,8 +53,13 @@ for t in range(steps):
         counts = sorted(((loop.count(c), c) for c in set(loop)), reverse=True)
         print(f"{t}: back at the configuration of move {seen[key]}: a loop of {t - seen[key]} moves by "
               f"{len(counts)} cube(s): " + ", ".join(f"cube {c} {n}" for n, c in counts[:5]))
+        if loop_file:
+            with open(loop_file, "w") as f:
+                for configuration in history[seen[key]:] + [cells]:
+                    f.write(json.dumps({"cells": configuration}) + "\n")
         break
     seen[key] = t
+    history.append([list(c) for c in cells])
     logits = ask(policy, cells)["logits"]
     moves = ask(legal, cells)["moves"]
     if not moves:
