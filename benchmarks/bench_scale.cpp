@@ -146,8 +146,13 @@ int main(int argc, char** argv) {
   std::printf("| network | N | greedy step ms | graph batch | forward | local mask | arg-max | move (global check, overlap) | "
               "incremental greedy step ms | of which forward | rollout step, 16 envs, ms | update minibatch, 64 samples, ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  // The study's networks, and the three-layer cnn whose radius 3 generalises furthest (docs/SCALING.md).
   for (const gnn::ModelConfig& model : {gnn::ModelConfig{"cnn", 3, {1, 64, 512, 32}, "exact"},
+                                        gnn::ModelConfig{"cnn", 3, {1, 64, 64, 512, 32}, "exact"},
                                         gnn::ModelConfig{"mr", 5, {1, 64, 512, 32}, "exact"}}) {
+    const int layers = int(model.channels.size()) - 2;  // k×k layers; the last is 1×1
+    const std::string name = model.family + " " + std::to_string(model.kernel) + "×" + std::to_string(model.kernel) +
+                             (layers == 2 ? "" : ", " + std::to_string(layers) + " layers");
     gnn::PolicyNet net(model);
     gnn::orthogonal_init(*net, 1);
     for (int side : {3, 10, 32, 100}) {
@@ -157,8 +162,8 @@ int main(int argc, char** argv) {
       const StepCost g = greedy_step(*net, target, reps);
       const StepCost i = incremental_greedy_step(*net, target, 4 * reps);
       const auto [rollout, update] = rollout_and_update(*net, target, std::max(2, reps / 4));
-      std::printf("| %s %d×%d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f |\n",
-                  model.family.c_str(), model.kernel, model.kernel, target.size(), 1e3 * g.total(), 1e3 * g.batch,
+      std::printf("| %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f |\n",
+                  name.c_str(), target.size(), 1e3 * g.total(), 1e3 * g.batch,
                   1e3 * g.forward, 1e3 * g.mask, 1e3 * g.choose, 1e3 * g.move, 1e3 * i.total(), 1e3 * i.forward,
                   1e3 * rollout, 1e3 * update);
       std::fflush(stdout);
