@@ -11,7 +11,7 @@ usage: scripts/trace_greedy.py MODEL_DIR START.jsonl TARGET [STEPS] [RADIUS] [LO
   as for `cubeswarm bound --target`; LOOP.jsonl, when the episode loops: the loop's configurations, one
   per line from its first to the repeated one (`cubeswarm render` draws them as an animation).
 Uses build/bin/cubeswarm (policy, legal, bound, overlap) over JSON lines; CUBESWARM_BIN overrides it."""
-import json, math, os, subprocess, sys
+import collections, json, math, os, subprocess, sys
 
 if len(sys.argv) < 4:
     sys.exit(__doc__)
@@ -50,9 +50,9 @@ for t in range(steps):
         break
     if key in seen:
         loop = movers[seen[key]:]
-        counts = sorted(((loop.count(c), c) for c in set(loop)), reverse=True)
+        counts = collections.Counter(loop).most_common()
         print(f"{t}: back at the configuration of move {seen[key]}: a loop of {t - seen[key]} moves by "
-              f"{len(counts)} cube(s): " + ", ".join(f"cube {c} {n}" for n, c in counts[:5]))
+              f"{len(counts)} cube(s): " + ", ".join(f"cube {c} {n}" for c, n in counts[:5]))
         if loop_file:
             with open(loop_file, "w") as f:
                 for configuration in history[seen[key]:] + [cells]:
