@@ -28,26 +28,45 @@ void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng
 
 }  // namespace
 
-int greedy_action(const float* scores, const std::uint8_t* mask, std::size_t n, TieBreak ties, env::Rng& rng) {
+int greedy_action(const float* scores, const std::uint8_t* mask, std::size_t n, TieBreak ties, env::Rng& rng,
+                  const int* last_moved, int actions_per_cube) {
   int best = -1;
   for (std::size_t a = 0; a < n; ++a)
     if (mask[a] && (best < 0 || scores[a] > scores[best])) best = int(a);
   if (ties == TieBreak::kFirst) return best;
+  const float floor = scores[best] - kTieTolerance;
+  if (ties == TieBreak::kStale) {
+    if (!last_moved) throw std::invalid_argument("greedy_action: the stale tie rule needs each cube's last move");
+    int pick = -1;
+    for (std::size_t a = 0; a < n; ++a)
+      if (mask[a] && scores[a] >= floor &&
+          (pick < 0 || last_moved[a / actions_per_cube] < last_moved[pick / actions_per_cube]))
+        pick = int(a);
+    return pick;
+  }
   std::uint64_t tied = 0;
-  for (std::size_t a = 0; a < n; ++a) tied += mask[a] && scores[a] >= scores[best] - kTieTolerance;
+  for (std::size_t a = 0; a < n; ++a) tied += mask[a] && scores[a] >= floor;
   std::uint64_t pick = env::uniform_below(rng, tied);
   for (std::size_t a = 0; a < n; ++a)
-    if (mask[a] && scores[a] >= scores[best] - kTieTolerance && pick-- == 0) return int(a);
+    if (mask[a] && scores[a] >= floor && pick-- == 0) return int(a);
   return best;  // unreachable: `pick` < `tied`
 }
 
 TieBreak parse_tie_break(const std::string& text) {
   if (text == "first") return TieBreak::kFirst;
   if (text == "random") return TieBreak::kRandom;
-  throw std::invalid_argument("unknown tie rule '" + text + "' (expected first or random)");
+  if (text == "stale") return TieBreak::kStale;
+  throw std::invalid_argument("unknown tie rule '" + text + "' (expected first, random or stale)");
 }
 
-std::string to_string(TieBreak ties) { return ties == TieBreak::kFirst ? "first" : "random"; }
+std::string to_string(TieBreak ties) {
+  switch (ties) {
+    case TieBreak::kFirst: return "first";
+    case TieBreak::kRandom: return "random";
+    case TieBreak::kStale: return "stale";
+  }
+  return "?";
+}
 
 ActionMode parse_action_mode(const std::string& text) {
   if (text == "greedy") return ActionMode::kGreedy;
@@ -87,6 +106,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   const bool track_visits = config.mode == ActionMode::kUnstuck || (config.mode == ActionMode::kGreedy && config.end_loops);
   std::vector<env::VisitedConfigurations> visited;
   std::vector<std::vector<int>> movers;  // per episode with visits tracked: the cube of every move
+  std::vector<std::vector<int>> last_moved;  // per episode with TieBreak::kStale: each cube's last move (-1: none)
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;
   // The bound and the planner are the square lattice's (issue 11); a 3D target beyond the solver gets neither.
@@ -114,6 +134,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       visited[i].visit(episodes[i].ensemble(), 0);
       movers.emplace_back();
     }
+    if (config.ties == TieBreak::kStale) last_moved.emplace_back(std::size_t(target.size()), -1);
     const std::vector<std::uint8_t>& global = episodes[i].legal_mask(env::Connectivity::global());
     result.frozen = std::find(global.begin(), global.end(), 1) == global.end();
     if (episodes[i].terminated()) result.success = true;  // a fixed start already on the target
@@ -134,6 +155,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       result.optimal_moves += optimal[action];
     }
     if (track_visits) movers[i].push_back(swarm.cube_of(action));
+    if (config.ties == TieBreak::kStale) last_moved[i][std::size_t(swarm.cube_of(action))] = result.moves;
     const env::StepResult step = episode.step(action);
     ++result.moves;
     if (config.record_paths) result.path.push_back(episode.ensemble().positions());
@@ -156,6 +178,10 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     return true;
   };
   // Test-time mask of episode i; none locally legal: the episode is stuck and ends unsuccessfully.
+  auto arg_max = [&](int i, const float* scores, const std::uint8_t* mask, std::size_t n) {
+    return greedy_action(scores, mask, n, config.ties, rngs[i],
+                         config.ties == TieBreak::kStale ? last_moved[i].data() : nullptr, swarm.actions_per_cube());
+  };
   auto mask_or_stuck = [&](int i) -> const std::vector<std::uint8_t>* {
     const std::vector<std::uint8_t>& mask = episodes[i].legal_mask(connectivity);
     if (std::find(mask.begin(), mask.end(), 1) != mask.end()) return &mask;
@@ -171,7 +197,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     for (int i : running) {
       inference.reset(episodes[i].ensemble());
       while (const std::vector<std::uint8_t>* mask = mask_or_stuck(i)) {
-        const int action = greedy_action(inference.logits().data(), mask->data(), mask->size(), config.ties, rngs[i]);
+        const int action = arg_max(i, inference.logits().data(), mask->data(), mask->size());
         const int cube = swarm.cube_of(action);
         const graph::Cell from = episodes[i].ensemble().position(cube);
         if (!act(i, action)) break;
@@ -208,8 +234,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       const int i = acting[k];
       const bool sample = config.mode == ActionMode::kSample || (config.mode == ActionMode::kUnstuck && revisiting[i]);
       const int action = sample ? int(sampled.data_ptr<std::int64_t>()[k])
-                                : greedy_action(log_probs.data_ptr<float>() + k * width, masks.data() + k * width,
-                                                width, config.ties, rngs[i]);
+                                : arg_max(i, log_probs.data_ptr<float>() + k * width, masks.data() + k * width, width);
       if (act(i, action)) running.push_back(i);
     }
   }

@@ -31,16 +31,22 @@ std::string to_string(ActionMode mode);
 /// cube then wins every tie with its twins, and at 50 cubes that cube walks round the whole ensemble back
 /// to its place (docs/SCALING.md). random: uniformly among the actions whose score is within
 /// kTieTolerance of the best, from the episode's own stream (greedy with ties broken randomly, as
-/// Sutton & Barto define it); every move taken is still an arg-max move.
-enum class TieBreak { kFirst, kRandom };
+/// Sutton & Barto define it). stale: the action of the cube that moved least recently (one that never
+/// moved first), then the lowest index; a cube that just arrived at a tip then yields to an unmoved tip
+/// of the same view, and each cube needs to know only when it last moved. Every move taken is still an
+/// arg-max move.
+enum class TieBreak { kFirst, kRandom, kStale };
 TieBreak parse_tie_break(const std::string& text);  // throws std::invalid_argument
 std::string to_string(TieBreak ties);
 /// Scores closer than this count as tied: the same computation in batches of different composition
 /// rounds differently (float), by far less.
 inline constexpr float kTieTolerance = 1e-5f;
 /// The arg-max of `scores` over the legal actions of `mask` (n of each, at least one legal): the first
-/// maximum, or with TieBreak::kRandom one of the legal scores within kTieTolerance of it, uniformly from `rng`.
-int greedy_action(const float* scores, const std::uint8_t* mask, std::size_t n, TieBreak ties, env::Rng& rng);
+/// maximum; with TieBreak::kRandom one of the legal scores within kTieTolerance of it, uniformly from
+/// `rng`; with TieBreak::kStale the one of those whose cube (action / actions_per_cube) has the smallest
+/// `last_moved` (the move at which it last moved, -1 = never; required then), the first of equals.
+int greedy_action(const float* scores, const std::uint8_t* mask, std::size_t n, TieBreak ties, env::Rng& rng,
+                  const int* last_moved = nullptr, int actions_per_cube = 1);
 
 struct EvalConfig {
   int episodes = 500;

@@ -212,6 +212,45 @@ TEST(Evaluate, GreedyActionBreaksTiesFirstOrUniformly) {
   EXPECT_THROW(parse_tie_break("last"), std::invalid_argument);
 }
 
+// The stale rule: of the tied legal maxima, the action of the cube whose last move is the oldest (never
+// moved first), the first of equals; a lower or masked score never, whatever its cube's age.
+TEST(Evaluate, GreedyActionStaleTiesTakeTheLeastRecentlyMovedCube) {
+  // Two actions per cube, four cubes: legal ties at actions 0, 2, 5 (within kTieTolerance) and 7.
+  const float scores[] = {-0.5f, -1.0f, -0.5f, -2.0f, 2.0f, -0.5f - 0.5f * kTieTolerance, -0.4f - 1.0f, -0.5f};
+  const std::uint8_t mask[] = {1, 1, 1, 1, 0, 1, 1, 1};
+  env::Rng rng(3);
+  const int ages[][4] = {{5, 2, -1, 7}, {5, 2, 9, 7}, {3, 3, 3, 3}, {5, 8, 9, 1}};
+  const int expected[] = {5, 2, 0, 7};
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(greedy_action(scores, mask, 8, TieBreak::kStale, rng, ages[k], 2), expected[k]) << "ages " << k;
+  const int old_masked_cube[] = {5, 2, -1, 7};  // cube 2's legal action 5 ties; its masked action 4 is not taken
+  EXPECT_NE(greedy_action(scores, mask, 8, TieBreak::kStale, rng, old_masked_cube, 2), 4);
+  EXPECT_THROW(greedy_action(scores, mask, 8, TieBreak::kStale, rng), std::invalid_argument);
+  EXPECT_EQ(parse_tie_break("stale"), TieBreak::kStale);
+  EXPECT_EQ(to_string(TieBreak::kStale), "stale");
+}
+
+// With the stale rule the batched and the incremental paths take the same moves (both keep each cube's
+// last move), and on a rotation-tied network's twin line ends they differ from the first maximum.
+TEST(Evaluate, StaleTiesAreTheSameInBothPaths) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::PolicyNet net = untrained(5);
+  EvalConfig config = near_target_config(12, 0, 4);
+  config.record_paths = true;
+  const EvalSummary first = evaluate(*net, target, config);
+  config.ties = TieBreak::kStale;
+  const EvalSummary batched = evaluate(*net, target, config);
+  config.incremental = true;
+  const EvalSummary incremental = evaluate(*net, target, config);
+  int differ = 0;
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_EQ(incremental.results[i].path, batched.results[i].path) << "episode " << i;
+    differ += batched.results[i].path != first.results[i].path;
+  }
+  EXPECT_GT(differ, 0);
+  EXPECT_EQ(to_json(batched)["ties"], "stale");
+}
+
 // A rotation-tied network gives the two ends of a line the same logits: random ties take other moves
 // than the first maximum in some episodes, seeded per episode (the same in both paths of evaluation).
 TEST(Evaluate, RandomTiesAreSeededPerEpisode) {

@@ -11,7 +11,7 @@ namespace cubeswarm::cli {
 inline std::vector<Option> policy_run_options() {
   return {{"mode", "greedy|sample|unstuck", "action choice", "greedy"},
           {"radius", "global|R", "connectivity check of the test-time masks (default: the model's receptive-field radius)"},
-          {"ties", "first|random", "arg-max among equal best moves: the lowest index, or uniformly at random (seeded per episode)", "first"},
+          {"ties", "first|random|stale", "arg-max among equal best moves: the lowest index, uniformly at random (seeded per episode), or the cube that moved least recently", "first"},
           {"seed", "S", "seed of the initial configurations and of sampling", "1000000"}};
 }
 
