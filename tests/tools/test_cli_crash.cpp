@@ -4,6 +4,7 @@
 // config.json, evaluations), metrics.csv and the results table apart from their wall-time columns.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -169,6 +170,12 @@ bool checkpoint_half_written(const std::string& run_dir) {
   return false;
 }
 
+// True when every training directory holds its final model (training writes model/ at its end).
+bool all_trained(const std::vector<std::string>& run_dirs) {
+  return std::all_of(run_dirs.begin(), run_dirs.end(),
+                     [](const std::string& dir) { return fs::exists(dir + "/model/model.json"); });
+}
+
 struct KillCount {
   int kills = 0, before_first_checkpoint = 0, mid_checkpoint = 0, finished_first = 0;
   std::string summary() const {
@@ -179,8 +186,10 @@ struct KillCount {
 };
 
 // `attempts` runs of `args` (the first without --resume), each SIGKILLed on the seeded schedule:
-// attempt 0 early in the run, odd attempts as soon as a checkpoint file is being written, the others
-// after a delay uniform over the uninterrupted run's duration. Then --resume until a run finishes.
+// attempt 0 early in the run, odd attempts as soon as a checkpoint file is being written (once every run
+// is trained, at their delay), the others after a delay uniform over 60% of the uninterrupted run's
+// duration (a resumed attempt has less left to do; over all of it, later ones often finished first under
+// load). Then --resume until a run finishes.
 // `run_dirs` are the training directories whose checkpoints the schedule watches and classifies.
 KillCount run_with_kills(const std::vector<std::string>& args, const std::string& cwd, const std::vector<std::string>& run_dirs,
                          Seconds uninterrupted, int attempts, unsigned seed, bool has_children) {
@@ -190,7 +199,7 @@ KillCount run_with_kills(const std::vector<std::string>& args, const std::string
   resumed.push_back("--resume");
   KillCount count;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    const double delay = (attempt == 0 ? 0.3 : 1.0) * fraction(random) * uninterrupted.count();
+    const double delay = (attempt == 0 ? 0.3 : 0.6) * fraction(random) * uninterrupted.count();
     std::set<std::string> known_temporaries;
     for (const std::string& dir : run_dirs)
       for (const std::string& t : checkpoint_temporaries(dir)) known_temporaries.insert(t);
@@ -198,7 +207,9 @@ KillCount run_with_kills(const std::vector<std::string>& args, const std::string
     const auto start = Clock::now();
     const bool at_checkpoint = attempt % 2 == 1;
     const Exit exit = child.wait_or_kill_when([&] {
-      if (!at_checkpoint) return Seconds(Clock::now() - start).count() >= delay;
+      // Once every run has its model, no checkpoint will come (a sweep evaluating, writing the table):
+      // odd attempts then die at the delay too, instead of always finishing uninterrupted.
+      if (!at_checkpoint || all_trained(run_dirs)) return Seconds(Clock::now() - start).count() >= delay;
       for (const std::string& dir : run_dirs)
         for (const std::string& t : checkpoint_temporaries(dir))
           if (!known_temporaries.count(t)) return true;
