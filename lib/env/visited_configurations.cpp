@@ -13,8 +13,9 @@ std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
 
 }  // namespace
 
-std::optional<int> VisitedConfigurations::visit(const graph::Ensemble& ensemble, int move) {
+std::optional<int> VisitedConfigurations::visit(const graph::Ensemble& ensemble, int move, std::uint64_t salt) {
   std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  if (salt) h = mix(h ^ salt);  // salt 0: configurations hash as they always did
   for (const graph::Cell& c : ensemble.positions()) {
     h = mix(h ^ (std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)));
     if (c.z != 0) h = mix(h ^ std::uint32_t(c.z));  // 2D configurations hash as they always did

@@ -19,8 +19,9 @@ class VisitedConfigurations {
  public:
   VisitedConfigurations() : slots_(64) {}
   /// Records the configuration as reached at `move`. When it was recorded before, records nothing and
-  /// returns the move it was first reached at (the loop it closes is `move` minus that long).
-  std::optional<int> visit(const graph::Ensemble& ensemble, int move);
+  /// returns the move it was first reached at (the loop it closes is `move` minus that long). A nonzero
+  /// `salt` (a hash of more state the next moves depend on) is part of what must repeat.
+  std::optional<int> visit(const graph::Ensemble& ensemble, int move, std::uint64_t salt = 0);
   void clear();
   /// Text form (count, then hash and move pairs) and its inverse, for checkpoints; read sets the stream's
   /// failbit on malformed input.

@@ -33,8 +33,9 @@ std::string to_string(ActionMode mode);
 /// kTieTolerance of the best, from the episode's own stream (greedy with ties broken randomly, as
 /// Sutton & Barto define it). stale: the action of the cube that moved least recently (one that never
 /// moved first), then the lowest index; a cube that just arrived at a tip then yields to an unmoved tip
-/// of the same view, and each cube needs to know only when it last moved. Every move taken is still an
-/// arg-max move.
+/// of the same view, and each cube needs to know only when it last moved. Its choices depend on the
+/// cubes' order of last moves, so with end_loops a loop is a return to a configuration with that order.
+/// Every move taken is still an arg-max move.
 enum class TieBreak { kFirst, kRandom, kStale };
 TieBreak parse_tie_break(const std::string& text);  // throws std::invalid_argument
 std::string to_string(TieBreak ties);

@@ -1,6 +1,8 @@
 #include "ppo/evaluate.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -249,6 +251,39 @@ TEST(Evaluate, StaleTiesAreTheSameInBothPaths) {
   }
   EXPECT_GT(differ, 0);
   EXPECT_EQ(to_json(batched)["ties"], "stale");
+}
+
+// Under the stale rule a loop ends an episode only where the configuration and the cubes' order of last
+// moves both repeat (from there on the rule takes the same moves again): checked on the recorded paths.
+TEST(Evaluate, StaleLoopsRepeatTheOrderOfLastMoves) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::PolicyNet net = untrained(2);
+  EvalConfig config = near_target_config(12, 0, 3);
+  config.end_loops = true;
+  config.record_paths = true;
+  config.ties = TieBreak::kStale;
+  const EvalSummary s = evaluate(*net, target, config);
+  ASSERT_GT(s.looped_episodes, 0);
+  for (const EpisodeResult& r : s.results) {
+    if (!r.looped) continue;
+    ASSERT_EQ(int(r.path.size()), r.moves + 1);
+    std::vector<int> movers;
+    for (std::size_t k = 1; k < r.path.size(); ++k)
+      for (int c = 0; c < target.size(); ++c)
+        if (r.path[k][c] != r.path[k - 1][c]) movers.push_back(c);
+    ASSERT_EQ(int(movers.size()), r.moves);
+    auto order_after = [&](int moves) {  // the cubes by their last move, never-moved ones by index first
+      std::vector<int> order(target.size());
+      std::iota(order.begin(), order.end(), 0);
+      for (int k = 0; k < moves; ++k) {
+        order.erase(std::find(order.begin(), order.end(), movers[k]));
+        order.push_back(movers[k]);
+      }
+      return order;
+    };
+    EXPECT_EQ(r.path[r.moves], r.path[r.moves - r.loop_length]);
+    EXPECT_EQ(order_after(r.moves), order_after(r.moves - r.loop_length));
+  }
 }
 
 // A rotation-tied network gives the two ends of a line the same logits: random ties take other moves
