@@ -316,6 +316,9 @@ TEST(CliEval, ReportsTheProtocolsFields) {
   const Result random_ties = run("eval --model " + trained_dir() + " --episodes 5 --ties random");
   ASSERT_EQ(random_ties.status, 0) << stderr_text();
   EXPECT_EQ(nlohmann::json::parse(random_ties.out)["ties"], "random");
+  const Result stale_ties = run("eval --model " + trained_dir() + " --episodes 5 --ties stale --end-loops");
+  ASSERT_EQ(stale_ties.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(stale_ties.out)["ties"], "stale");
 }
 
 TEST(CliEval, AnyModelOnAnyTargetWithBoundsAndPlanner) {
