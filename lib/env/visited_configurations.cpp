@@ -1,6 +1,7 @@
 #include "env/visited_configurations.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 namespace cubeswarm::env {
 namespace {
@@ -65,6 +66,28 @@ void VisitedConfigurations::read(std::istream& is) {
     if (hash == 0) is.setstate(std::ios::failbit);
     if (is) place(hash, move);
   }
+}
+
+MoveRecency::MoveRecency(int cubes) : last_moved_(std::size_t(cubes), -1), order_(std::size_t(cubes)) {
+  std::iota(order_.begin(), order_.end(), 0);
+}
+
+void MoveRecency::moved(int cube, int move) {
+  last_moved_[std::size_t(cube)] = move;
+  order_.erase(std::find(order_.begin(), order_.end(), cube));
+  // Among cubes of the same move the index decides, as it does between their votes.
+  auto at = order_.end();
+  while (at != order_.begin() && last_moved_[std::size_t(*(at - 1))] == move && *(at - 1) > cube) --at;
+  order_.insert(at, cube);
+}
+
+std::uint64_t MoveRecency::order_hash() const {
+  std::uint64_t h = 0x6a09e667f3bcc909ULL;
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    const bool with_previous = k > 0 && last_moved_[std::size_t(order_[k])] == last_moved_[std::size_t(order_[k - 1])];
+    h = mix(h ^ (std::uint64_t(order_[k]) << 1 | std::uint64_t(with_previous)));
+  }
+  return h ? h : 1;
 }
 
 }  // namespace cubeswarm::env

@@ -38,4 +38,24 @@ class VisitedConfigurations {
   std::size_t size_ = 0;
 };
 
+/// The cubes' order of last moves, as the tie rules that prefer the least recently moved cube see it
+/// (`eval --ties stale`, `swarm --stale-ties`). Their choices depend on that order, so under them a
+/// return to a configuration proves a loop only where the order repeats too: order_hash() is the salt
+/// of VisitedConfigurations::visit.
+class MoveRecency {
+ public:
+  explicit MoveRecency(int cubes);
+  /// `cube` moved at `move` (moves come in nondecreasing order; cubes that move together share one).
+  void moved(int cube, int move);
+  /// Per cube: the move it last made, −1: none yet.
+  const std::vector<int>& last_moved() const { return last_moved_; }
+  /// A nonzero hash of the cubes ordered by last move (those that never moved first, by index), with
+  /// which neighbours in that order share a move: the whole of what the tie rules compare.
+  std::uint64_t order_hash() const;
+
+ private:
+  std::vector<int> last_moved_;
+  std::vector<int> order_;  // the cubes, least recently moved first
+};
+
 }  // namespace cubeswarm::env

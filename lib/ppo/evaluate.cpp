@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -21,27 +20,6 @@
 
 namespace cubeswarm::ppo {
 namespace {
-
-// Each cube's last move, for TieBreak::kStale, and the cubes in that order. The stale rule's choices
-// depend on the order, so under it a return to a configuration proves a loop only where the order
-// repeats too (it is hashed into the visit).
-struct MoveAges {
-  std::vector<int> last_moved;  // per cube: the move it last made, -1: none yet
-  std::vector<int> order;       // the cubes, least recently moved first (those that never moved by index)
-  explicit MoveAges(int cubes) : last_moved(std::size_t(cubes), -1), order(std::size_t(cubes)) {
-    std::iota(order.begin(), order.end(), 0);
-  }
-  void moved(int cube, int move) {
-    last_moved[std::size_t(cube)] = move;
-    order.erase(std::find(order.begin(), order.end(), cube));
-    order.push_back(cube);
-  }
-  std::uint64_t order_hash() const {  // FNV-1a over the order; never 0 (0 means no salt)
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (int cube : order) h = (h ^ std::uint64_t(cube)) * 0x100000001b3ULL;
-    return h ? h : 1;
-  }
-};
 
 void start_episode(env::Environment& episode, const EvalConfig& config, env::Rng& rng) {
   if (!config.start_cells.empty()) return episode.reset(config.start_cells);
@@ -129,7 +107,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   std::vector<env::VisitedConfigurations> visited;
   std::vector<std::vector<int>> movers;  // per episode with visits tracked: the cube of every move
   const bool stale = config.ties == TieBreak::kStale;
-  std::vector<MoveAges> ages;  // per episode with TieBreak::kStale
+  std::vector<env::MoveRecency> recency;  // per episode with TieBreak::kStale
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;
   // The bound and the planner are the square lattice's (issue 11); a 3D target beyond the solver gets neither.
@@ -152,10 +130,10 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     }
     if (config.record_paths) result.path.push_back(start);
     if (config.record_starts) result.start = start;
-    if (stale) ages.emplace_back(target.size());
+    if (stale) recency.emplace_back(target.size());
     if (track_visits) {
       visited.emplace_back();
-      visited[i].visit(episodes[i].ensemble(), 0, stale ? ages[i].order_hash() : 0);
+      visited[i].visit(episodes[i].ensemble(), 0, stale ? recency[i].order_hash() : 0);
       movers.emplace_back();
     }
     const std::vector<std::uint8_t>& global = episodes[i].legal_mask(env::Connectivity::global());
@@ -178,14 +156,14 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       result.optimal_moves += optimal[action];
     }
     if (track_visits) movers[i].push_back(swarm.cube_of(action));
-    if (stale) ages[i].moved(swarm.cube_of(action), result.moves);
+    if (stale) recency[i].moved(swarm.cube_of(action), result.moves);
     const env::StepResult step = episode.step(action);
     ++result.moves;
     if (config.record_paths) result.path.push_back(episode.ensemble().positions());
     if (step.terminated) result.success = true;
     if (step.terminated || step.truncated) return false;
     if (track_visits) {
-      const std::optional<int> first = visited[i].visit(episode.ensemble(), result.moves, stale ? ages[i].order_hash() : 0);
+      const std::optional<int> first = visited[i].visit(episode.ensemble(), result.moves, stale ? recency[i].order_hash() : 0);
       revisiting[i] = first.has_value();
       if (first) {
         result.loop_length = result.moves - *first;
@@ -203,7 +181,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   // Test-time mask of episode i; none locally legal: the episode is stuck and ends unsuccessfully.
   auto arg_max = [&](int i, const float* scores, const std::uint8_t* mask, std::size_t n) {
     return greedy_action(scores, mask, n, config.ties, rngs[i],
-                         stale ? ages[i].last_moved.data() : nullptr, swarm.actions_per_cube());
+                         stale ? recency[i].last_moved().data() : nullptr, swarm.actions_per_cube());
   };
   auto mask_or_stuck = [&](int i) -> const std::vector<std::uint8_t>* {
     const std::vector<std::uint8_t>& mask = episodes[i].legal_mask(connectivity);

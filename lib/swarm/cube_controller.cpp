@@ -41,6 +41,7 @@ void CubeController::begin_decision(const std::array<bool, 4>& contacts) {
   votes_heard_.clear();
   vote_ = best_heard_ = Vote{};
   multiply_adds_ = 0;
+  ++decisions_;
 }
 
 void CubeController::flood(const Message& m, int except_face) {
@@ -94,7 +95,7 @@ void CubeController::receive(Message m, int face) {
     return;
   }
   if (m.kind == Message::Kind::kConsensus) {
-    const Vote heard{m.score, m.action};
+    const Vote heard{m.score, m.action, m.moved_at};
     if (heard.beats(best_heard_)) best_heard_ = heard, best_changed_ = true;
     return;
   }
@@ -114,7 +115,7 @@ void CubeController::receive(Message m, int face) {
     if (s < 0 || m.payload.size() != width) return;
     std::copy(m.payload.begin(), m.payload.end(), inputs_[std::size_t(m.layer + 1)].begin() + std::ptrdiff_t(std::size_t(s) * width));
   } else if (m.kind == Message::Kind::kScore) {
-    votes_heard_.push_back({m.score, m.action});
+    votes_heard_.push_back({m.score, m.action, m.moved_at});
   }
 }
 
@@ -203,7 +204,7 @@ Vote CubeController::decide_candidate() {
   for (int d = 0; d < 2; ++d) {
     const std::optional<env::Move> m = env::legal_move(local, env::action_of(0, d), env::Connectivity::local(connectivity_radius_));
     legal_[d] = m.has_value();
-    const Vote candidate{logits_[d], env::action_of(id_, d)};
+    const Vote candidate{logits_[d], env::action_of(id_, d), stale_ties_ ? moved_at_ : -1};
     const bool back = returning && m && m->to == came_from_;
     if (legal_[d] && !back && !actuator_failed_ && candidate.beats(vote_)) vote_ = candidate;
   }
@@ -225,6 +226,7 @@ void CubeController::relay_consensus() {
   m.hops = 1;
   m.score = best_heard_.score;
   m.action = best_heard_.action;
+  m.moved_at = best_heard_.moved_at;
   flood(m, -1);
 }
 
@@ -235,6 +237,7 @@ void CubeController::send_vote(int distance) {
   m.origin = id_;
   m.score = vote_.score;
   m.action = vote_.action;
+  m.moved_at = vote_.moved_at;
   send_within(distance, m);
 }
 

@@ -36,14 +36,19 @@ namespace cubeswarm::swarm {
 struct Vote {
   float score = 0;
   int action = -1;  ///< −1: no legal move
+  /// With stale ties (CubeController::set_stale_ties): 0 for a cube that never moved, k + 1 for one that
+  /// last moved at its decision k; −1 for every vote otherwise.
+  int moved_at = -1;
   /// True when this vote wins over `other`: a legal move beats none, a higher score wins, and on equal
-  /// scores the lower action (the first maximum). A NaN score (logits that overflowed) ranks lowest:
+  /// scores the smaller moved_at (stale ties: the cube that moved least recently, as eval --ties stale),
+  /// then the lower action (the first maximum). A NaN score (logits that overflowed) ranks lowest:
   /// compared as itself it would neither win nor lose, and the cubes' max-consensus would not agree.
   bool beats(const Vote& other) const {
     if (action < 0) return false;
     if (other.action < 0) return true;
     const float mine = ranked(score), theirs = ranked(other.score);
-    return mine > theirs || (mine == theirs && action < other.action);
+    if (mine != theirs) return mine > theirs;
+    return moved_at != other.moved_at ? moved_at < other.moved_at : action < other.action;
   }
 
  private:
@@ -62,7 +67,15 @@ class CubeController {
   /// No return (an option): the cube remembers its own last move, made by `displacement`, and at its next
   /// decision does not vote for the move straight back (the 2-cycle the reversal loss trains against).
   void set_no_return(bool on) { no_return_ = on; }
-  void moved(graph::Cell displacement) { came_from_ = graph::Cell{0, 0} - displacement, just_moved_ = true; }
+  /// Stale ties (an option): the cube counts its decisions and remembers the one it last moved at, and its
+  /// votes carry it, so that of equal scores the least recently moved cube's wins.
+  void set_stale_ties(bool on) { stale_ties_ = on; }
+  /// A new episode: the cube forgets its moves (no return's last move, stale ties' decision count).
+  void forget_moves() { just_moved_ = false, decisions_ = 0, moved_at_ = 0; }
+  /// Called after the move the last decision chose, when it was this cube's.
+  void moved(graph::Cell displacement) {
+    came_from_ = graph::Cell{0, 0} - displacement, just_moved_ = true, moved_at_ = decisions_;
+  }
 
   // --- messages ---
   /// Messages to send, each with the face (graph::Face) it leaves on. The simulator empties it.
@@ -138,7 +151,8 @@ class CubeController {
   long long multiply_adds_ = 0, undeliverable_ = 0;
   int ttl_ = 0;
   bool actuator_failed_ = false;
-  bool no_return_ = false, just_moved_ = false;
+  bool no_return_ = false, just_moved_ = false, stale_ties_ = false;
+  int decisions_ = 0, moved_at_ = 0;  // decisions begun; moved_at as in Vote (0: never moved)
   graph::Cell came_from_{};
 };
 

@@ -28,14 +28,16 @@ struct Message {
   int layer = 0;               ///< activation: index of the layer whose outputs these are
   float score = 0;             ///< score, consensus: the best legal logit
   int action = -1;             ///< score, consensus: its action (cube·2 + direction), −1: none
+  int moved_at = -1;           ///< score, consensus, with stale ties: the vote's Vote::moved_at (−1: not sent)
   std::vector<float> payload;  ///< activation values
 
   /// Size on the wire: an 8-byte header (kind, origin, destination, hops), plus 2 bytes of
-  /// displacement (beacons and unicasts), 1 byte of layer, 4 per float, 4 + 4 for score and action.
+  /// displacement (beacons and unicasts), 1 byte of layer, 4 per float, 4 + 4 for score and action
+  /// (and 4 for moved_at with stale ties).
   std::size_t bytes() const {
     std::size_t n = 8 + 2;
     if (kind == Kind::kActivation) n += 1 + 4 * payload.size();
-    if (kind == Kind::kScore || kind == Kind::kConsensus) n += 8;
+    if (kind == Kind::kScore || kind == Kind::kConsensus) n += moved_at >= 0 ? 12 : 8;
     return n;
   }
 };

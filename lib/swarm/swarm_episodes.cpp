@@ -10,6 +10,7 @@
 #include "env/moves.hpp"
 #include "env/overlap.hpp"
 #include "env/start_distribution.hpp"
+#include "env/visited_configurations.hpp"
 
 namespace cubeswarm::swarm {
 namespace {
@@ -28,9 +29,10 @@ float margin_of(const std::vector<CubeController>& cubes) {
 }
 
 // The round's moves, all at once: collisions between their footprints, then in cube order each checked
-// globally at its turn (a move that is illegal there is not made and counted).
+// globally at its turn (a move that is illegal there is not made and counted). Made moves are recorded
+// as decision `step`'s in `recency`.
 void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const std::vector<int>& actions, SwarmEpisode& episode,
-                SyncSwarm& swarm) {
+                SyncSwarm& swarm, env::MoveRecency& recency, int step) {
   std::vector<env::Move> moves;
   std::vector<std::vector<graph::Cell>> prints;
   for (int action : actions) {
@@ -54,6 +56,7 @@ void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const s
     env::apply(ensemble, *now);
     overlap.move(now->from, now->to);
     swarm.moved(now->cube, now->to - now->from);
+    recency.moved(now->cube, step);
     ++episode.moves;
   }
 }
@@ -102,7 +105,11 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
     if (config.record_paths) episode.path.push_back(ensemble.positions());
     episode.frozen = frozen(ensemble);
     episode.success = overlap.value() == n;
-    std::set<std::vector<graph::Cell>> seen{ensemble.positions()};
+    swarm.forget_moves();
+    // With stale ties a loop is a return to a configuration with the same order of last moves.
+    env::MoveRecency recency(n);
+    auto state = [&] { return std::make_pair(config.swarm.stale_ties ? recency.order_hash() : 0, ensemble.positions()); };
+    std::set<std::pair<std::uint64_t, std::vector<graph::Cell>>> seen{state()};
     for (int step = 0; !episode.success && !episode.frozen && step < max_steps; ++step) {
       const Decision decision = swarm.decide(ensemble);
       ++episode.decisions;
@@ -117,12 +124,12 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
         episode.stuck = true;
         break;
       }
-      make_moves(ensemble, overlap, decision.actions, episode, swarm);
+      make_moves(ensemble, overlap, decision.actions, episode, swarm, recency, step);
       ++episode.makespan;
       ++episode.rounds;  // the move itself
       if (config.record_paths) episode.path.push_back(ensemble.positions());
       episode.success = overlap.value() == n;
-      if (!episode.success && config.end_loops && !seen.insert(ensemble.positions()).second) {
+      if (!episode.success && config.end_loops && !seen.insert(state()).second) {
         episode.looped = true;
         break;
       }
@@ -193,6 +200,7 @@ nlohmann::json to_json(const SwarmSummary& s) {
   if (s.config.swarm.voting == Voting::kLocal) j["vote_distance"] = s.vote_distance;
   if (s.config.swarm.voting == Voting::kLocal && s.config.swarm.gate >= 0) j["gate"] = s.config.swarm.gate;
   if (s.config.swarm.no_return) j["no_return"] = true;
+  if (s.config.swarm.stale_ties) j["ties"] = "stale";
   if (s.config.swarm.relay_hops > 0) j["relay_hops"] = s.config.swarm.relay_hops, j["missed_neighbours"] = s.missed_neighbours;
   if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;
   return j;

@@ -93,6 +93,7 @@ Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
     for (int i = 0; i < n; ++i) {
       cubes_.emplace_back(weights_, i, window_, config_.connectivity_radius);
       cubes_.back().set_no_return(config_.no_return);
+      cubes_.back().set_stale_ties(config_.stale_ties);
     }
   }
   Decision decision;

@@ -50,6 +50,7 @@ struct SwarmConfig {
   double gate = -1;
   int lock_radius = 0;           ///< asynchronous mode: the map also covers the lock region (async_swarm.hpp)
   bool no_return = false;        ///< a cube does not vote to undo its own last move (CubeController::set_no_return)
+  bool stale_ties = false;       ///< of equal scores the least recently moved cube wins (CubeController::set_stale_ties)
   double loss = 0;               ///< per transmission; lost ones are sent again the next round
   std::uint64_t seed = 1;        ///< of the losses
 };
@@ -77,6 +78,10 @@ class SyncSwarm {
   const std::vector<CubeController>& cubes() const { return cubes_; }
   /// Cubes whose actuator failed (they never vote for themselves); resized to the ensemble as needed.
   void set_failed(const std::vector<char>& failed) { failed_ = failed; }
+  /// A new episode on the same swarm: every cube forgets its moves (CubeController::forget_moves).
+  void forget_moves() {
+    for (CubeController& cube : cubes_) cube.forget_moves();
+  }
   /// Tells `cube` that it moved by `displacement` (what its own actuator knows).
   void moved(int cube, graph::Cell displacement) { cubes_[std::size_t(cube)].moved(displacement); }
 

@@ -107,5 +107,45 @@ TEST(CubeController, NoReturnSkipsTheMoveStraightBackOnce) {
   EXPECT_GT(plain_back, 0) << "no seed's plain vote went back: the test shows nothing";
 }
 
+// Stale ties: of equal scores the vote of the cube that moved least recently wins, then the lower action;
+// a higher score wins whatever its age. Votes carry the decision the cube last moved after (0: never),
+// kept across decisions until the swarm forgets its moves; without the option they carry −1.
+TEST(CubeController, StaleTiesVoteWithTheDecisionOfTheLastMove) {
+  EXPECT_TRUE((Vote{1.0f, 4, 3}.beats(Vote{1.0f, 2, 5})));
+  EXPECT_FALSE((Vote{1.0f, 2, 5}.beats(Vote{1.0f, 4, 3})));
+  EXPECT_TRUE((Vote{1.0f, 2, -1}.beats(Vote{1.0f, 4, -1})));
+  EXPECT_TRUE((Vote{1.5f, 4, 9}.beats(Vote{1.0f, 2, 0})));
+  Message consensus;
+  consensus.kind = Message::Kind::kConsensus;
+  const std::size_t plain_bytes = consensus.bytes();
+  consensus.moved_at = 0;
+  EXPECT_EQ(consensus.bytes(), plain_bytes + 4);
+
+  const testing::TestModel model = testing::make_test_model({"cnn", 3, {1, 8, 8, 8}, "exact"}, 3);
+  SwarmConfig config;
+  config.stale_ties = true;
+  SyncSwarm stale(model.weights, config), plain(model.weights, {});
+  const graph::Ensemble ensemble({{0, 0}, {1, 0}, {2, 0}, {3, 0}});
+  auto ages = [&](const SyncSwarm& swarm) {
+    std::vector<int> out;
+    for (const CubeController& cube : swarm.cubes()) out.push_back(cube.vote().action >= 0 ? cube.vote().moved_at : -2);
+    return out;
+  };
+  stale.decide(ensemble);
+  plain.decide(ensemble);
+  EXPECT_EQ(ages(stale), (std::vector<int>{0, -2, -2, 0})) << "only the two ends can pivot";
+  EXPECT_EQ(ages(plain), (std::vector<int>{-1, -2, -2, -1}));
+  stale.moved(3, {0, 1});  // told after decision 1 (what its actuator reports; the test keeps the cells)
+  stale.decide(ensemble);
+  stale.decide(ensemble);
+  EXPECT_EQ(ages(stale), (std::vector<int>{0, -2, -2, 1}));
+  stale.moved(0, {0, 1});
+  stale.decide(ensemble);
+  EXPECT_EQ(ages(stale), (std::vector<int>{3, -2, -2, 1}));
+  stale.forget_moves();
+  stale.decide(ensemble);
+  EXPECT_EQ(ages(stale), (std::vector<int>{0, -2, -2, 0}));
+}
+
 }  // namespace
 }  // namespace cubeswarm::swarm
