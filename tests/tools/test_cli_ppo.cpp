@@ -471,13 +471,18 @@ TEST(CliMorph, WritesTheAnimationOrNothing) {
 // --- cubeswarm swarm and the stand-alone cube controller (lib/swarm, issue 12) ---
 
 TEST(CliSwarm, GlobalVotingEqualsEvalMoveForMove) {
+  for (const char* ties : {"", " --stale-ties"}) {  // the swarm's rule against eval's --ties stale
+    const Result compared = run("swarm --model " + trained_dir() + " --episodes 20 --compare-eval" + ties);
+    ASSERT_EQ(compared.status, 0) << stderr_text();
+    const nlohmann::json out = nlohmann::json::parse(compared.out);
+    const nlohmann::json& c = out["compare_eval"];
+    EXPECT_EQ(c["episodes"], 20);
+    EXPECT_EQ(c["identical"].get<int>() + c["splits"].get<int>(), 20);
+    for (const auto& margin : c["margins_at_split"]) EXPECT_LT(margin.get<double>(), 1e-4) << ties;  // only near-ties part them
+  }
   const Result r = run("swarm --model " + trained_dir() + " --episodes 20 --compare-eval");
   ASSERT_EQ(r.status, 0) << stderr_text();
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  const nlohmann::json& c = j["compare_eval"];
-  EXPECT_EQ(c["episodes"], 20);
-  EXPECT_EQ(c["identical"].get<int>() + c["splits"].get<int>(), 20);
-  for (const auto& margin : c["margins_at_split"]) EXPECT_LT(margin.get<double>(), 1e-4);  // only near-ties part them
   EXPECT_EQ(j["collisions"], 0);
   EXPECT_EQ(j["globally_illegal_moves"], 0);
   for (const char* key : {"success_rate", "moves_per_cube", "makespan_per_cube", "rounds_per_cube",

@@ -122,6 +122,7 @@ int run_swarm(int argc, char** argv) {
     eval.optimal = false;
     eval.planner_episodes = 0;
     eval.record_paths = true;
+    eval.ties = config.swarm.stale_ties ? ppo::TieBreak::kStale : ppo::TieBreak::kFirst;
     const ppo::EvalSummary centralised = model.evaluate_on(target, eval);
     std::vector<std::vector<std::vector<graph::Cell>>> eval_paths;
     for (const ppo::EpisodeResult& r : centralised.results) eval_paths.push_back(r.path);
