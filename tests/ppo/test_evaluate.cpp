@@ -232,22 +232,33 @@ TEST(Evaluate, GreedyActionStaleTiesTakeTheLeastRecentlyMovedCube) {
   EXPECT_EQ(to_string(TieBreak::kStale), "stale");
 }
 
-// With the stale rule the batched and the incremental paths take the same moves (both keep each cube's
-// last move), and on a rotation-tied network's twin line ends they differ from the first maximum.
-TEST(Evaluate, StaleTiesAreTheSameInBothPaths) {
-  const env::Target target = env::resolve_target("line:14");
+// Twelve greedy episodes near line:14 of a rotation-tied network, which gives the two ends of a line the
+// same logits, with their paths: the config and the first maximum's results.
+struct TiedLine {
+  env::Target target = env::resolve_target("line:14");
   gnn::PolicyNet net = untrained(5);
   EvalConfig config = near_target_config(12, 0, 4);
-  config.record_paths = true;
-  const EvalSummary first = evaluate(*net, target, config);
-  config.ties = TieBreak::kStale;
-  const EvalSummary batched = evaluate(*net, target, config);
-  config.incremental = true;
-  const EvalSummary incremental = evaluate(*net, target, config);
+  EvalSummary first;
+  TiedLine() {
+    config.record_paths = true;
+    first = evaluate(*net, target, config);
+  }
+  EvalSummary run(TieBreak ties, int episodes = 12, bool incremental = false) {
+    EvalConfig c = config;
+    c.ties = ties, c.episodes = episodes, c.incremental = incremental;
+    return evaluate(*net, target, c);
+  }
+};
+
+// With the stale rule the batched and the incremental paths take the same moves (both keep each cube's
+// last move), and on the twin line ends they differ from the first maximum.
+TEST(Evaluate, StaleTiesAreTheSameInBothPaths) {
+  TiedLine tied;
+  const EvalSummary batched = tied.run(TieBreak::kStale), incremental = tied.run(TieBreak::kStale, 12, true);
   int differ = 0;
   for (int i = 0; i < 12; ++i) {
     EXPECT_EQ(incremental.results[i].path, batched.results[i].path) << "episode " << i;
-    differ += batched.results[i].path != first.results[i].path;
+    differ += batched.results[i].path != tied.first.results[i].path;
   }
   EXPECT_GT(differ, 0);
   EXPECT_EQ(to_json(batched)["ties"], "stale");
@@ -286,29 +297,23 @@ TEST(Evaluate, StaleLoopsRepeatTheOrderOfLastMoves) {
   }
 }
 
-// A rotation-tied network gives the two ends of a line the same logits: random ties take other moves
-// than the first maximum in some episodes, seeded per episode (the same in both paths of evaluation).
+// Random ties take other moves than the first maximum on the twin line ends in some episodes, seeded per
+// episode (the same in both paths of evaluation).
 TEST(Evaluate, RandomTiesAreSeededPerEpisode) {
-  const env::Target target = env::resolve_target("line:14");
-  gnn::PolicyNet net = untrained(5);
-  EvalConfig config = near_target_config(12, 0, 4);
-  config.record_paths = true;
-  const EvalSummary first = evaluate(*net, target, config);
-  config.ties = TieBreak::kRandom;
-  const EvalSummary a = evaluate(*net, target, config), b = evaluate(*net, target, config);
-  config.episodes = 5;  // another batch composition
-  const EvalSummary fewer = evaluate(*net, target, config);
+  TiedLine tied;
+  const EvalSummary a = tied.run(TieBreak::kRandom), b = tied.run(TieBreak::kRandom);
+  const EvalSummary fewer = tied.run(TieBreak::kRandom, 5);  // another batch composition
   int differ = 0;
   for (int i = 0; i < 12; ++i) {
     EXPECT_EQ(a.results[i].path, b.results[i].path);
     if (i < 5) {
       EXPECT_EQ(fewer.results[i].path, a.results[i].path) << "episode " << i;
     }
-    differ += a.results[i].path != first.results[i].path;
+    differ += a.results[i].path != tied.first.results[i].path;
   }
   EXPECT_GT(differ, 0);
   EXPECT_EQ(to_json(a)["ties"], "random");
-  EXPECT_FALSE(to_json(first).contains("ties"));
+  EXPECT_FALSE(to_json(tied.first).contains("ties"));
 }
 
 // The planner's and the policy's moves per cube are taken over the same starts, those of planner_ratio:
