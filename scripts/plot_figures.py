@@ -393,10 +393,12 @@ def shape_family(target):
 
 def scale_points(rows, zero_shot):
     """Sweep rows trained at their own size (not on a size range), then zero-shot evaluations, each as one
-    point (series, N, row); only series that pass the exact solver's size have something to scale."""
+    point (series, N, row), a series per tie rule (`eval --ties`); only series that pass the exact solver's
+    size have something to scale."""
     points = [(shape_family(text(r, "target")) + ", own size · " + family_label(r), number(r, "cubes"), r)
               for r in rows if not (text(r, "target").startswith("line:") and "-" in text(r, "target"))]
-    points += [(text(e, "trained_target") + ", zero-shot · " + family_label(e), number(e, "cubes"), e)
+    points += [(text(e, "trained_target") + ", zero-shot · " + family_label(e) +
+                (", " + text(e, "ties") + " ties" if "ties" in e else ""), number(e, "cubes"), e)
                for e in zero_shot]
     scaled = {series for series, cubes, _ in points if cubes > KMAX_SOLVER_CUBES}
     return [p for p in points if p[0] in scaled]

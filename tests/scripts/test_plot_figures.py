@@ -195,6 +195,9 @@ class ScalingFigures(unittest.TestCase):
                 {"trained_target": "line:9-25", "target": f"line:{n}", "cubes": n, "family": "mr", "kernel": 5,
                  "variant": "exact", "success_rate": 0.6, "moves_per_cube": 0.3 * n, "lower_bound_ratio": 1.5,
                  "planner_ratio": 0.9}))
+        # The same model with another tie rule: its own series.
+        (self.root / "zero-shot" / "line100-stale.json").write_text(json.dumps(
+            dict(json.loads((self.root / "zero-shot" / "line100.json").read_text()), ties="stale", success_rate=0.7)))
 
     def tearDown(self):
         self.tmp.cleanup()
@@ -209,6 +212,7 @@ class ScalingFigures(unittest.TestCase):
         md = (out / "scaling.md").read_text()
         self.assertEqual(md.count("| line, own size · cnn 3×3 |"), 5, md)  # 3 seeds at 9, then 16 and 25
         self.assertEqual(md.count("| line:9-25, zero-shot · mr 5×5 |"), 2, md)
+        self.assertEqual(md.count("| line:9-25, zero-shot · mr 5×5, stale ties |"), 1, md)
         self.assertNotIn("rot 3×3", md)  # a series only at N <= 11
         self.assertNotIn("| line:9-25 |", md)  # the range run's own row
         self.assertIn("| line:25 | 25 | 80.0% | 12.50 | 10.00 | 1.25 |", md)
