@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -29,10 +30,10 @@ float margin_of(const std::vector<CubeController>& cubes) {
 }
 
 // The round's moves, all at once: collisions between their footprints, then in cube order each checked
-// globally at its turn (a move that is illegal there is not made and counted). Made moves are recorded
-// as decision `step`'s in `recency`.
+// globally at its turn (a move that is illegal there is not made and counted). With `recency` (stale
+// ties), made moves are recorded there as decision `step`'s.
 void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const std::vector<int>& actions, SwarmEpisode& episode,
-                SyncSwarm& swarm, env::MoveRecency& recency, int step) {
+                SyncSwarm& swarm, env::MoveRecency* recency, int step) {
   std::vector<env::Move> moves;
   std::vector<std::vector<graph::Cell>> prints;
   for (int action : actions) {
@@ -56,7 +57,7 @@ void make_moves(graph::Ensemble& ensemble, env::OverlapTracker& overlap, const s
     env::apply(ensemble, *now);
     overlap.move(now->from, now->to);
     swarm.moved(now->cube, now->to - now->from);
-    recency.moved(now->cube, step);
+    if (recency) recency->moved(now->cube, step);
     ++episode.moves;
   }
 }
@@ -107,8 +108,9 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
     episode.success = overlap.value() == n;
     swarm.forget_moves();
     // With stale ties a loop is a return to a configuration with the same order of last moves.
-    env::MoveRecency recency(n);
-    auto state = [&] { return std::make_pair(config.swarm.stale_ties ? recency.order_hash() : 0, ensemble.positions()); };
+    std::optional<env::MoveRecency> recency;
+    if (config.swarm.stale_ties) recency.emplace(n);
+    auto state = [&] { return std::make_pair(recency ? recency->order_hash() : 0, ensemble.positions()); };
     std::set<std::pair<std::uint64_t, std::vector<graph::Cell>>> seen{state()};
     for (int step = 0; !episode.success && !episode.frozen && step < max_steps; ++step) {
       const Decision decision = swarm.decide(ensemble);
@@ -124,7 +126,7 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
         episode.stuck = true;
         break;
       }
-      make_moves(ensemble, overlap, decision.actions, episode, swarm, recency, step);
+      make_moves(ensemble, overlap, decision.actions, episode, swarm, recency ? &*recency : nullptr, step);
       ++episode.makespan;
       ++episode.rounds;  // the move itself
       if (config.record_paths) episode.path.push_back(ensemble.positions());
