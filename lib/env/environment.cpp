@@ -26,6 +26,8 @@ void Environment::reset(const std::vector<graph::Cell>& cells) {
   if (std::string err = graph::validate_cells(cells, true); !err.empty()) throw std::invalid_argument(err);
   ensemble_ = graph::Ensemble(cells);
   overlap_.reset(cells);
+  moved_.assign(cells.size(), 0);
+  moved_cubes_ = 0;
   steps_ = 0;
   max_steps_ = step_limit_;
   global_mask_valid_ = false;
@@ -52,8 +54,19 @@ void Environment::limit_episode(int max_steps) {
   max_steps_ = std::min(max_steps, step_limit_);
 }
 
-void Environment::resume(const std::vector<graph::Cell>& cells, int steps, int max_steps) {
+void Environment::resume(const std::vector<graph::Cell>& cells, int steps, int max_steps,
+                         const std::vector<std::uint8_t>& moved) {
   reset(cells);
+  if (!moved.empty()) {
+    if (moved.size() != cells.size())
+      throw std::invalid_argument("cannot resume an episode of " + std::to_string(cells.size()) + " cubes with " +
+                                  std::to_string(moved.size()) + " moved flags");
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      if (moved[i] > 1) throw std::invalid_argument("moved flag " + std::to_string(i) + " must be 0 or 1");
+      moved_[i] = moved[i];
+      moved_cubes_ += moved[i];
+    }
+  }
   if (max_steps > 0) limit_episode(max_steps);
   if (steps < 0 || steps >= max_steps_)
     throw std::invalid_argument("cannot resume an episode at step " + std::to_string(steps) + " of " +
@@ -89,6 +102,8 @@ StepResult Environment::step(int action) {
   if (result.legal) {
     apply(ensemble_, *move);
     overlap_.move(move->from, move->to);
+    moved_cubes_ += 1 - moved_[move->cube];
+    moved_[move->cube] = 1;
     global_mask_valid_ = false;
   }
   ++steps_;

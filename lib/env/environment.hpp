@@ -43,8 +43,9 @@ class Environment {
   void set_full_budget_reward(bool on) { full_budget_reward_ = on; }
   bool full_budget_reward() const { return full_budget_reward_; }
   /// Continues an episode saved after `steps` steps in configuration `cells` (checkpoints), with its
-  /// limit `max_steps` (0: the configured S_max).
-  void resume(const std::vector<graph::Cell>& cells, int steps, int max_steps = 0);
+  /// limit `max_steps` (0: the configured S_max) and its cubes' moved flags (empty: none has moved).
+  void resume(const std::vector<graph::Cell>& cells, int steps, int max_steps = 0,
+              const std::vector<std::uint8_t>& moved = {});
 
   /// Adds the bound's shaping to every later step's reward (env/reward.hpp); the potential of the
   /// current configuration is computed now. Throws std::invalid_argument for a swarm other than pivot2d
@@ -69,6 +70,11 @@ class Environment {
   const SwarmModel& swarm() const { return *target_.swarm; }
   int overlap() const { return overlap_.value(); }
   int steps() const { return steps_; }
+  /// Per cube, 1 once it has moved in this episode (the memory of networks with memory "moved",
+  /// gnn::ModelConfig), and how many have. The set only grows within an episode, so the count tells
+  /// two moments of one episode apart exactly when the sets differ (the loop checks use it).
+  const std::vector<std::uint8_t>& moved() const { return moved_; }
+  int moved_cubes() const { return moved_cubes_; }
   int max_steps() const { return max_steps_; }  ///< this episode's step limit
   bool terminated() const { return env::terminates(overlap(), num_cubes()); }
   bool truncated() const { return env::truncates(overlap(), num_cubes(), steps_, max_steps_); }
@@ -83,6 +89,8 @@ class Environment {
   graph::Ensemble ensemble_;
   OverlapTracker overlap_;
   int steps_ = 0;
+  std::vector<std::uint8_t> moved_;
+  int moved_cubes_ = 0;
   LegalMoves legal_;
   std::vector<std::uint8_t> global_mask_, local_mask_;
   bool global_mask_valid_ = false;

@@ -25,6 +25,7 @@ VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, in
     rngs_.emplace_back(derive_seed(seed, std::uint64_t(first_env + e)));
     finals_.emplace_back(targets_[0].cells);
   }
+  final_moved_.resize(num_envs);
   target_of_.assign(num_envs, 0);
   returns_.assign(num_envs, 0);
   start_moves_.assign(num_envs, 0);
@@ -36,7 +37,12 @@ VecEnv::VecEnv(std::vector<Target> targets, int num_envs, std::uint64_t seed, in
   visited_.resize(num_envs);
 }
 
-void VecEnv::set_on_revisit(OnRevisit rule) { on_revisit_ = rule; }
+void VecEnv::set_on_revisit(OnRevisit rule, bool memory) {
+  on_revisit_ = rule;
+  loops_see_memory_ = memory;
+}
+
+std::uint64_t VecEnv::loop_salt(int e) const { return loops_see_memory_ ? std::uint64_t(envs_[e].moved_cubes()) : 0; }
 
 void VecEnv::set_start_distribution(StartDistribution start) {
   start.validate();
@@ -61,7 +67,7 @@ void VecEnv::start_episode(int e) {
   if (targets_.size() > 1) use_target(e, int(uniform_below(rngs_[e], targets_.size())));
   start_moves_[e] = env::start_episode(envs_[e], start_, rngs_[e], true);
   returns_[e] = 0;
-  if (on_revisit_ != OnRevisit::kContinue) visited_[e].clear(), visited_[e].visit(envs_[e].ensemble(), 0);
+  if (on_revisit_ != OnRevisit::kContinue) visited_[e].clear(), visited_[e].visit(envs_[e].ensemble(), 0, loop_salt(e));
 }
 
 void VecEnv::use_target(int e, int k) {
@@ -101,7 +107,7 @@ void VecEnv::step(const std::int64_t* actions) {
     const StepResult r = env.step(int(actions[e]));
     rewards_[e] = float(r.reward);
     const std::optional<int> first = on_revisit_ != OnRevisit::kContinue && !r.terminated && !r.truncated
-                                         ? visited_[e].visit(env.ensemble(), env.steps())
+                                         ? visited_[e].visit(env.ensemble(), env.steps(), loop_salt(e))
                                          : std::nullopt;
     loop_lengths_[e] = first ? env.steps() - *first : 0;
     const bool loop_terminates = first && on_revisit_ == OnRevisit::kTerminate;
@@ -110,6 +116,7 @@ void VecEnv::step(const std::int64_t* actions) {
     returns_[e] += r.reward;
     if (terminated_[e] || truncated_[e]) {
       finals_[e] = env.ensemble();
+      final_moved_[e] = env.moved();
       finished_.push_back({e, returns_[e], env.steps(), r.terminated, first.has_value(), r.overlap, start_moves_[e]});
       start_episode(e);
     }
@@ -119,12 +126,14 @@ void VecEnv::step(const std::int64_t* actions) {
 
 std::string VecEnv::save_state() const {
   std::ostringstream os;
-  os << "cubeswarm-vecenv-v4 " << num_envs() << ' ' << targets_.size() << ' ' << max_cubes() << '\n'
+  os << "cubeswarm-vecenv-v5 " << num_envs() << ' ' << targets_.size() << ' ' << max_cubes() << '\n'
      << start_.to_text() << '\n';
   for (int e = 0; e < num_envs(); ++e) {
     os << target_of_[e] << ' ' << envs_[e].steps() << ' ' << envs_[e].max_steps() << ' ' << start_moves_[e] << ' ' << std::hexfloat
        << returns_[e] << std::defaultfloat;
     for (graph::Cell c : envs_[e].ensemble().positions()) os << ' ' << c.x << ' ' << c.y;
+    os << "\nmoved ";
+    for (std::uint8_t m : envs_[e].moved()) os << char('0' + m);
     os << '\n' << rngs_[e] << '\n';
     visited_[e].write(os);
     os << '\n';
@@ -140,7 +149,8 @@ void VecEnv::load_state(const std::string& text) {
   std::string start_line;
   is >> tag >> envs;
   const bool v2 = tag == "cubeswarm-vecenv-v2";  // one target, no target per environment
-  const bool v4 = tag == "cubeswarm-vecenv-v4";  // with the visited configurations
+  const bool v5 = tag == "cubeswarm-vecenv-v5";  // with the cubes' moved flags
+  const bool v4 = v5 || tag == "cubeswarm-vecenv-v4";  // with the visited configurations
   if (!v2) is >> num_targets;
   is >> cubes;
   is.ignore(1);
@@ -160,15 +170,24 @@ void VecEnv::load_state(const std::string& text) {
     is >> steps >> limit >> start_moves_[e] >> return_text;
     std::vector<graph::Cell> cells(targets_[k].size());
     for (graph::Cell& c : cells) is >> c.x >> c.y;
+    std::vector<std::uint8_t> moved;  // before v5: not known, none counts as moved
+    if (v5) {
+      std::string label, flags;
+      is >> label >> flags;
+      if (label != "moved" || flags.size() != cells.size() || flags.find_first_not_of("01") != std::string::npos)
+        throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e) +
+                                    " (moved flags)");
+      for (char f : flags) moved.push_back(std::uint8_t(f - '0'));
+    }
     is >> rngs_[e];
     if (v4) visited_[e].read(is);
     if (!is) throw std::invalid_argument("environment state is malformed at environment " + std::to_string(e));
     returns_[e] = std::strtod(return_text.c_str(), nullptr);
     use_target(e, k);  // shaped as before the checkpoint (a resumed multi-size run once lost it here)
-    envs_[e].resume(cells, steps, limit);
+    envs_[e].resume(cells, steps, limit, moved);
     if (!v4) {  // an earlier format: the episode's configurations before this one are not known
       visited_[e].clear();
-      if (on_revisit_ != OnRevisit::kContinue) visited_[e].visit(envs_[e].ensemble(), steps);
+      if (on_revisit_ != OnRevisit::kContinue) visited_[e].visit(envs_[e].ensemble(), steps, loop_salt(e));
     }
     rewards_[e] = 0;
     terminated_[e] = truncated_[e] = loop_lengths_[e] = 0;

@@ -62,8 +62,9 @@ class VecEnv {
   /// Not kContinue: an episode that returns to a configuration it had (cube for cube) ends there,
   /// truncated or terminated as the rule says, with loop_lengths() set for that step and the episode
   /// counted as looped (never as a success). Takes effect at each environment's next episode (set it
-  /// before reset()). kContinue by default.
-  void set_on_revisit(OnRevisit rule);
+  /// before reset()). kContinue by default. `memory`: the policy reads the cubes' moved flags
+  /// (Environment::moved), so a configuration repeats only with the same cubes moved.
+  void set_on_revisit(OnRevisit rule, bool memory = false);
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();
   /// actions[e] in [0, 2·N_e) for every e. Steps all environments, auto-resets the finished ones and fills
@@ -83,6 +84,8 @@ class VecEnv {
   const graph::Ensemble& ensemble(int e) const { return envs_[e].ensemble(); }
   /// The ensemble an episode ended in; valid for e whose terminated or truncated flag is set.
   const graph::Ensemble& final_ensemble(int e) const { return finals_[e]; }
+  /// Its cubes' moved flags then (Environment::moved).
+  const std::vector<std::uint8_t>& final_moved(int e) const { return final_moved_[e]; }
   const Environment& environment(int e) const { return envs_[e]; }
 
   const std::uint8_t* masks() const { return masks_.data(); }  // all environments' masks, in order
@@ -94,11 +97,11 @@ class VecEnv {
   /// Where the last step returned to a configuration of the episode and ended it (set_on_revisit):
   /// the moves since the episode first had it, the loop's length; 0 elsewhere.
   const int* loop_lengths() const { return loop_lengths_.data(); }
-  /// Everything the next step depends on (configurations mid-episode, step counters, returns, random
+  /// Everything the next step depends on (configurations mid-episode, their moved flags, step counters, returns, random
   /// streams, start distribution, each episode's start perturbation and target) as text, and its inverse
   /// for a VecEnv of the same targets and size; load_state throws std::invalid_argument on a mismatch or
-  /// malformed text (it reads the formats v2, one target, and v3, no visited configurations, of earlier
-  /// checkpoints too).
+  /// malformed text (it reads the formats v2, one target, v3, no visited configurations, and v4, no
+  /// moved flags, of earlier checkpoints too).
   std::string save_state() const;
   void load_state(const std::string& text);
 
@@ -120,9 +123,12 @@ class VecEnv {
   std::vector<Environment> envs_;
   std::vector<Rng> rngs_;
   std::vector<graph::Ensemble> finals_;
+  std::vector<std::vector<std::uint8_t>> final_moved_;
   std::vector<double> returns_;
   std::vector<int> start_moves_;
   OnRevisit on_revisit_ = OnRevisit::kContinue;
+  bool loops_see_memory_ = false;
+  std::uint64_t loop_salt(int e) const;  // what besides the configuration must repeat
   std::vector<VisitedConfigurations> visited_;  // per environment, its episode's (unless kContinue)
   std::vector<std::uint8_t> masks_, terminated_, truncated_;
   std::vector<int> loop_lengths_;

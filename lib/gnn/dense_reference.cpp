@@ -30,12 +30,16 @@ std::pair<torch::Tensor, torch::Tensor> stacked_kernel(const DenseLayer& layer, 
 
 struct Images {
   torch::Tensor mask;    // [B, 1, H, W] or [B, 1, D, H, W]
+  torch::Tensor input;   // h^0: the mask, or with memory [mask, moved] ([B, 2, H, W] or [B, 2, D, H, W])
   torch::Tensor pixels;  // [num_cubes] flat index ((b*D + depth)*H + row)*W + col of each cube (D = 1 in 2D)
   torch::Tensor sizes;   // [B]
 };
 
 Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid, int dimension,
-                 const torch::TensorOptions& options) {
+                 const torch::TensorOptions& options, const CubeMemory& memory) {
+  if (!memory.empty() && memory.size() != ensembles.size())
+    throw std::invalid_argument("dense reference: memory for " + std::to_string(memory.size()) + " ensembles, " +
+                                std::to_string(ensembles.size()) + " given");
   const bool three_d = dimension == 3;
   std::int64_t height = grid.fixed_size, width = grid.fixed_size, depth = three_d ? grid.fixed_size : 1, cubes = 0;
   for (const graph::Ensemble* e : ensembles) {
@@ -75,12 +79,25 @@ Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid
   }
   images.mask = three_d ? mask.to(options.dtype()).view({batch, 1, depth, height, width})
                         : mask.to(options.dtype()).view({batch, 1, height, width});
+  images.input = images.mask;
+  if (!memory.empty()) {  // the moved flags at the cube pixels, 0 elsewhere
+    torch::Tensor moved = torch::zeros({batch * depth * height * width}, torch::kDouble);
+    double* out = moved.data_ptr<double>();
+    const std::int64_t* at = images.pixels.data_ptr<std::int64_t>();
+    for (std::int64_t g = 0; g < batch; ++g)
+      for (int i = 0; i < ensembles[g]->size(); ++i) out[*at++] = memory[g][i];
+    images.input = torch::cat({images.mask, moved.to(options.dtype()).view_as(images.mask)}, 1);
+  }
   return images;
 }
 
 // h^{L+1} on the image (masked to the cubes after every layer), channels [x; y] for the mr kinds.
 torch::Tensor run_layers(const std::vector<std::pair<torch::Tensor, torch::Tensor>>& stacked_layers, const Images& images) {
-  torch::Tensor h = images.mask;
+  if (!stacked_layers.empty() && stacked_layers.front().first.size(1) != images.input.size(1))
+    throw std::invalid_argument("dense reference: the network reads " + std::to_string(stacked_layers.front().first.size(1)) +
+                                " inputs per cube, the images carry " + std::to_string(images.input.size(1)) +
+                                " (a network with memory needs the cubes' memory)");
+  torch::Tensor h = images.input;
   for (const auto& [kernel, bias] : stacked_layers) h = convolve(h, kernel, bias).relu_() * images.mask;
   return h;
 }
@@ -125,9 +142,9 @@ DenseModel dense_model(const PolicyNetImpl& net) {
 }
 
 PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::Ensemble*>& ensembles,
-                       DenseGrid grid) {
+                       DenseGrid grid, const CubeMemory& memory) {
   if (ensembles.empty()) throw std::invalid_argument("dense_run: no ensembles");
-  const Images images = rasterise(ensembles, grid, model.dimension, model.value_weight.options());
+  const Images images = rasterise(ensembles, grid, model.dimension, model.value_weight.options(), memory);
   const StackedModel stacked = stacked_model(model);
   const torch::Tensor h = run_layers(stacked.layers, images);
   // The heads are 1×1 convolutions: per pixel, a matrix product with the channels.
@@ -141,9 +158,10 @@ PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::E
 }
 
 torch::Tensor dense_features(const std::vector<DenseLayer>& layers, const std::string& variant, int dimension,
-                             const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid) {
+                             const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid,
+                             const CubeMemory& memory) {
   if (ensembles.empty() || layers.empty()) throw std::invalid_argument("dense_features: no ensembles or no layers");
-  const Images images = rasterise(ensembles, grid, dimension, layers.front().bias.options());
+  const Images images = rasterise(ensembles, grid, dimension, layers.front().bias.options(), memory);
   std::vector<std::pair<torch::Tensor, torch::Tensor>> stacked;
   for (const DenseLayer& layer : layers) stacked.push_back(stacked_kernel(layer, variant));
   return at_cubes(run_layers(stacked, images), images);
@@ -162,8 +180,9 @@ StackedModel stacked_model(const DenseModel& model) {
   return stacked;
 }
 
-PolicyOutput dense_forward(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid) {
-  return dense_run(dense_model(net), ensembles, grid);
+PolicyOutput dense_forward(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid,
+                           const CubeMemory& memory) {
+  return dense_run(dense_model(net), ensembles, grid, memory);
 }
 
 }  // namespace cubeswarm::gnn

@@ -59,9 +59,11 @@ struct DenseGrid {
 /// [num_cubes, C] in batch order, the mr blocks as channels [x, y] ([num_cubes, 2C]). `dimension` 3 runs
 /// conv3d on voxel grids [B, 1, D, H, W] (depth 0 = largest z).
 torch::Tensor dense_features(const std::vector<DenseLayer>& layers, const std::string& variant, int dimension,
-                             const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid = {});
+                             const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid = {},
+                             const CubeMemory& memory = {});
 
-/// Runs `model` on images of the ensembles: input = occupancy image m ([B, 1, H, W], row 0 = largest y),
+/// Runs `model` on images of the ensembles: input = occupancy image m ([B, 1, H, W], row 0 = largest y;
+/// for a network with memory [m, moved] ([B, 2, H, W]), moved = the cubes' flags at their pixels, 0 elsewhere),
 ///   layer: h' = m ⊙ ReLU(conv2d(h, K, bias, padding k/2)) with, for the mr kinds, blocks stacked as
 ///   channels [x; y]:  split K = [W; M(W)],  pair K = ½[[W0, W1]; [M(W1), M(W0)]] (paper: [[W0, W1]; [W1, W0]]),
 ///   M = flip of the kernel columns (dx -> -dx), bias [b; b];
@@ -70,10 +72,10 @@ torch::Tensor dense_features(const std::vector<DenseLayer>& layers, const std::s
 /// same with conv3d on [B, 1, D, H, W].
 /// Throws std::invalid_argument when an ensemble does not fit a fixed grid.
 PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::Ensemble*>& ensembles,
-                       DenseGrid grid = {});
+                       DenseGrid grid = {}, const CubeMemory& memory = {});
 
 /// dense_run(dense_model(net), ...): the reference the graph path is tested against.
 PolicyOutput dense_forward(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles,
-                           DenseGrid grid = {});
+                           DenseGrid grid = {}, const CubeMemory& memory = {});
 
 }  // namespace cubeswarm::gnn

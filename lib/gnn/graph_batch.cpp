@@ -1,5 +1,6 @@
 #include "gnn/graph_batch.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -13,8 +14,12 @@ bool GraphBatch::uniform() const {
   return true;
 }
 
-GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int kernel, const graph::Lattice& lattice) {
+GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int kernel, const graph::Lattice& lattice,
+                      const CubeMemory& memory) {
   if (ensembles.empty()) throw std::invalid_argument("make_batch: no ensembles");
+  if (!memory.empty() && memory.size() != ensembles.size())
+    throw std::invalid_argument("make_batch: memory for " + std::to_string(memory.size()) + " ensembles, " +
+                                std::to_string(ensembles.size()) + " given");
   graph::Stencil stencil;
   stencil.kernel = kernel;
   stencil.dimension = lattice.dimension();
@@ -27,7 +32,14 @@ GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int 
     graph::append_stencil(*e, kernel, stencil.num_nodes, stencil, lattice);
     sizes.push_back(e->size());
   }
-  return make_batch(stencil, sizes);
+  GraphBatch batch = make_batch(stencil, sizes);
+  if (!memory.empty()) {
+    batch.moved = at::empty({batch.num_nodes()}, at::kByte);
+    std::uint8_t* moved = batch.moved.data_ptr<std::uint8_t>();
+    for (std::size_t g = 0; g < ensembles.size(); ++g)
+      moved = std::copy_n(memory[g], ensembles[g]->size(), moved);
+  }
+  return batch;
 }
 
 GraphBatch make_batch(const graph::Stencil& union_stencil, const std::vector<std::int64_t>& nodes_per_graph) {

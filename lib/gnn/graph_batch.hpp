@@ -20,6 +20,7 @@ struct GraphBatch {
   at::Tensor node_graph;               // [num_nodes]: graph of each node
   at::Tensor graph_sizes;              // [num_graphs]: nodes per graph
   std::vector<std::int64_t> graph_offsets;  // [num_graphs + 1]: first node of each graph, then num_nodes
+  at::Tensor moved;                    // [num_nodes] uint8: 1 where the cube has moved in its episode; undefined without memory
 
   std::int64_t num_graphs() const { return std::int64_t(graph_offsets.size()) - 1; }
   std::int64_t num_nodes() const { return graph_offsets.back(); }
@@ -29,10 +30,16 @@ struct GraphBatch {
   const graph::Lattice& lattice() const { return dimension == 3 ? graph::Lattice::cubic() : graph::Lattice::square(); }
 };
 
-/// Builds the batch of `ensembles` with a k-wide neighbour index on `lattice`. Throws
-/// std::invalid_argument for an empty list or a bad kernel.
+/// What the cubes of each ensemble remember, for networks with memory (ModelConfig::memory "moved"):
+/// one pointer per ensemble to its N flags, 1 where the cube has moved since its episode began
+/// (env::Environment::moved). Empty: no memory.
+using CubeMemory = std::vector<const std::uint8_t*>;
+
+/// Builds the batch of `ensembles` with a k-wide neighbour index on `lattice`, with their memory when
+/// given (one entry per ensemble). Throws std::invalid_argument for an empty list, a bad kernel or a
+/// memory of another length.
 GraphBatch make_batch(const std::vector<const graph::Ensemble*>& ensembles, int kernel,
-                      const graph::Lattice& lattice = graph::Lattice::square());
+                      const graph::Lattice& lattice = graph::Lattice::square(), const CubeMemory& memory = {});
 /// From the stencil of a disjoint union (graph::append_stencil with node offsets) and the node count of
 /// each graph (summing to union_stencil.num_nodes; checked).
 GraphBatch make_batch(const graph::Stencil& union_stencil, const std::vector<std::int64_t>& nodes_per_graph);

@@ -1,6 +1,7 @@
 #include "gnn/local_inference.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include <torch/torch.h>
 
@@ -46,8 +47,10 @@ void LocalInference::evaluate(const graph::Ensemble& ensemble, std::size_t l, co
         const int other = ensemble.cube_at({at.x + c - half, at.y + half - r});
         if (other == graph::kNoCube) continue;
         float* slot = row + std::size_t(r * layer.kernel + c) * layer.inputs;
-        if (l == 0) *slot = 1.0f;  // the input: one feature, 1, per cube
-        else std::copy_n(&activations_[l - 1][std::size_t(other) * layer.inputs], layer.inputs, slot);
+        if (l == 0) {  // the input: 1 per cube, then its memory
+          slot[0] = 1.0f;
+          if (layer.inputs == 2) slot[1] = float(memory_[other]);
+        } else std::copy_n(&activations_[l - 1][std::size_t(other) * layer.inputs], layer.inputs, slot);
       }
   }
   const torch::Tensor in = torch::from_blob(gathered_.data(), {rows, width});
@@ -71,7 +74,14 @@ void LocalInference::evaluate_heads(int cube) {
   }
 }
 
-void LocalInference::reset(const graph::Ensemble& ensemble) {
+void LocalInference::use_memory(const std::uint8_t* memory) {
+  if (layers_.front().inputs > 1 && !memory)
+    throw std::invalid_argument("LocalInference: the network reads what each cube remembers; no memory given");
+  memory_ = memory;
+}
+
+void LocalInference::reset(const graph::Ensemble& ensemble, const std::uint8_t* memory) {
+  use_memory(memory);
   const int n = ensemble.size();
   evaluations_ = 0;
   activations_.resize(layers_.size());
@@ -104,7 +114,8 @@ const std::vector<int>& LocalInference::cubes_near(const graph::Ensemble& ensemb
   return near_;
 }
 
-void LocalInference::moved(const graph::Ensemble& ensemble, graph::Cell from, int cube) {
+void LocalInference::moved(const graph::Ensemble& ensemble, graph::Cell from, int cube, const std::uint8_t* memory) {
+  use_memory(memory);
   evaluations_ = 0;
   const graph::Cell to = ensemble.position(cube);
   const int channels = layers_.back().outputs;

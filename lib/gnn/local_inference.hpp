@@ -20,10 +20,12 @@ class LocalInference {
   /// Copies the network's weights in its dense form (any family and variant).
   explicit LocalInference(const PolicyNetImpl& net);
 
-  /// Every cube's activations and logits from scratch.
-  void reset(const graph::Ensemble& ensemble);
-  /// `cube` has moved from `from`; `ensemble` already holds it at its new cell.
-  void moved(const graph::Ensemble& ensemble, graph::Cell from, int cube);
+  /// Every cube's activations and logits from scratch. `memory`: the cubes' N flags for a network with
+  /// memory (ModelConfig::memory; required then, read until the next call), else ignored.
+  void reset(const graph::Ensemble& ensemble, const std::uint8_t* memory = nullptr);
+  /// `cube` has moved from `from`; `ensemble` already holds it at its new cell (and `memory` its flag:
+  /// only the moved cube's can have changed, and its surroundings are recomputed anyway).
+  void moved(const graph::Ensemble& ensemble, graph::Cell from, int cube, const std::uint8_t* memory = nullptr);
 
   /// Logits per cube (pivot2d: ccw, cw): K·N floats, cube i's at K·i … K·i + K − 1.
   const std::vector<float>& logits() const { return logits_; }
@@ -41,13 +43,15 @@ class LocalInference {
   // matrix product), plus bias, ReLU, written into the layer's activations.
   void evaluate(const graph::Ensemble& ensemble, std::size_t l, const std::vector<int>& cubes);
   void evaluate_heads(int cube);
+  void use_memory(const std::uint8_t* memory);  // checks that a network with memory gets it
   // The cubes within Chebyshev distance `reach` of a or b, each once.
   const std::vector<int>& cubes_near(const graph::Ensemble& ensemble, graph::Cell a, graph::Cell b, int reach);
 
   std::vector<Layer> layers_;
   std::vector<float> head_weight_, head_bias_, value_weight_;  // [K][C], [K], [C] (K actions per cube)
   float value_bias_ = 0;
-  std::vector<std::vector<float>> activations_;  // per layer [N][outputs]; layer "−1" is the constant 1
+  std::vector<std::vector<float>> activations_;  // per layer [N][outputs]; layer "−1" is [1] or [1, memory]
+  const std::uint8_t* memory_ = nullptr;
   std::vector<double> feature_sum_;              // Σ_i of the last layer's activations
   std::vector<float> logits_;
   std::vector<int> near_, stamp_, all_;

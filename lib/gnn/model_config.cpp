@@ -14,11 +14,14 @@ void ModelConfig::validate() const {
     throw std::invalid_argument("kernel must be a positive odd number up to " + std::to_string(kMaxKernel) + ", got " +
                                 std::to_string(kernel));
   if (channels.size() < 3)
-    throw std::invalid_argument("channels must be [1, c1, ..., cL, c_out] with at least one k×k layer, got " +
+    throw std::invalid_argument("channels must be [c0, c1, ..., cL, c_out] with at least one k×k layer, got " +
                                 std::to_string(channels.size()) + " entries");
-  if (channels.front() != 1)
-    throw std::invalid_argument("channels must start with 1 (one input feature per cube), got " +
-                                std::to_string(channels.front()));
+  if (memory != "none" && memory != "moved")
+    throw std::invalid_argument("memory must be none or moved, got '" + memory + "'");
+  if (channels.front() != input_channels())
+    throw std::invalid_argument("channels must start with " + std::to_string(input_channels()) +
+                                (reads_memory() ? " (presence and the memory \"" + memory + "\")" : " (one input feature per cube)") +
+                                ", got " + std::to_string(channels.front()));
   for (std::size_t i = 0; i < channels.size(); ++i)
     if (channels[i] <= 0 || channels[i] > kMaxChannels)
       throw std::invalid_argument("channels[" + std::to_string(i) + "] must be in [1, " + std::to_string(kMaxChannels) +
@@ -64,6 +67,7 @@ nlohmann::json ModelConfig::to_json() const {
     j["actions"] = actions;
   }
   if (dimension != 2) j["dimension"] = dimension;
+  if (reads_memory()) j["memory"] = memory;
   return j;
 }
 
@@ -99,6 +103,7 @@ ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
       config.actions = within(j.at("actions"), "actions", 1, kMaxActions);
     }
     if (j.contains("dimension")) config.dimension = within(j.at("dimension"), "dimension", 2, 3);
+    if (j.contains("memory")) config.memory = j.at("memory").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("model config: ") + e.what());
   }

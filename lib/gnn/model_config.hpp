@@ -10,8 +10,9 @@
 
 namespace cubeswarm::gnn {
 
-/// `channels = [1, c1, ..., cL, c_out]`: L k×k layers 1 -> c1 -> ... -> cL, then one 1×1 layer
-/// cL -> c_out (32 in the paper). For `mr` every ci counts the channels of each of the two blocks
+/// `channels = [c0, c1, ..., cL, c_out]`: L k×k layers c0 -> c1 -> ... -> cL, then one 1×1 layer
+/// cL -> c_out (32 in the paper). c0 is the number of inputs per cube: 1 (the cube is there) and, with
+/// `memory` "moved", 2 (the second: 1 once the cube has moved in this episode, else 0). For `mr` every ci counts the channels of each of the two blocks
 /// x and y (SPEC §5's parameter table). `variant` is "exact" (SPEC §5) or, for mr only, "paper"
 /// (the paper's literal y' = ½(W1 ⋆ x + W0 ⋆ y) + b, not mirror-equivariant for k×k pair layers).
 struct ModelConfig {
@@ -37,6 +38,16 @@ struct ModelConfig {
   int actions = 2;
   /// The lattice's dimension: 2 (k×k layers on the square lattice) or 3 (k×k×k layers on the cubic one).
   int dimension = 2;
+  /// What a cube remembers of its episode, read as inputs beside its presence: "none" (SPEC §5's
+  /// stateless network) or "moved" (whether the cube has moved since the episode began). A stateless
+  /// policy gives the tip of the line it builds and the tip of an arm it should dismantle the same
+  /// logits once both look alike within its radius; the cube that just arrived has moved, the arm's
+  /// original tip has not (docs/SCALING.md). Each cube knows this of itself, so the policy stays local.
+  std::string memory = "none";
+
+  /// Inputs per cube: 1, plus 1 with memory "moved" (channels[0] must say the same).
+  std::int64_t input_channels() const { return memory == "moved" ? 2 : 1; }
+  bool reads_memory() const { return memory != "none"; }
 
   int num_kxk_layers() const { return int(channels.size()) - 2; }
   /// L * (k / 2) with integer division (the 1×1 layer adds nothing).
@@ -45,8 +56,8 @@ struct ModelConfig {
   /// Throws std::invalid_argument saying what is wrong (e.g. why mr refuses k = 3).
   void validate() const;
 
-  /// {"family", "kernel", "channels", "variant"}, plus "swarm" and "actions" unless pivot2d and
-  /// "dimension" unless 2 (so that pivot2d's files stay as they were).
+  /// {"family", "kernel", "channels", "variant"}, plus "swarm" and "actions" unless pivot2d,
+  /// "dimension" unless 2 and "memory" unless none (so that earlier files stay as they were).
   nlohmann::json to_json() const;
   /// Parses and validates; throws std::invalid_argument naming the bad field.
   static ModelConfig from_json(const nlohmann::json& j);

@@ -25,9 +25,15 @@ struct PolicyEvaluator::Model {
 PolicyEvaluator::PolicyEvaluator(const std::string& dir) : model_(new Model{load_model(dir)}) {}
 PolicyEvaluator::~PolicyEvaluator() = default;
 
-nlohmann::json PolicyEvaluator::evaluate(const graph::Ensemble& ensemble) const {
+nlohmann::json PolicyEvaluator::evaluate(const graph::Ensemble& ensemble, const std::vector<std::uint8_t>& moved) const {
   torch::NoGradGuard no_grad;
-  const PolicyOutput out = model_->net->forward(make_batch({&ensemble}, model_->net->config().kernel, model_->net->config().lattice()));
+  const ModelConfig& config = model_->net->config();
+  if (!moved.empty() && int(moved.size()) != ensemble.size())
+    throw std::invalid_argument("\"moved\" has " + std::to_string(moved.size()) + " entries for " +
+                                std::to_string(ensemble.size()) + " cubes");
+  const std::vector<std::uint8_t> none(moved.empty() ? std::size_t(ensemble.size()) : 0, 0);
+  const CubeMemory memory = config.reads_memory() ? CubeMemory{moved.empty() ? none.data() : moved.data()} : CubeMemory{};
+  const PolicyOutput out = model_->net->forward(make_batch({&ensemble}, config.kernel, config.lattice(), memory));
   const torch::Tensor logits = out.logits.to(torch::kDouble).contiguous();
   const double* l = logits.data_ptr<double>();
   nlohmann::json rows = nlohmann::json::array();

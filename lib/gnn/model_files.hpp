@@ -25,7 +25,9 @@ class PolicyEvaluator {
  public:
   explicit PolicyEvaluator(const std::string& dir);
   ~PolicyEvaluator();
-  nlohmann::json evaluate(const graph::Ensemble& ensemble) const;
+  /// `moved`: the cubes' moved flags for a model with memory (empty: none has moved, an episode's
+  /// start); ignored by a model without. Throws std::invalid_argument when its length is not N.
+  nlohmann::json evaluate(const graph::Ensemble& ensemble, const std::vector<std::uint8_t>& moved = {}) const;
 
  private:
   struct Model;

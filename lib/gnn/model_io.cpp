@@ -231,6 +231,7 @@ nlohmann::json export_dense(const PolicyNetImpl& net) {
     exported["actions"] = net.config().actions;
   }
   if (model.dimension != 2) exported["dimension"] = model.dimension;  // conv3d kernels [out][in][k][k][k]
+  if (net.config().reads_memory()) exported["memory"] = net.config().memory;  // input channels [presence, moved]
   return exported;
 }
 

@@ -23,7 +23,8 @@ void save_model(const PolicyNet& net, const std::string& dir);
 PolicyNet load_model(const std::string& dir);
 
 /// The network in cubeswarm-dense-v1 (SPEC §5) plus "variant" (mr: which pair formula the kernels
-/// are composed with; readers that ignore it assume "exact").
+/// are composed with; readers that ignore it assume "exact") and, for a model with memory, "memory":
+/// "moved" (the first layer's input channels are then [presence, moved]).
 nlohmann::json export_dense(const PolicyNetImpl& net);
 /// Parses an export back into a DenseModel for dense_run. Throws std::invalid_argument naming the
 /// offending field (format, shapes, kinds).

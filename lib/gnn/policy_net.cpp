@@ -22,10 +22,18 @@ std::vector<LayerSpec> layer_specs(const ModelConfig& config) {
   return specs;
 }
 
+torch::Tensor initial_features(std::int64_t inputs, const GraphBatch& batch, const torch::TensorOptions& options) {
+  const torch::Tensor present = torch::ones({batch.num_nodes(), 1}, options);
+  if (inputs == 1) return present;
+  if (!batch.moved.defined())
+    throw std::invalid_argument("the network reads what each cube remembers (memory \"moved\"); the batch carries no memory");
+  return torch::cat({present, batch.moved.to(options.dtype()).view({-1, 1})}, 1);
+}
+
 torch::Tensor extract_features(const std::vector<StencilConv>& layers, const GraphBatch& batch,
                                const torch::TensorOptions& options) {
   std::map<std::pair<Tying, int>, GatherTable> tables;
-  torch::Tensor h = torch::ones({batch.num_nodes(), 1}, options);
+  torch::Tensor h = initial_features(layers.front()->spec().in_channels, batch, options);
   for (const StencilConv& layer : layers) {
     const LayerSpec& spec = layer->spec();
     const auto key = std::make_pair(spec.tying, spec.kernel);

@@ -18,7 +18,7 @@ struct PolicyOutput {
 };
 
 /// Extractor: L k×k StencilConv layers and one 1×1 layer, each followed by ReLU:
-///   h^0 = 1 ([N, 1]),  h^{l+1} = ReLU(layer_l(h^l)),  h = h^{L+1}: [N, C] (mr: [2N, C], rows [x; y]).
+///   h^0 = 1 ([N, 1]; with memory "moved" [1, m] ([N, 2]), m_i = 1 once cube i has moved),  h^{l+1} = ReLU(layer_l(h^l)),  h = h^{L+1}: [N, C] (mr: [2N, C], rows [x; y]).
 /// Heads (A: action_weight [C, K] for the swarm's K actions per cube (pivot2d: 2), a: action_bias,
 /// v: value_weight [C], c: value_bias [1]):
 ///   cnn/rot: logits_i = h_i A + a (a: [K], column 0 = ccw);      value_g = c + mean_{i in g} v·h_i
@@ -52,7 +52,11 @@ TORCH_MODULE(PolicyNet);
 /// The layers of the extractor of `config`, in order (tyings as above, on the config's lattice).
 std::vector<LayerSpec> layer_specs(const ModelConfig& config);
 
-/// The extractor: h^0 = 1 ([N, 1]), h^{l+1} = ReLU(layer_l(h^l)); returns h^{L+1} ([N or 2N, C]).
+/// h^0 of a network with `inputs` inputs per cube: 1 ([N, 1]), or with memory [1, batch.moved] ([N, 2]);
+/// throws std::invalid_argument when the network reads memory and the batch has none.
+torch::Tensor initial_features(std::int64_t inputs, const GraphBatch& batch, const torch::TensorOptions& options);
+
+/// The extractor: h^0 = initial_features, h^{l+1} = ReLU(layer_l(h^l)); returns h^{L+1} ([N or 2N, C]).
 /// Layers of equal (tying, kernel) gather along one table. `options` gives h's dtype.
 torch::Tensor extract_features(const std::vector<StencilConv>& layers, const GraphBatch& batch,
                                const torch::TensorOptions& options);

@@ -17,9 +17,12 @@ struct ActorCritic {
   bool dense = false;
 
   /// Fills `batch` (needed for the masked distribution) and returns logits [num_cubes, 2], value [B].
-  gnn::PolicyOutput evaluate(const std::vector<const graph::Ensemble*>& ensembles, gnn::GraphBatch& batch) {
-    batch = gnn::make_batch(ensembles, net->config().kernel, net->config().lattice());
-    return dense ? gnn::dense_forward(*net, ensembles) : net->forward(batch);
+  /// `memory`: the cubes' moved flags, one entry per ensemble; read only by a network with memory.
+  gnn::PolicyOutput evaluate(const std::vector<const graph::Ensemble*>& ensembles, gnn::GraphBatch& batch,
+                             const gnn::CubeMemory& memory = {}) {
+    const gnn::CubeMemory& read = net->config().reads_memory() ? memory : gnn::CubeMemory{};
+    batch = gnn::make_batch(ensembles, net->config().kernel, net->config().lattice(), read);
+    return dense ? gnn::dense_forward(*net, ensembles, {}, read) : net->forward(batch);
   }
 };
 

@@ -108,6 +108,13 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   std::vector<std::vector<int>> movers;  // per episode with visits tracked: the cube of every move
   const bool stale = config.ties == TieBreak::kStale;
   std::vector<env::MoveRecency> recency;  // per episode with TieBreak::kStale
+  const bool memory = net.config().reads_memory();
+  // What must repeat besides the configuration for a revisit to prove a loop: the state the policy's
+  // choices depend on (stale ties: the order of last moves; memory: which cubes have moved, told apart
+  // by their number since the set only grows).
+  auto loop_salt = [&](int i) {
+    return (stale ? recency[i].order_hash() : 0) ^ (memory ? 0x9E3779B97F4A7C15ull * std::uint64_t(episodes[i].moved_cubes()) : 0);
+  };
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;
   // The bound and the planner are the square lattice's (issue 11); a 3D target beyond the solver gets neither.
@@ -133,7 +140,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (stale) recency.emplace_back(target.size());
     if (track_visits) {
       visited.emplace_back();
-      visited[i].visit(episodes[i].ensemble(), 0, stale ? recency[i].order_hash() : 0);
+      visited[i].visit(episodes[i].ensemble(), 0, loop_salt(i));
       movers.emplace_back();
     }
     const std::vector<std::uint8_t>& global = episodes[i].legal_mask(env::Connectivity::global());
@@ -163,7 +170,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (step.terminated) result.success = true;
     if (step.terminated || step.truncated) return false;
     if (track_visits) {
-      const std::optional<int> first = visited[i].visit(episode.ensemble(), result.moves, stale ? recency[i].order_hash() : 0);
+      const std::optional<int> first = visited[i].visit(episode.ensemble(), result.moves, loop_salt(i));
       revisiting[i] = first.has_value();
       if (first) {
         result.loop_length = result.moves - *first;
@@ -196,13 +203,13 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     if (config.mode != ActionMode::kGreedy) throw std::invalid_argument("incremental evaluation is greedy only");
     gnn::LocalInference inference(net);
     for (int i : running) {
-      inference.reset(episodes[i].ensemble());
+      inference.reset(episodes[i].ensemble(), episodes[i].moved().data());
       while (const std::vector<std::uint8_t>* mask = mask_or_stuck(i)) {
         const int action = arg_max(i, inference.logits().data(), mask->data(), mask->size());
         const int cube = swarm.cube_of(action);
         const graph::Cell from = episodes[i].ensemble().position(cube);
         if (!act(i, action)) break;
-        inference.moved(episodes[i].ensemble(), from, cube);
+        inference.moved(episodes[i].ensemble(), from, cube, episodes[i].moved().data());
       }
     }
     running.clear();
@@ -212,18 +219,20 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   while (!running.empty()) {
     std::vector<int> acting;
     std::vector<const graph::Ensemble*> ensembles;
+    gnn::CubeMemory moved;
     std::vector<std::uint8_t> masks;
     for (int i : running) {
       const std::vector<std::uint8_t>* mask = mask_or_stuck(i);
       if (!mask) continue;
       acting.push_back(i);
       ensembles.push_back(&episodes[i].ensemble());
+      if (memory) moved.push_back(episodes[i].moved().data());
       masks.insert(masks.end(), mask->begin(), mask->end());
     }
     running.clear();
     if (acting.empty()) break;
 
-    const gnn::GraphBatch batch = gnn::make_batch(ensembles, net.config().kernel, net.config().lattice());
+    const gnn::GraphBatch batch = gnn::make_batch(ensembles, net.config().kernel, net.config().lattice(), moved);
     const gnn::PolicyOutput out = net.forward(batch);
     const torch::Tensor mask_tensor =
         torch::from_blob(masks.data(), {std::int64_t(acting.size()), std::int64_t(swarm.num_actions(N))}, torch::kUInt8).to(torch::kBool);

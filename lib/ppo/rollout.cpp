@@ -23,6 +23,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   const EnvShare share = ranks.ranks ? ranks.share : EnvShare{0, num_envs, num_envs};
   RolloutResult result;
   std::vector<const graph::Ensemble*> current(num_envs + num_greedy), finals;
+  gnn::CubeMemory current_memory(num_envs + num_greedy), final_memory;  // their cubes' moved flags
   std::vector<std::uint8_t> masks;  // both kinds of environment's masks side by side (with greedy rows)
   std::vector<std::int64_t> greedy_actions(num_greedy);
   // The shadow's episode starts as this rollout sees them (a step's start is the previous step's end):
@@ -30,9 +31,9 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   std::vector<std::uint8_t> greedy_start(num_greedy, 1);
   std::vector<int> truncated_envs;
   gnn::GraphBatch batch;
-  auto values_of = [&](const std::vector<const graph::Ensemble*>& ensembles) {
+  auto values_of = [&](const std::vector<const graph::Ensemble*>& ensembles, const gnn::CubeMemory& memory) {
     const auto t = Clock::now();
-    const torch::Tensor v = policy.evaluate(ensembles, batch).value.to(torch::kFloat).contiguous();
+    const torch::Tensor v = policy.evaluate(ensembles, batch, memory).value.to(torch::kFloat).contiguous();
     result.forward_seconds += seconds_since(t);
     for (const graph::Ensemble* e : ensembles) result.forward_nodes += e->size();
     return v;
@@ -41,22 +42,28 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
   // truncated step's reward is bootstrapped with γ · V(final state).
   auto store_rewards = [&](const env::VecEnv& from, RolloutBuffer& to, int step) {
     finals.clear();
+    final_memory.clear();
     truncated_envs.clear();
     for (int e = 0; e < from.num_envs(); ++e) {
       to.rewards[to.index(step, e)] = from.rewards()[e];
       if (from.truncated()[e]) {
         truncated_envs.push_back(e);
         finals.push_back(&from.final_ensemble(e));
+        final_memory.push_back(from.final_moved(e).data());
       }
     }
     if (finals.empty()) return;
-    const torch::Tensor v = values_of(finals);
+    const torch::Tensor v = values_of(finals, final_memory);
     for (std::size_t k = 0; k < finals.size(); ++k) to.rewards[to.index(step, truncated_envs[k])] += gamma * v.data_ptr<float>()[k];
   };
   auto last_values = [&](const env::VecEnv& from) {
     std::vector<const graph::Ensemble*> ensembles;
-    for (int e = 0; e < from.num_envs(); ++e) ensembles.push_back(&from.ensemble(e));
-    const torch::Tensor v = values_of(ensembles);
+    gnn::CubeMemory memory;
+    for (int e = 0; e < from.num_envs(); ++e) {
+      ensembles.push_back(&from.ensemble(e));
+      memory.push_back(from.environment(e).moved().data());
+    }
+    const torch::Tensor v = values_of(ensembles, memory);
     return std::vector<float>(v.data_ptr<float>(), v.data_ptr<float>() + from.num_envs());
   };
 
@@ -64,11 +71,14 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     auto t = Clock::now();
     for (int e = 0; e < num_envs; ++e) {
       current[e] = &envs.ensemble(e);
-      buffer.store_observation(buffer.index(step, e), envs.ensemble(e), envs.mask(e), episode_start[e]);
+      current_memory[e] = envs.environment(e).moved().data();
+      buffer.store_observation(buffer.index(step, e), envs.ensemble(e), envs.mask(e), episode_start[e], current_memory[e]);
     }
     for (int g = 0; g < num_greedy; ++g) {
       current[num_envs + g] = &greedy->ensemble(g);
-      shadow->store_observation(shadow->index(step, g), greedy->ensemble(g), greedy->mask(g), greedy_start[g]);
+      current_memory[num_envs + g] = greedy->environment(g).moved().data();
+      shadow->store_observation(shadow->index(step, g), greedy->ensemble(g), greedy->mask(g), greedy_start[g],
+                                current_memory[num_envs + g]);
     }
     result.env_seconds += seconds_since(t);
 
@@ -85,7 +95,7 @@ RolloutResult collect_rollout(ActorCritic& policy, env::VecEnv& envs, RolloutBuf
     }
 
     t = Clock::now();
-    const gnn::PolicyOutput out = policy.evaluate(current, batch);
+    const gnn::PolicyOutput out = policy.evaluate(current, batch, current_memory);
     const std::uint8_t* all_masks = envs.masks();
     std::size_t total = envs.total_actions();
     if (num_greedy > 0) {  // one forward for both kinds of environment: their masks side by side

@@ -1,6 +1,6 @@
 #pragma once
 // Rollout storage preallocated for [n_steps][n_envs] samples of up to `max_cubes` cubes each:
-// observations (cube positions; samples may differ in N), the legal masks they were acted on with, actions, rewards, values, log-probabilities, episode starts,
+// observations (cube positions and the cubes' moved flags; samples may differ in N), the legal masks they were acted on with, actions, rewards, values, log-probabilities, episode starts,
 // and the advantages/returns computed from them (SPEC §6: masks are stored and reused in the update);
 // with demonstrations, the solver's optimal actions of every observation.
 #include <cstdint>
@@ -25,10 +25,13 @@ class RolloutBuffer {
   int index(int step, int env) const { return step * n_envs_ + env; }
 
   /// Samples are stored in index order, from 0 on in every rollout (each one placed after the previous).
-  void store_observation(int sample, const graph::Ensemble& ensemble, const std::uint8_t* mask, bool episode_start);
+  /// `moved`: the cubes' moved flags (env::Environment::moved); null: none has moved.
+  void store_observation(int sample, const graph::Ensemble& ensemble, const std::uint8_t* mask, bool episode_start,
+                         const std::uint8_t* moved = nullptr);
   int num_cubes(int sample) const { return cubes_[sample]; }
   const graph::Cell* positions(int sample) const { return &positions_[first_[sample]]; }
   const std::uint8_t* mask(int sample) const { return &masks_[per_cube_ * first_[sample]]; }
+  const std::uint8_t* moved(int sample) const { return &moved_[first_[sample]]; }
   /// The A·N optimal-action labels of a sample (filled only when training with demonstrations).
   std::uint8_t* optimal(int sample) { return &optimal_[per_cube_ * first_[sample]]; }
   const std::uint8_t* optimal(int sample) const { return &optimal_[per_cube_ * first_[sample]]; }
@@ -49,6 +52,7 @@ class RolloutBuffer {
   std::vector<graph::Cell> positions_;   // Σ N over samples (capacity size · max_cubes)
   std::vector<std::uint8_t> masks_;      // Σ A·N
   std::vector<std::uint8_t> optimal_;    // Σ A·N
+  std::vector<std::uint8_t> moved_;      // Σ N
 };
 
 }  // namespace cubeswarm::ppo

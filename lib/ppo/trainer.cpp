@@ -214,7 +214,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                    config.curriculum ? curriculum.distribution() : env::StartDistribution::random_growth(), share.first);
   envs.set_shaping({config.shaping_coef});
   envs.set_full_budget_reward(config.curriculum_full_budget_reward);
-  envs.set_on_revisit(config.end_loops ? env::OnRevisit::kTerminate : env::OnRevisit::kContinue);
+  envs.set_on_revisit(config.end_loops ? env::OnRevisit::kTerminate : env::OnRevisit::kContinue,
+                      config.model.reads_memory());
   // Demonstrations: the exact solver labels every rollout state with its optimal moves, or the planner
   // the shadow's states with its next move.
   const bool planner_labels = config.imitation_coef > 0 && config.imitation_source != "solver";
@@ -243,7 +244,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       revisit_rows > 0 ? int((1LL * revisit_rows * num_envs + config.batch_size - 1) / config.batch_size) : 1;
   env::VecEnv greedy_envs(targets, shadow_envs, env::derive_seed(config.seed, 1u << 20), config.episode_steps,
                           config.greedy_random_starts ? env::StartDistribution::random_growth() : envs.start_distribution());
-  greedy_envs.set_on_revisit(config.greedy_end_loops ? env::OnRevisit::kTruncate : env::OnRevisit::kContinue);
+  greedy_envs.set_on_revisit(config.greedy_end_loops ? env::OnRevisit::kTruncate : env::OnRevisit::kContinue,
+                             config.model.reads_memory());
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, shadow_envs, envs.max_cubes(), per_cube);
   const bool greedy_advantages = config.greedy_advantage_coef > 0;
   if (greedy_advantages) {  // the shadow's rewards are then the rollout's
@@ -376,6 +378,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     gnn::GraphBatch batch;
     std::vector<graph::Ensemble> observations;
     std::vector<const graph::Ensemble*> observation_ptrs;
+    gnn::CubeMemory observation_memory;
     std::vector<std::uint8_t> masks, optimal;
     std::vector<std::int64_t> own_rows;  // the minibatch's rows that are this rank's samples
     for (int epoch = 0; epoch < config.n_epochs; ++epoch) {
@@ -406,6 +409,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         const double share_of_minibatch = double(own) / B;
         observations.clear();
         observation_ptrs.clear();
+        observation_memory.clear();
         masks.clear();  // the rows' masks back to back (sizes may differ)
         optimal.clear();
         std::int64_t nodes = 0;
@@ -422,6 +426,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           const int n = buffer.num_cubes(i);
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(buffer.positions(i), buffer.positions(i) + n));
+          observation_memory.push_back(buffer.moved(i));
           masks.insert(masks.end(), buffer.mask(i), buffer.mask(i) + per_cube * n);
           if (labeller) optimal.insert(optimal.end(), buffer.optimal(i), buffer.optimal(i) + per_cube * n);
           actions.data_ptr<std::int64_t>()[b] = buffer.actions[i];
@@ -434,6 +439,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
           const int n = greedy_buffer.num_cubes(i);
           nodes += n;
           observations.emplace_back(std::vector<graph::Cell>(greedy_buffer.positions(i), greedy_buffer.positions(i) + n));
+          observation_memory.push_back(greedy_buffer.moved(i));
           masks.insert(masks.end(), greedy_buffer.mask(i), greedy_buffer.mask(i) + per_cube * n);
           if (labelled) optimal.insert(optimal.end(), greedy_buffer.optimal(i), greedy_buffer.optimal(i) + per_cube * n);
           if (revisit_rows > 0)
@@ -455,7 +461,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         optimizer.zero_grad();
         if (own > 0) {  // a rank without samples in the minibatch adds zero gradients
           // PPO's terms on the first `own` rows (the rollout's samples); imitation on every row.
-          const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch);
+          const gnn::PolicyOutput out = policy.evaluate(observation_ptrs, batch, observation_memory);
           const gnn::MaskedCategorical dist(out.logits, mask_tensor(masks.data(), 1, std::int64_t(masks.size())), batch);
           // PPO's clipped objective on `count` rows from `first` (mean over them).
           auto clipped_objective = [&](int first, int count, const torch::Tensor& taken, const torch::Tensor& old,

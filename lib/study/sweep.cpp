@@ -156,6 +156,7 @@ std::string model_label(const gnn::ModelConfig& model) {
   std::string label = model.family + std::to_string(model.kernel);
   for (std::int64_t c : model.channels) label += "-" + std::to_string(c);
   if (model.variant != "exact") label += "-" + model.variant;
+  if (model.reads_memory()) label += "-" + model.memory;
   return label;
 }
 

@@ -53,6 +53,9 @@ ControllerWeights convert_export(const nlohmann::json& j) {
     throw std::invalid_argument("not a cubeswarm-dense-v1 export (\"format\" missing or different)");
   if (const std::string swarm = j.value("swarm", std::string("pivot2d")); swarm != "pivot2d")
     throw std::invalid_argument("export is for swarm '" + swarm + "': the cube controller runs pivot2d models only");
+  if (j.contains("memory"))
+    throw std::invalid_argument("export has memory " + j["memory"].dump() +
+                                ": the cube controller gives each cube one input, its presence, and does not carry memory yet");
   ControllerWeights w;
   w.family = field(j, "family", "export").get<std::string>();
   w.paper_variant = j.value("variant", "exact") == "paper";

@@ -65,6 +65,31 @@ TEST(Environment, IllegalActionChangesNothingButCountsAsAStep) {
   EXPECT_DOUBLE_EQ(r.reward, 0.7 / 300 * std::pow(8.0 / 9, 1.2));  // O(t) = O(t-1): the positive branch
 }
 
+// What a cube remembers: set by its legal moves only, kept by a resumed episode, cleared by a reset.
+TEST(Environment, MovedFlagsFollowLegalMovesOnly) {
+  Environment env(builtin_target("line"), 10);
+  env.reset(bent_line());
+  EXPECT_EQ(env.moved(), std::vector<std::uint8_t>(9, 0));
+  ASSERT_FALSE(env.legal_mask()[action_of(3, kClockwise)]);
+  env.step(action_of(3, kClockwise));  // illegal: nothing moved
+  EXPECT_EQ(env.moved_cubes(), 0);
+  ASSERT_TRUE(env.legal_mask()[action_of(8, kClockwise)]);
+  env.step(action_of(8, kClockwise));
+  std::vector<std::uint8_t> expected(9, 0);
+  expected[8] = 1;
+  EXPECT_EQ(env.moved(), expected);
+  EXPECT_EQ(env.moved_cubes(), 1);
+
+  Environment resumed(builtin_target("line"), 10);
+  resumed.resume(env.ensemble().positions(), env.steps(), 0, env.moved());
+  EXPECT_EQ(resumed.moved(), expected);
+  EXPECT_EQ(resumed.moved_cubes(), 1);
+  EXPECT_THROW(resumed.resume(env.ensemble().positions(), 1, 0, std::vector<std::uint8_t>(8, 0)), std::invalid_argument);
+  env.reset(bent_line());
+  EXPECT_EQ(env.moved_cubes(), 0);
+  EXPECT_EQ(env.moved(), std::vector<std::uint8_t>(9, 0));
+}
+
 TEST(Environment, TruncatesAfterMaxSteps) {
   Environment env(builtin_target("line"), 3);
   env.reset(bent_line());

@@ -260,6 +260,69 @@ TEST(VecEnv, EndOnRevisitTruncatesEpisodesAtTheirFirstReturn) { expect_episodes_
 
 TEST(VecEnv, EndOnRevisitTerminatesEpisodesAtTheirFirstReturn) { expect_episodes_end_at_their_first_return(OnRevisit::kTerminate); }
 
+// With memory (a policy that reads which cubes have moved), an episode ends on a return to a
+// configuration only when the same cubes have moved as then; the flags survive a checkpoint, and the
+// flags an episode ended with stay readable.
+TEST(VecEnv, LoopsWithMemoryRepeatTheMovedCubesToo) {
+  const int envs = 3;
+  VecEnv v(builtin_target("line"), envs, 21);
+  v.set_on_revisit(OnRevisit::kTerminate, true);
+  v.reset();
+  using State = std::pair<std::vector<graph::Cell>, std::vector<std::uint8_t>>;
+  std::vector<std::set<State>> seen(envs);
+  std::vector<std::set<std::vector<graph::Cell>>> configurations(envs);
+  for (int e = 0; e < envs; ++e) {
+    seen[e].insert({v.ensemble(e).positions(), v.environment(e).moved()});
+    configurations[e].insert(v.ensemble(e).positions());
+  }
+  Rng rng(8);
+  int loops = 0, configuration_only = 0;
+  for (int t = 0; t < 600; ++t) {
+    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+    std::vector<State> next(envs);
+    for (int e = 0; e < envs; ++e) {
+      graph::Ensemble after(v.ensemble(e).positions());
+      const Move move = move_of_legal_action(after, int(actions[e]));
+      apply(after, move);
+      next[e] = {after.positions(), v.environment(e).moved()};
+      next[e].second[move.cube] = 1;
+    }
+    v.step(actions);
+    for (int e = 0; e < envs; ++e) {
+      const bool back = seen[e].count(next[e]) > 0;
+      ASSERT_EQ(v.loop_lengths()[e] > 0, back) << "env " << e << " step " << t;
+      if (back) {
+        ++loops;
+        ASSERT_TRUE(v.terminated()[e]);
+        ASSERT_EQ(v.final_moved(e), next[e].second);
+      }
+      configuration_only += !back && configurations[e].count(next[e].first) > 0;
+      if (v.terminated()[e] || v.truncated()[e]) {
+        seen[e].clear(), configurations[e].clear();
+        next[e] = {v.ensemble(e).positions(), v.environment(e).moved()};
+        ASSERT_EQ(v.environment(e).moved_cubes(), 0);
+      }
+      seen[e].insert(next[e]);
+      configurations[e].insert(next[e].first);
+    }
+  }
+  EXPECT_GT(loops, 10);
+  EXPECT_GT(configuration_only, 10) << "returns with other cubes moved are not loops";
+  VecEnv restored(builtin_target("line"), envs, 1);
+  restored.set_on_revisit(OnRevisit::kTerminate, true);
+  restored.load_state(v.save_state());
+  for (int e = 0; e < envs; ++e) ASSERT_EQ(restored.environment(e).moved(), v.environment(e).moved());
+  for (int t = 0; t < 200; ++t) {
+    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+    v.step(actions);
+    restored.step(actions);
+    for (int e = 0; e < envs; ++e) {
+      ASSERT_EQ(restored.loop_lengths()[e], v.loop_lengths()[e]) << "env " << e << " step " << t;
+      ASSERT_EQ(restored.environment(e).moved(), v.environment(e).moved()) << "env " << e << " step " << t;
+    }
+  }
+}
+
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {
   VecEnv v(builtin_target("line"), 2, 1);
   v.reset();

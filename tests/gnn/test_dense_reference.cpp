@@ -9,6 +9,8 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <random>
+
 namespace cubeswarm::gnn {
 namespace {
 
@@ -57,8 +59,9 @@ std::vector<torch::Tensor> gradients(PolicyNetImpl& net) {
   return grads;
 }
 
-Comparison compare_paths(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles) {
-  const GraphBatch batch = make_batch(ensembles, net.config().kernel);
+Comparison compare_paths(PolicyNetImpl& net, const std::vector<const graph::Ensemble*>& ensembles,
+                         const CubeMemory& memory = {}) {
+  const GraphBatch batch = make_batch(ensembles, net.config().kernel, graph::Lattice::square(), memory);
   const PolicyOutput graph_out = net.forward(batch);
   const Probe probe(graph_out, 5);
   net.zero_grad();
@@ -69,7 +72,7 @@ Comparison compare_paths(PolicyNetImpl& net, const std::vector<const graph::Ense
   net.zero_grad();
   std::vector<torch::Tensor> dense_logits, dense_values;
   for (std::size_t g = 0; g < ensembles.size(); ++g) {
-    const PolicyOutput out = dense_forward(net, {ensembles[g]});
+    const PolicyOutput out = dense_forward(net, {ensembles[g]}, {}, memory.empty() ? CubeMemory{} : CubeMemory{memory[g]});
     const auto rows = probe.logits.slice(0, batch.graph_offsets[g], batch.graph_offsets[g + 1]);
     ((out.logits * rows).sum() + (out.value * probe.value[g]).sum()).backward();
     dense_logits.push_back(out.logits.detach());
@@ -115,6 +118,42 @@ INSTANTIATE_TEST_SUITE_P(AllFamilies, GraphEqualsDense,
                          ::testing::Values(Arch{"cnn", 3, "exact"}, Arch{"rot", 3, "exact"}, Arch{"cnn", 5, "exact"},
                                            Arch{"rot", 5, "exact"}, Arch{"mr", 5, "exact"}, Arch{"mr", 5, "paper"}),
                          [](const auto& info) { return info.param.family + std::to_string(info.param.kernel) + info.param.variant; });
+
+// A network with memory reads [1, moved] per cube; the dense reference reads the moved flags as a
+// second image. The two agree, and the flags change the outputs.
+TEST_P(GraphEqualsDense, WithTheCubesMemory) {
+  const Arch arch = GetParam();
+  const auto ensembles = testing::test_ensembles(211, 30, 17);
+  const auto views = testing::pointers(ensembles);
+  std::mt19937_64 rng(3);
+  std::vector<std::vector<std::uint8_t>> flags;
+  CubeMemory memory;
+  for (const graph::Ensemble* e : views) {
+    flags.emplace_back(std::size_t(e->size()));
+    for (std::uint8_t& f : flags.back()) f = std::uint8_t(rng() % 2);
+    memory.push_back(flags.back().data());
+  }
+  std::vector<std::int64_t> channels = small_channels(2);
+  channels.front() = 2;
+  ModelConfig config{arch.family, arch.kernel, channels, arch.variant};
+  config.memory = "moved";
+  PolicyNet net(config);
+  orthogonal_init(*net, 101);
+  randomise_biases(*net, 201);
+  net->to(torch::kDouble);
+  const Comparison c = compare_paths(*net, views, memory);
+  EXPECT_LT(c.output, 1e-10);
+  EXPECT_LT(c.gradient, 1e-10);
+  torch::NoGradGuard no_grad;
+  const PolicyOutput with = net->forward(make_batch(views, arch.kernel, graph::Lattice::square(), memory));
+  std::vector<std::vector<std::uint8_t>> none(flags.size());
+  CubeMemory none_memory;
+  for (std::size_t g = 0; g < flags.size(); ++g) none[g].assign(flags[g].size(), 0), none_memory.push_back(none[g].data());
+  const PolicyOutput without = net->forward(make_batch(views, arch.kernel, graph::Lattice::square(), none_memory));
+  EXPECT_GT(max_abs(with.logits - without.logits), 1e-3) << "the memory input is read";
+  EXPECT_THROW(net->forward(make_batch(views, arch.kernel)), std::invalid_argument);
+  EXPECT_THROW(dense_forward(*net, views), std::invalid_argument);
+}
 
 TEST(DenseReference, FixedGridEqualsBoundingBox) {
   const auto ensembles = testing::test_ensembles(12, 9, 3);

@@ -30,6 +30,27 @@ TEST(ModelConfig, RejectsBadConfigs) {
   EXPECT_THROW(ModelConfig::from_json({{"family", "cnn"}, {"kernel", "3"}, {"channels", {1, 2, 3}}}), std::invalid_argument);
 }
 
+// A network with memory reads two inputs per cube, and its files say so; files without it stay as they were.
+TEST(ModelConfig, MemoryAddsAnInputAndRoundTrips) {
+  ModelConfig config{"cnn", 3, {2, 8, 4}};
+  config.memory = "moved";
+  EXPECT_EQ(config.input_channels(), 2);
+  const ModelConfig back = ModelConfig::from_json(config.to_json());
+  EXPECT_EQ(back.memory, "moved");
+  EXPECT_EQ(back.channels, config.channels);
+  EXPECT_FALSE(ModelConfig({"cnn", 3, {1, 8, 4}}).to_json().contains("memory"));
+  try {
+    config.channels = {1, 8, 4};  // the second input is not in the layout
+    config.validate();
+    ADD_FAILURE() << "a memory model with one input was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("channels must start with 2"), std::string::npos) << e.what();
+  }
+  config.memory = "visits";
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_THROW(ModelConfig::from_json({{"family", "cnn"}, {"kernel", 3}, {"channels", {2, 8, 4}}}), std::invalid_argument);
+}
+
 // What a loader would have to allocate is bounded, and numbers are whole and read unwrapped
 // (tests/fuzz/regressions/model_dir, train_config).
 TEST(ModelConfig, RejectsSizesBeyondTheLimitsAndNumbersThatAreNotWhole) {

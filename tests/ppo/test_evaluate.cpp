@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -295,6 +296,50 @@ TEST(Evaluate, StaleLoopsRepeatTheOrderOfLastMoves) {
     EXPECT_EQ(r.path[r.moves], r.path[r.moves - r.loop_length]);
     EXPECT_EQ(order_after(r.moves), order_after(r.moves - r.loop_length));
   }
+}
+
+// A network with memory: the incremental path follows the moved flags as the batched forward does, and
+// a loop ends an episode only where the configuration repeats with the same cubes moved (recorded paths).
+TEST(Evaluate, MemoryModelsTakeTheSameMovesInBothPathsAndLoopWithTheSameCubesMoved) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::ModelConfig model{"cnn", 3, {2, 8, 8, 4}, "exact"};
+  model.memory = "moved";
+  gnn::PolicyNet net(model);
+  gnn::orthogonal_init(*net, 3);
+  EvalConfig config;  // random-growth starts
+  config.episodes = 40;
+  config.radius = 2;
+  config.planner_episodes = 0;
+  config.max_steps = 300;
+  config.end_loops = true;
+  config.record_paths = true;
+  const EvalSummary batched = evaluate(*net, target, config);
+  config.incremental = true;
+  const EvalSummary incremental = evaluate(*net, target, config);
+  long long moves = 0;
+  for (int i = 0; i < config.episodes; ++i) {
+    EXPECT_EQ(incremental.results[i].path, batched.results[i].path) << "episode " << i;
+    moves += batched.results[i].moves;
+  }
+  EXPECT_GT(moves, 2 * config.episodes) << "the episodes moved";
+  ASSERT_GT(batched.looped_episodes, 0);
+  int configuration_only = 0;  // returns to a configuration with other cubes moved: not loops
+  for (const EpisodeResult& r : batched.results) {
+    std::set<std::vector<graph::Cell>> seen;
+    for (std::size_t k = 0; k + (r.looped ? 1 : 0) < r.path.size(); ++k) configuration_only += !seen.insert(r.path[k]).second;
+    if (!r.looped) continue;
+    // The state after k moves: the configuration and which cubes had moved by then.
+    auto state = [&](int k) {
+      std::vector<bool> moved(std::size_t(target.size()), false);
+      for (int j = 1; j <= k; ++j)
+        for (int c = 0; c < target.size(); ++c) moved[c] = moved[c] || r.path[j][c] != r.path[j - 1][c];
+      return std::pair(r.path[k], moved);
+    };
+    EXPECT_EQ(state(r.moves), state(r.moves - r.loop_length));
+    for (int k = 0; k < r.moves; ++k)
+      if (k != r.moves - r.loop_length) ASSERT_NE(state(k), state(r.moves)) << "a loop ends at its first return";
+  }
+  EXPECT_GT(configuration_only, 0) << "some episodes returned to a configuration with another cube moved, and went on";
 }
 
 // Random ties take other moves than the first maximum on the twin line ends in some episodes, seeded per

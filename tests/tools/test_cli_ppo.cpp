@@ -129,6 +129,39 @@ TEST(CliTrain, EndLoopsAndTheWeightAverageReachTheRun) {
     EXPECT_NE(header.find(column), std::string::npos) << column;
 }
 
+// A model with memory trains, takes the same moves on both paths of eval, answers policy queries with
+// and without "moved", and the swarm runtime, which does not carry memory, refuses it saying why.
+TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
+  const std::string root = fs::path(trained_dir()).parent_path().string(), out = root + "/memory";
+  const Result r = run("train --config " + root + "/config.json --memory moved --end-loops on --out " + out + " --quiet");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json model = nlohmann::json::parse(file_text(out + "/model/model.json"));
+  EXPECT_EQ(model.at("memory"), "moved");
+  EXPECT_EQ(model.at("channels")[0], 2);
+  const std::string eval = "eval --model " + out + " --episodes 6 --end-loops";
+  const Result batched = run(eval), incremental = run(eval + " --incremental");
+  ASSERT_EQ(batched.status, 0) << stderr_text();
+  ASSERT_EQ(incremental.status, 0) << stderr_text();
+  const nlohmann::json b = nlohmann::json::parse(batched.out), i = nlohmann::json::parse(incremental.out);
+  EXPECT_EQ(b.at("success_rate"), i.at("success_rate"));
+  EXPECT_EQ(b.at("moves_per_cube"), i.at("moves_per_cube"));
+  const std::string cells = R"("cells": [[0, 0], [1, 0], [2, 0], [2, 1]])";
+  const Result answers = run("policy --model " + out + "/model", "{" + cells + "}\n{" + cells + R"(, "moved": [0, 0, 0, 0]})" + "\n{" +
+                                                          cells + R"(, "moved": [1, 1, 0, 1]})" + "\n{" + cells +
+                                                          R"(, "moved": [1, 2, 0, 1]})" + "\n");
+  EXPECT_EQ(answers.status, 2);
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(answers.out);
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], lines[1]) << "without \"moved\" no cube has moved";
+  EXPECT_NE(lines[1].at("logits"), lines[2].at("logits"));
+  EXPECT_NE(lines[3].at("error").get<std::string>().find("0 or 1"), std::string::npos);
+  const Result swarm = run("swarm --model " + out + " --episodes 1");
+  EXPECT_EQ(swarm.status, 1);
+  EXPECT_NE(stderr_text().find("memory"), std::string::npos) << stderr_text();
+}
+
 // With --select-every the run's model/ is the best validated policy: stdout names its update, and
 // selection.json lists the validations.
 TEST(CliTrain, ModelSelectionWritesTheSelectedAndTheLastModel) {

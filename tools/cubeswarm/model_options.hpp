@@ -1,5 +1,5 @@
 #pragma once
-// The --family/--kernel/--channels/--variant options shared by init-model and train.
+// The --family/--kernel/--channels/--variant/--memory options shared by init-model and train.
 #include <sstream>
 #include <string>
 #include <vector>
@@ -9,14 +9,16 @@
 
 namespace cubeswarm::cli {
 
-/// The four options, showing `defaults` in --help (an empty family or channel list: no default).
+/// The five options, showing `defaults` in --help (an empty family or channel list: no default).
 inline std::vector<Option> model_options(const gnn::ModelConfig& defaults) {
   std::ostringstream channels;
   for (std::size_t i = 0; i < defaults.channels.size(); ++i) channels << (i ? "," : "") << defaults.channels[i];
   return {{"family", "cnn|rot|mr", "weight tying: none, 90° rotation orbits, mirror-alternating (k >= 5)", defaults.family},
           {"kernel", "K", "odd stencil width of the k×k layers", std::to_string(defaults.kernel)},
           {"channels", "1,C1,...,CL,COUT", "channel layout: L k×k layers then one 1×1 layer", channels.str()},
-          {"variant", "exact|paper", "mr pair-layer formula (paper: the paper's literal form)", defaults.variant}};
+          {"variant", "exact|paper", "mr pair-layer formula (paper: the paper's literal form)", defaults.variant},
+          {"memory", "none|moved", "what each cube remembers of its episode, as a second input (moved: whether it has "
+           "moved; channels then start with 2)", defaults.memory}};
 }
 
 /// `base` with the options given on the command line applied, then validated. An empty family or
@@ -29,6 +31,12 @@ inline gnn::ModelConfig model_config_from_args(const ArgParser& args, gnn::Model
     base.channels.assign(channels.begin(), channels.end());
   }
   if (args.has("variant")) base.variant = args.get("variant");
+  if (args.has("memory")) {
+    base.memory = args.get("memory");
+    // The default layout follows the inputs; a layout given on the command line must say them itself.
+    if (!args.has("channels") && !base.channels.empty() && (base.memory == "none" || base.memory == "moved"))
+      base.channels.front() = base.input_channels();
+  }
   if (base.family.empty()) throw UsageError("option --family is required (see --help)");
   if (base.channels.empty()) throw UsageError("option --channels is required (see --help)");
   try {
