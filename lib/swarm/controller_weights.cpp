@@ -82,7 +82,7 @@ std::size_t ControllerWeights::parameter_floats() const {
 void ControllerWeights::validate() const {
   if (family != "cnn" && family != "rot" && family != "mr") throw std::invalid_argument("controller weights: unknown family '" + family + "'");
   if (layers.empty()) throw std::invalid_argument("controller weights: no layers");
-  int channels = 1;
+  int channels = memory() ? 2 : 1;  // presence, and with memory whether the cube has moved
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const ControllerLayer& layer = layers[l];
     const std::string where = "controller weights: layer " + std::to_string(l) + ": ";

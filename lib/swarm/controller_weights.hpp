@@ -44,6 +44,9 @@ struct ControllerWeights {
   Eigen::Vector2f head_bias;   ///< cnn/rot: (p_ccw, p_cw); mr: (p, p)
 
   bool blocks() const { return family == "mr"; }  ///< two channel blocks x, y
+  /// A network with memory (gnn ModelConfig memory "moved"): its first layer reads two inputs per cube,
+  /// presence and whether the cube has moved in this episode.
+  bool memory() const { return !layers.empty() && layers.front().inputs == 2; }
   /// Receptive-field radius Σ_l k_l/2 (SPEC §5).
   int receptive_radius() const;
   /// Floats held (matrices, biases, head).

@@ -23,7 +23,8 @@ CubeController::CubeController(const ControllerWeights& weights, int id, int win
 }
 
 int CubeController::input_width(int layer) const {
-  return layer == 0 ? 1 : (weights_->blocks() ? 2 : 1) * weights_->layers[std::size_t(layer)].inputs;
+  // Layer 0 reads presence from the map; what arrives by message is the cubes' memory, if any.
+  return layer == 0 ? weights_->layers.front().inputs - 1 : (weights_->blocks() ? 2 : 1) * weights_->layers[std::size_t(layer)].inputs;
 }
 
 int CubeController::slot(graph::Cell o) const {
@@ -121,7 +122,8 @@ void CubeController::receive(Message m, int face) {
 
 void CubeController::send_inputs_of(int layer) {
   const int radius = weights_->layers[std::size_t(layer)].radius();
-  const std::vector<float>& mine = own_[std::size_t(layer - 1)];
+  const std::vector<float> remembered{moved_at_ > 0 ? 1.0f : 0.0f};  // layer 0's input beside presence
+  const std::vector<float>& mine = layer == 0 ? remembered : own_[std::size_t(layer - 1)];
   // The cube's own input slot is filled directly; the others arrive by message.
   const std::size_t width = std::size_t(input_width(layer));
   std::copy(mine.begin(), mine.end(), inputs_[std::size_t(layer)].begin() + std::ptrdiff_t(std::size_t(slot({0, 0})) * width));
@@ -155,9 +157,13 @@ void CubeController::compute_layer(int l) {
   for (int r = 0; r < k; ++r)
     for (int c = 0; c < k; ++c) {
       const int o = r * k + c, dx = c - h, dy = h - r;
-      if (l == 0) {  // occupancy input (one block): split's y block reads the mirrored offset
-        gathered_(o, 0) = occupied(dx, dy) ? 1.0f : 0.0f;
-        if (blocks) gathered_(o, 1) = occupied(-dx, dy) ? 1.0f : 0.0f;
+      if (l == 0) {  // presence (and memory) input, one block: split's y block reads the mirrored offset
+        for (int b = 0; b < (blocks ? 2 : 1); ++b) {
+          const int x = b == 0 ? dx : -dx;
+          if (!occupied(x, dy)) continue;
+          gathered_(o * in, b) = 1.0f;
+          if (in == 2) gathered_(o * in + 1, b) = stored[std::size_t(slot({x, dy})) * per_offset];
+        }
         continue;
       }
       if (!blocks) {

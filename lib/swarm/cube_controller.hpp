@@ -88,9 +88,10 @@ class CubeController {
   void begin_decision(const std::array<bool, 4>& contacts);
   /// Sends this cube's beacon; relays others' while they have crossed fewer than `ttl` faces.
   void start_discovery(int ttl);
-  /// Sends the outputs of layer `layer − 1` to every known cube within layer `layer`'s stencil radius.
+  /// Sends the outputs of layer `layer − 1` to every known cube within layer `layer`'s stencil radius
+  /// (layer 0, for a network with memory: whether this cube has moved in the episode).
   void send_inputs_of(int layer);
-  /// Computes layer `layer` from what arrived (layer 0 from the map's occupancy).
+  /// Computes layer `layer` from what arrived (layer 0 from the map's occupancy and the memory heard).
   void compute_layer(int layer);
   /// Heads and the local legality check; returns the cube's vote.
   Vote decide_candidate();

@@ -53,16 +53,15 @@ ControllerWeights convert_export(const nlohmann::json& j) {
     throw std::invalid_argument("not a cubeswarm-dense-v1 export (\"format\" missing or different)");
   if (const std::string swarm = j.value("swarm", std::string("pivot2d")); swarm != "pivot2d")
     throw std::invalid_argument("export is for swarm '" + swarm + "': the cube controller runs pivot2d models only");
-  if (j.contains("memory"))
-    throw std::invalid_argument("export has memory " + j["memory"].dump() +
-                                ": the cube controller gives each cube one input, its presence, and does not carry memory yet");
+  const std::string memory = j.value("memory", "none");
+  if (memory != "none" && memory != "moved") throw std::invalid_argument("export: unknown memory \"" + memory + "\"");
   ControllerWeights w;
   w.family = field(j, "family", "export").get<std::string>();
   w.paper_variant = j.value("variant", "exact") == "paper";
   const bool mr = w.family == "mr";
   const nlohmann::json& layers = field(j, "layers", "export");
   if (!layers.is_array() || layers.empty()) throw std::invalid_argument("export: \"layers\" must be a non-empty array");
-  int channels = 1;
+  int channels = memory == "moved" ? 2 : 1;  // the first layer's inputs: presence (and whether the cube moved)
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const std::string where = "layers[" + std::to_string(l) + "]";
     const nlohmann::json& src = layers[l];

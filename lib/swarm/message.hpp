@@ -25,7 +25,7 @@ struct Message {
   int destination = -1;        ///< −1: for the face neighbour only (floods)
   int hops = 0;                ///< faces crossed so far
   graph::Cell displacement{};  ///< beacon: holder − origin; unicast: origin − destination
-  int layer = 0;               ///< activation: index of the layer whose outputs these are
+  int layer = 0;               ///< activation: index of the layer whose outputs these are (−1: the origin's memory)
   float score = 0;             ///< score, consensus: the best legal logit
   int action = -1;             ///< score, consensus: its action (cube·2 + direction), −1: none
   int moved_at = -1;           ///< score, consensus, with stale ties: the vote's Vote::moved_at (−1: not sent)

@@ -110,7 +110,7 @@ Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
     for (int i = 0; i < n; ++i) decision.missed_neighbours += cubes_within(ensemble, i, window_) - cubes_[std::size_t(i)].known_within(window_);
 
   for (std::size_t l = 0; l < weights_.layers.size(); ++l) {
-    if (l > 0) {
+    if (l > 0 || weights_.memory()) {
       for (CubeController& cube : cubes_) cube.send_inputs_of(int(l));
       links_.run_until_quiet(ensemble, cubes_, traffic);
     }

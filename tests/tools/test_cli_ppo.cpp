@@ -129,8 +129,8 @@ TEST(CliTrain, EndLoopsAndTheWeightAverageReachTheRun) {
     EXPECT_NE(header.find(column), std::string::npos) << column;
 }
 
-// A model with memory trains, takes the same moves on both paths of eval, answers policy queries with
-// and without "moved", and the swarm runtime, which does not carry memory, refuses it saying why.
+// A model with memory trains, takes the same moves on both paths of eval and in the swarm, and answers
+// policy queries with and without "moved".
 TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
   const std::string root = fs::path(trained_dir()).parent_path().string(), out = root + "/memory";
   const Result r = run("train --config " + root + "/config.json --memory moved --end-loops on --out " + out + " --quiet");
@@ -157,9 +157,13 @@ TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
   EXPECT_EQ(lines[0], lines[1]) << "without \"moved\" no cube has moved";
   EXPECT_NE(lines[1].at("logits"), lines[2].at("logits"));
   EXPECT_NE(lines[3].at("error").get<std::string>().find("0 or 1"), std::string::npos);
-  const Result swarm = run("swarm --model " + out + " --episodes 1");
-  EXPECT_EQ(swarm.status, 1);
-  EXPECT_NE(stderr_text().find("memory"), std::string::npos) << stderr_text();
+  // Each cube of the swarm remembers whether it has moved and tells the cubes within its first layer's
+  // radius: global voting takes eval's moves (without that message it takes none of them).
+  const Result swarm = run("swarm --model " + out + " --episodes 6 --compare-eval");
+  ASSERT_EQ(swarm.status, 0) << stderr_text();
+  const nlohmann::json compared = nlohmann::json::parse(swarm.out).at("compare_eval");
+  EXPECT_EQ(compared.at("identical"), 6) << compared.dump();
+  EXPECT_GT(compared.at("moves_compared"), 6);
 }
 
 // With --select-every the run's model/ is the best validated policy: stdout names its update, and
