@@ -4,7 +4,8 @@
 each move with its probability, the runner-up's, and the admissible lower bound, until the episode
 reaches the target, returns to a configuration it had (the loop, with its length and the cubes that made
 it), or runs out of steps. A move tied with others (logits within 1e-5, the ties `eval --ties` breaks)
-is marked with their number.
+is marked with their number. For a model with memory (model.json "memory": "moved") the policy is told
+which cubes have moved, and a loop is a return with as many cubes moved (as eval has it).
 
 usage: scripts/trace_greedy.py MODEL_DIR START.jsonl TARGET [STEPS] [RADIUS] [LOOP.jsonl]
   START.jsonl: one line {"cells": [[x, y], ...]} (e.g. a start of `eval --out F --write-starts`); TARGET
@@ -26,8 +27,8 @@ def server(*args):
     return subprocess.Popen([binary, *args], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
 
 
-def ask(process, cells):
-    process.stdin.write(json.dumps({"cells": cells}) + "\n")
+def ask(process, cells, **fields):
+    process.stdin.write(json.dumps({"cells": cells, **fields}) + "\n")
     process.stdin.flush()
     answer = json.loads(process.stdout.readline())
     if "error" in answer:
@@ -39,11 +40,14 @@ policy, legal = server("policy", "--model", model), server("legal", "--radius", 
 bound, overlap = server("bound", "--target", target), server("overlap", "--target", target)
 with open(start_file) as f:
     cells = [list(c) for c in json.loads(f.readline())["cells"]]
+with open(os.path.join(model, "model.json")) as f:
+    memory = json.load(f).get("memory", "none") == "moved"
+moved = [0] * len(cells)
 seen = {}
 movers = []  # the cube of every move
 history = []  # every configuration, for LOOP.jsonl
 for t in range(steps):
-    key = tuple(sorted(map(tuple, cells)))
+    key = (tuple(sorted(map(tuple, cells))), sum(moved) if memory else 0)
     lower = ask(bound, cells)["lower_bound"]
     if lower == 0:
         print(f"{t}: reached the target")
@@ -60,7 +64,7 @@ for t in range(steps):
         break
     seen[key] = t
     history.append([list(c) for c in cells])
-    logits = ask(policy, cells)["logits"]
+    logits = ask(policy, cells, **({"moved": moved} if memory else {}))["logits"]
     moves = ask(legal, cells)["moves"]
     if not moves:
         print(f"{t}: stuck (no locally legal move)")
@@ -74,4 +78,5 @@ for t in range(steps):
     print(f"{t}: bound {lower}, overlap {ask(overlap, cells)['overlap']}: cube {i} {cells[i]} -> {[x, y]} "
           f"(p {p[0]:.2f}, next best {p[1]:.2f})" + (f", tied with {tied - 1}" if tied > 1 else ""))
     movers.append(i)
+    moved[i] = 1
     cells[i] = [x, y]
