@@ -187,6 +187,24 @@ TEST(VecEnv, ShapingReachesEveryEnvironmentAndSize) {
   }
 }
 
+// Steps a batch and its copy restored from a checkpoint with the same random legal actions for 200 steps:
+// the same configurations, moved flags and loops. Returns how many loops ended episodes.
+int expect_restored_batch_follows(VecEnv& v, VecEnv& restored, Rng& rng) {
+  int loops = 0;
+  for (int t = 0; t < 200; ++t) {
+    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+    v.step(actions);
+    restored.step(actions);
+    for (int e = 0; e < v.num_envs(); ++e) {
+      EXPECT_EQ(restored.loop_lengths()[e], v.loop_lengths()[e]) << "env " << e << " step " << t;
+      EXPECT_EQ(restored.ensemble(e).positions(), v.ensemble(e).positions()) << "env " << e << " step " << t;
+      EXPECT_EQ(restored.environment(e).moved(), v.environment(e).moved()) << "env " << e << " step " << t;
+      loops += restored.loop_lengths()[e] > 0;
+    }
+  }
+  return loops;
+}
+
 // With an OnRevisit rule, an episode ends exactly when it returns to a configuration of its own (cube for
 // cube, checked against a map of every configuration the episode had to the move it came at), truncated
 // or terminated as the rule says, with the loop's length and counted as looped, never as a success; a
@@ -235,18 +253,7 @@ void expect_episodes_end_at_their_first_return(OnRevisit rule) {
   VecEnv restored(builtin_target("line"), envs, 1);
   restored.set_on_revisit(rule);
   restored.load_state(v.save_state());
-  int restored_loops = 0;
-  for (int t = 0; t < 200; ++t) {
-    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
-    v.step(actions);
-    restored.step(actions);
-    for (int e = 0; e < envs; ++e) {
-      ASSERT_EQ(restored.loop_lengths()[e], v.loop_lengths()[e]) << "env " << e << " step " << t;
-      ASSERT_EQ(restored.ensemble(e).positions(), v.ensemble(e).positions()) << "env " << e << " step " << t;
-      restored_loops += restored.loop_lengths()[e] > 0;
-    }
-  }
-  EXPECT_GT(restored_loops, 5);
+  EXPECT_GT(expect_restored_batch_follows(v, restored, rng), 5);
   // kContinue (the default), the same walk never ends an episode early.
   VecEnv plain(builtin_target("line"), envs, 21);
   plain.reset();
@@ -311,16 +318,7 @@ TEST(VecEnv, LoopsWithMemoryRepeatTheMovedCubesToo) {
   VecEnv restored(builtin_target("line"), envs, 1);
   restored.set_on_revisit(OnRevisit::kTerminate, true);
   restored.load_state(v.save_state());
-  for (int e = 0; e < envs; ++e) ASSERT_EQ(restored.environment(e).moved(), v.environment(e).moved());
-  for (int t = 0; t < 200; ++t) {
-    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
-    v.step(actions);
-    restored.step(actions);
-    for (int e = 0; e < envs; ++e) {
-      ASSERT_EQ(restored.loop_lengths()[e], v.loop_lengths()[e]) << "env " << e << " step " << t;
-      ASSERT_EQ(restored.environment(e).moved(), v.environment(e).moved()) << "env " << e << " step " << t;
-    }
-  }
+  EXPECT_GT(expect_restored_batch_follows(v, restored, rng), 5);
 }
 
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {

@@ -164,6 +164,29 @@ TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
 
 // The incremental path (one episode at a time, LocalInference) takes the batched path's decisions:
 // the same moves, outcomes and paths from the same starts, for random-growth starts too (no near-ties).
+// Runs `config` on the batched and on the incremental path, expects the same episodes move for move,
+// and returns the batched path's summary.
+EvalSummary expect_both_paths_agree(gnn::PolicyNetImpl& net, const env::Target& target, EvalConfig config) {
+  config.incremental = false;
+  const EvalSummary batched = evaluate(net, target, config);
+  config.incremental = true;
+  const EvalSummary incremental = evaluate(net, target, config);
+  for (int i = 0; i < config.episodes; ++i) {
+    const EpisodeResult &b = batched.results[i], &c = incremental.results[i];
+    EXPECT_EQ(c.path, b.path) << "episode " << i;
+    EXPECT_EQ(c.success, b.success);
+    EXPECT_EQ(c.looped, b.looped);
+    EXPECT_EQ(c.stuck, b.stuck);
+  }
+  return batched;
+}
+
+long long total_moves(const EvalSummary& summary) {
+  long long moves = 0;
+  for (const EpisodeResult& r : summary.results) moves += r.moves;
+  return moves;
+}
+
 TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
   const env::Target target = env::resolve_target("line:14");
   // Untied weights: a rotation-tied network gives symmetric cubes exactly equal logits, whose tie the
@@ -179,21 +202,9 @@ TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
   config.max_steps = 200;
   for (const env::StartDistribution& start : {env::StartDistribution::perturbed(4), env::StartDistribution::random_growth()}) {
     config.start = start;
-    config.incremental = false;
-    const EvalSummary batched = evaluate(*net, target, config);
-    config.incremental = true;
-    const EvalSummary incremental = evaluate(*net, target, config);
-    long long moves = 0;
-    for (int i = 0; i < config.episodes; ++i) {
-      const EpisodeResult &b = batched.results[i], &c = incremental.results[i];
-      EXPECT_EQ(c.path, b.path) << "episode " << i;
-      EXPECT_EQ(c.success, b.success);
-      EXPECT_EQ(c.looped, b.looped);
-      EXPECT_EQ(c.stuck, b.stuck);
-      moves += c.moves;
-    }
-    EXPECT_GT(moves, 2 * config.episodes) << "the episodes moved";
+    EXPECT_GT(total_moves(expect_both_paths_agree(*net, target, config)), 2 * config.episodes) << "the episodes moved";
   }
+  config.incremental = true;
   config.mode = ActionMode::kSample;
   EXPECT_THROW(evaluate(*net, target, config), std::invalid_argument);
 }
@@ -313,15 +324,8 @@ TEST(Evaluate, MemoryModelsTakeTheSameMovesInBothPathsAndLoopWithTheSameCubesMov
   config.max_steps = 300;
   config.end_loops = true;
   config.record_paths = true;
-  const EvalSummary batched = evaluate(*net, target, config);
-  config.incremental = true;
-  const EvalSummary incremental = evaluate(*net, target, config);
-  long long moves = 0;
-  for (int i = 0; i < config.episodes; ++i) {
-    EXPECT_EQ(incremental.results[i].path, batched.results[i].path) << "episode " << i;
-    moves += batched.results[i].moves;
-  }
-  EXPECT_GT(moves, 2 * config.episodes) << "the episodes moved";
+  const EvalSummary batched = expect_both_paths_agree(*net, target, config);
+  EXPECT_GT(total_moves(batched), 2 * config.episodes) << "the episodes moved";
   ASSERT_GT(batched.looped_episodes, 0);
   int configuration_only = 0;  // returns to a configuration with other cubes moved: not loops
   for (const EpisodeResult& r : batched.results) {
