@@ -75,6 +75,9 @@ class Environment {
   /// two moments of one episode apart exactly when the sets differ (the loop checks use it).
   const std::vector<std::uint8_t>& moved() const { return moved_; }
   int moved_cubes() const { return moved_cubes_; }
+  /// The salt of VisitedConfigurations::visit for a policy that reads the moved flags: equal exactly
+  /// when the moved sets of two moments of this episode are.
+  std::uint64_t moved_salt() const { return 0x9E3779B97F4A7C15ull * std::uint64_t(moved_cubes_); }
   int max_steps() const { return max_steps_; }  ///< this episode's step limit
   bool terminated() const { return env::terminates(overlap(), num_cubes()); }
   bool truncated() const { return env::truncates(overlap(), num_cubes(), steps_, max_steps_); }

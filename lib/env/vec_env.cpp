@@ -42,7 +42,7 @@ void VecEnv::set_on_revisit(OnRevisit rule, bool memory) {
   loops_see_memory_ = memory;
 }
 
-std::uint64_t VecEnv::loop_salt(int e) const { return loops_see_memory_ ? std::uint64_t(envs_[e].moved_cubes()) : 0; }
+std::uint64_t VecEnv::loop_salt(int e) const { return loops_see_memory_ ? envs_[e].moved_salt() : 0; }
 
 void VecEnv::set_start_distribution(StartDistribution start) {
   start.validate();

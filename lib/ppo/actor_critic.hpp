@@ -20,7 +20,8 @@ struct ActorCritic {
   /// `memory`: the cubes' moved flags, one entry per ensemble; read only by a network with memory.
   gnn::PolicyOutput evaluate(const std::vector<const graph::Ensemble*>& ensembles, gnn::GraphBatch& batch,
                              const gnn::CubeMemory& memory = {}) {
-    const gnn::CubeMemory& read = net->config().reads_memory() ? memory : gnn::CubeMemory{};
+    static const gnn::CubeMemory none;
+    const gnn::CubeMemory& read = net->config().reads_memory() ? memory : none;
     batch = gnn::make_batch(ensembles, net->config().kernel, net->config().lattice(), read);
     return dense ? gnn::dense_forward(*net, ensembles, {}, read) : net->forward(batch);
   }

@@ -113,7 +113,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   // choices depend on (stale ties: the order of last moves; memory: which cubes have moved, told apart
   // by their number since the set only grows).
   auto loop_salt = [&](int i) {
-    return (stale ? recency[i].order_hash() : 0) ^ (memory ? 0x9E3779B97F4A7C15ull * std::uint64_t(episodes[i].moved_cubes()) : 0);
+    return (stale ? recency[i].order_hash() : 0) ^ (memory ? episodes[i].moved_salt() : 0);
   };
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;

@@ -34,7 +34,7 @@ inline gnn::ModelConfig model_config_from_args(const ArgParser& args, gnn::Model
   if (args.has("memory")) {
     base.memory = args.get("memory");
     // The default layout follows the inputs; a layout given on the command line must say them itself.
-    if (!args.has("channels") && !base.channels.empty() && (base.memory == "none" || base.memory == "moved"))
+    if (!args.has("channels") && !base.channels.empty())
       base.channels.front() = base.input_channels();
   }
   if (base.family.empty()) throw UsageError("option --family is required (see --help)");
