@@ -30,13 +30,45 @@ std::pair<torch::Tensor, torch::Tensor> stacked_kernel(const DenseLayer& layer, 
 
 struct Images {
   torch::Tensor mask;    // [B, 1, H, W] or [B, 1, D, H, W]
-  torch::Tensor input;   // h^0: the mask, or with memory [mask, moved] ([B, 2, H, W] or [B, 2, D, H, W])
+  torch::Tensor input;   // h^0: the mask, then with memory the moved flags, then with runs one image per axis
   torch::Tensor pixels;  // [num_cubes] flat index ((b*D + depth)*H + row)*W + col of each cube (D = 1 in 2D)
   torch::Tensor sizes;   // [B]
 };
 
+// The straight runs on the occupancy images m ([B·D·H·W], D = 1 in 2D), counted along the image's lines
+// (independently of graph::straight_runs, which the graph path uses): per cube pixel its runs along the
+// `dimension` axes, longest first, over its image's cube count; `dimension` images of 0 elsewhere.
+torch::Tensor run_images(const double* m, std::int64_t batch, std::int64_t depth, std::int64_t height,
+                         std::int64_t width, int dimension, const std::vector<double>& cube_counts) {
+  const std::int64_t pixels = batch * depth * height * width;
+  std::vector<std::int32_t> lengths(std::size_t(pixels * dimension), 0);
+  const std::int64_t extents[3] = {width, height, depth}, strides[3] = {1, width, width * height};
+  for (int a = 0; a < dimension; ++a)
+    for (std::int64_t p = 0; p < pixels; ++p) {
+      const bool line_start = (p / strides[a]) % extents[a] == 0;  // first pixel of its line along axis a
+      if (!line_start) continue;
+      for (std::int64_t k = 0; k < extents[a];) {
+        std::int64_t end = k;
+        while (end < extents[a] && m[p + end * strides[a]] > 0) ++end;
+        for (std::int64_t j = k; j < end; ++j) lengths[std::size_t((p + j * strides[a]) * dimension + a)] = std::int32_t(end - k);
+        k = end == k ? k + 1 : end;
+      }
+    }
+  torch::Tensor out = torch::zeros({batch, dimension, depth * height * width}, torch::kDouble);
+  double* o = out.data_ptr<double>();
+  const std::int64_t per_image = depth * height * width;
+  for (std::int64_t p = 0; p < pixels; ++p) {
+    if (m[p] == 0) continue;
+    std::vector<std::int32_t> runs(lengths.begin() + p * dimension, lengths.begin() + (p + 1) * dimension);
+    std::sort(runs.rbegin(), runs.rend());
+    const std::int64_t g = p / per_image;
+    for (int a = 0; a < dimension; ++a) o[(g * dimension + a) * per_image + p % per_image] = runs[std::size_t(a)] / cube_counts[std::size_t(g)];
+  }
+  return out;
+}
+
 Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid, int dimension,
-                 const torch::TensorOptions& options, const CubeMemory& memory) {
+                 const torch::TensorOptions& options, const CubeMemory& memory, bool runs) {
   if (!memory.empty() && memory.size() != ensembles.size())
     throw std::invalid_argument("dense reference: memory for " + std::to_string(memory.size()) + " ensembles, " +
                                 std::to_string(ensembles.size()) + " given");
@@ -88,6 +120,14 @@ Images rasterise(const std::vector<const graph::Ensemble*>& ensembles, DenseGrid
       for (int i = 0; i < ensembles[g]->size(); ++i) out[*at++] = memory[g][i];
     images.input = torch::cat({images.mask, moved.to(options.dtype()).view_as(images.mask)}, 1);
   }
+  if (runs) {
+    std::vector<double> counts;
+    for (const graph::Ensemble* e : ensembles) counts.push_back(double(e->size()));
+    std::vector<std::int64_t> shape = images.mask.sizes().vec();
+    shape[1] = dimension;
+    const torch::Tensor run = run_images(m, batch, depth, height, width, dimension, counts).view(shape);
+    images.input = torch::cat({images.input, run.to(options.dtype())}, 1);
+  }
   return images;
 }
 
@@ -133,6 +173,7 @@ DenseModel dense_model(const PolicyNetImpl& net) {
   model.kernel = net.config().kernel;
   model.dimension = net.config().dimension;
   model.actions = net.config().actions;
+  model.runs = net.config().runs;
   for (const StencilConv& layer : net.layers()) model.layers.push_back(dense_layer(*layer));
   model.policy_weight = net.action_weight.t();
   model.policy_bias = net.action_bias;
@@ -144,7 +185,7 @@ DenseModel dense_model(const PolicyNetImpl& net) {
 PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::Ensemble*>& ensembles,
                        DenseGrid grid, const CubeMemory& memory) {
   if (ensembles.empty()) throw std::invalid_argument("dense_run: no ensembles");
-  const Images images = rasterise(ensembles, grid, model.dimension, model.value_weight.options(), memory);
+  const Images images = rasterise(ensembles, grid, model.dimension, model.value_weight.options(), memory, model.runs);
   const StackedModel stacked = stacked_model(model);
   const torch::Tensor h = run_layers(stacked.layers, images);
   // The heads are 1×1 convolutions: per pixel, a matrix product with the channels.
@@ -159,9 +200,9 @@ PolicyOutput dense_run(const DenseModel& model, const std::vector<const graph::E
 
 torch::Tensor dense_features(const std::vector<DenseLayer>& layers, const std::string& variant, int dimension,
                              const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid,
-                             const CubeMemory& memory) {
+                             const CubeMemory& memory, bool runs) {
   if (ensembles.empty() || layers.empty()) throw std::invalid_argument("dense_features: no ensembles or no layers");
-  const Images images = rasterise(ensembles, grid, dimension, layers.front().bias.options(), memory);
+  const Images images = rasterise(ensembles, grid, dimension, layers.front().bias.options(), memory, runs);
   std::vector<std::pair<torch::Tensor, torch::Tensor>> stacked;
   for (const DenseLayer& layer : layers) stacked.push_back(stacked_kernel(layer, variant));
   return at_cubes(run_layers(stacked, images), images);

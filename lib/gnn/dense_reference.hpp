@@ -27,6 +27,7 @@ struct DenseModel {
   int kernel = 3;
   int dimension = 2;             // 3: conv3d kernels [C_out, C_in, k, k, k], entry [o][i][d][r][c] at dz = k/2 - d
   int actions = 2;               // per cube: the swarm's (pivot2d 2; rot and mr only 2)
+  bool runs = false;             // inputs: the run images follow the mask (and the moved flags): ModelConfig::runs
   std::vector<DenseLayer> layers;
   at::Tensor policy_weight;  // [K, C]: one row per action (pivot2d: ccw, cw) for cnn/rot, rows (R0, R1) for mr
   at::Tensor policy_bias;    // [K] for cnn/rot, [1] for mr
@@ -60,10 +61,12 @@ struct DenseGrid {
 /// conv3d on voxel grids [B, 1, D, H, W] (depth 0 = largest z).
 torch::Tensor dense_features(const std::vector<DenseLayer>& layers, const std::string& variant, int dimension,
                              const std::vector<const graph::Ensemble*>& ensembles, DenseGrid grid = {},
-                             const CubeMemory& memory = {});
+                             const CubeMemory& memory = {}, bool runs = false);
 
 /// Runs `model` on images of the ensembles: input = occupancy image m ([B, 1, H, W], row 0 = largest y;
-/// for a network with memory [m, moved] ([B, 2, H, W]), moved = the cubes' flags at their pixels, 0 elsewhere),
+/// for a network with memory [m, moved] ([B, 2, H, W]), moved = the cubes' flags at their pixels, 0 elsewhere;
+/// with model.runs d more images: at each cube pixel its straight runs counted along the image's rows
+/// and columns, longest first, over N, 0 elsewhere),
 ///   layer: h' = m ⊙ ReLU(conv2d(h, K, bias, padding k/2)) with, for the mr kinds, blocks stacked as
 ///   channels [x; y]:  split K = [W; M(W)],  pair K = ½[[W0, W1]; [M(W1), M(W0)]] (paper: [[W0, W1]; [W1, W0]]),
 ///   M = flip of the kernel columns (dx -> -dx), bias [b; b];

@@ -7,6 +7,8 @@
 
 #include "gnn/dense_reference.hpp"
 #include "gnn/policy_net.hpp"
+#include "graph/stencil.hpp"
+#include "graph/straight_runs.hpp"
 
 namespace cubeswarm::gnn {
 namespace {
@@ -18,7 +20,9 @@ std::vector<float> to_floats(const torch::Tensor& t) {
 
 }  // namespace
 
-LocalInference::LocalInference(const PolicyNetImpl& net) {
+LocalInference::LocalInference(const PolicyNetImpl& net)
+    : reads_memory_(net.config().reads_memory()), reads_runs_(net.config().runs) {
+  if (net.config().dimension != 2) throw std::invalid_argument("LocalInference: square-lattice networks only");
   torch::NoGradGuard no_grad;
   const StackedModel model = stacked_model(dense_model(net));
   for (const auto& [kernel, bias] : model.layers) {
@@ -46,11 +50,8 @@ void LocalInference::evaluate(const graph::Ensemble& ensemble, std::size_t l, co
       for (int c = 0; c < layer.kernel; ++c) {
         const int other = ensemble.cube_at({at.x + c - half, at.y + half - r});
         if (other == graph::kNoCube) continue;
-        float* slot = row + std::size_t(r * layer.kernel + c) * layer.inputs;
-        if (l == 0) {  // the input: 1 per cube, then its memory
-          slot[0] = 1.0f;
-          if (layer.inputs == 2) slot[1] = float(memory_[other]);
-        } else std::copy_n(&activations_[l - 1][std::size_t(other) * layer.inputs], layer.inputs, slot);
+        const std::vector<float>& in = l == 0 ? inputs_ : activations_[l - 1];
+        std::copy_n(&in[std::size_t(other) * layer.inputs], layer.inputs, row + std::size_t(r * layer.kernel + c) * layer.inputs);
       }
   }
   const torch::Tensor in = torch::from_blob(gathered_.data(), {rows, width});
@@ -75,9 +76,32 @@ void LocalInference::evaluate_heads(int cube) {
 }
 
 void LocalInference::use_memory(const std::uint8_t* memory) {
-  if (layers_.front().inputs > 1 && !memory)
+  if (reads_memory_ && !memory)
     throw std::invalid_argument("LocalInference: the network reads what each cube remembers; no memory given");
   memory_ = memory;
+}
+
+void LocalInference::set_inputs(int n, int cube) {
+  float* in = &inputs_[std::size_t(cube) * layers_.front().inputs];
+  *in++ = 1.0f;
+  if (reads_memory_) *in++ = float(memory_[cube]);
+  if (reads_runs_) {
+    const std::int32_t x = run_lengths_[2 * std::size_t(cube)], y = run_lengths_[2 * std::size_t(cube) + 1];
+    *in++ = float(double(std::max(x, y)) / n);
+    *in = float(double(std::min(x, y)) / n);
+  }
+}
+
+void LocalInference::recount_line(const graph::Ensemble& ensemble, graph::Cell cell, int axis) {
+  if (ensemble.cube_at(cell) == graph::kNoCube) return;
+  const graph::Cell step = axis == 0 ? graph::Cell{1, 0} : graph::Cell{0, 1};
+  graph::Cell first = cell;
+  while (ensemble.cube_at(first - step) != graph::kNoCube) first = first - step;
+  const std::size_t begin = changed_inputs_.size();
+  for (graph::Cell c = first; ensemble.cube_at(c) != graph::kNoCube; c = c + step)
+    changed_inputs_.push_back(ensemble.cube_at(c));
+  const std::int32_t length = std::int32_t(changed_inputs_.size() - begin);
+  for (std::size_t k = begin; k < changed_inputs_.size(); ++k) run_lengths_[2 * std::size_t(changed_inputs_[k]) + axis] = length;
 }
 
 void LocalInference::reset(const graph::Ensemble& ensemble, const std::uint8_t* memory) {
@@ -87,6 +111,12 @@ void LocalInference::reset(const graph::Ensemble& ensemble, const std::uint8_t* 
   activations_.resize(layers_.size());
   all_.resize(n);
   for (int i = 0; i < n; ++i) all_[i] = i;
+  if (reads_runs_) {
+    const graph::Stencil faces = graph::build_stencil(ensemble, 3);
+    run_lengths_ = graph::straight_runs(faces.index.data(), n, 3, graph::Lattice::square());
+  }
+  inputs_.assign(std::size_t(n) * layers_.front().inputs, 0.0f);
+  for (int i = 0; i < n; ++i) set_inputs(n, i);
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     activations_[l].assign(std::size_t(n) * layers_[l].outputs, 0);
     evaluate(ensemble, l, all_);
@@ -101,11 +131,11 @@ void LocalInference::reset(const graph::Ensemble& ensemble, const std::uint8_t* 
   stamp_.assign(n, 0);
 }
 
-const std::vector<int>& LocalInference::cubes_near(const graph::Ensemble& ensemble, graph::Cell a, graph::Cell b,
+const std::vector<int>& LocalInference::cubes_near(const graph::Ensemble& ensemble, const std::vector<graph::Cell>& centres,
                                                    int reach) {
   ++stamp_counter_;
   near_.clear();
-  for (graph::Cell centre : {a, b})
+  for (graph::Cell centre : centres)
     for (int dy = -reach; dy <= reach; ++dy)
       for (int dx = -reach; dx <= reach; ++dx) {
         const int cube = ensemble.cube_at({centre.x + dx, centre.y + dy});
@@ -118,11 +148,26 @@ void LocalInference::moved(const graph::Ensemble& ensemble, graph::Cell from, in
   use_memory(memory);
   evaluations_ = 0;
   const graph::Cell to = ensemble.position(cube);
+  // The inputs that changed: the moved cube's (its memory), and with runs those of the lines that the
+  // move broke (through the cells beside a) and joined (through b).
+  changed_inputs_.assign(1, cube);
+  if (reads_runs_)
+    for (int axis = 0; axis < 2; ++axis) {
+      const graph::Cell step = axis == 0 ? graph::Cell{1, 0} : graph::Cell{0, 1};
+      recount_line(ensemble, from + step, axis);
+      recount_line(ensemble, from - step, axis);
+      recount_line(ensemble, to, axis);
+    }
+  centres_.assign(1, from);
+  for (int i : changed_inputs_) {
+    set_inputs(ensemble.size(), i);
+    centres_.push_back(ensemble.position(i));
+  }
   const int channels = layers_.back().outputs;
   int reach = 0;
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     reach += layers_[l].kernel / 2;
-    const std::vector<int>& changed = cubes_near(ensemble, from, to, reach);
+    const std::vector<int>& changed = cubes_near(ensemble, centres_, reach);
     const bool last = l + 1 == layers_.size();
     if (last)
       for (int i : changed)

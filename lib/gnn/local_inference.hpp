@@ -6,6 +6,8 @@
 // induction only cubes within R_l = r_1 + … + r_l of a or b change at layer l (the moved cube is at b).
 // moved() recomputes exactly those, and the logits of the last set; the value's mean is kept as a sum
 // updated by differences. Cost per move O(R² · channels²), independent of N; reset() is O(N).
+// A network that reads runs (ModelConfig::runs) also sees the move change the inputs of every cube in the
+// lines through a and b: those lines' cubes are then centres too, O(L·R²) for lines of L cubes.
 #include <cstdint>
 #include <vector>
 
@@ -44,14 +46,24 @@ class LocalInference {
   void evaluate(const graph::Ensemble& ensemble, std::size_t l, const std::vector<int>& cubes);
   void evaluate_heads(int cube);
   void use_memory(const std::uint8_t* memory);  // checks that a network with memory gets it
-  // The cubes within Chebyshev distance `reach` of a or b, each once.
-  const std::vector<int>& cubes_near(const graph::Ensemble& ensemble, graph::Cell a, graph::Cell b, int reach);
+  // Cube i's h⁰ (presence, memory, runs over N) from memory_ and run_lengths_.
+  void set_inputs(int n, int cube);
+  // Recounts the line along `axis` through the cube at `cell` (none there: nothing) and adds its cubes
+  // to changed_inputs_.
+  void recount_line(const graph::Ensemble& ensemble, graph::Cell cell, int axis);
+  // The cubes within Chebyshev distance `reach` of any of `centres`, each once.
+  const std::vector<int>& cubes_near(const graph::Ensemble& ensemble, const std::vector<graph::Cell>& centres, int reach);
 
   std::vector<Layer> layers_;
   std::vector<float> head_weight_, head_bias_, value_weight_;  // [K][C], [K], [C] (K actions per cube)
   float value_bias_ = 0;
-  std::vector<std::vector<float>> activations_;  // per layer [N][outputs]; layer "−1" is [1] or [1, memory]
+  std::vector<std::vector<float>> activations_;  // per layer [N][outputs]
+  std::vector<float> inputs_;                    // h⁰: [N][first layer's inputs]
+  bool reads_memory_ = false, reads_runs_ = false;
   const std::uint8_t* memory_ = nullptr;
+  std::vector<std::int32_t> run_lengths_;        // [N][2]: along x, along y (graph::straight_runs)
+  std::vector<int> changed_inputs_;
+  std::vector<graph::Cell> centres_;
   std::vector<double> feature_sum_;              // Σ_i of the last layer's activations
   std::vector<float> logits_;
   std::vector<int> near_, stamp_, all_;

@@ -16,12 +16,20 @@ void ModelConfig::validate() const {
   if (channels.size() < 3)
     throw std::invalid_argument("channels must be [c0, c1, ..., cL, c_out] with at least one k×k layer, got " +
                                 std::to_string(channels.size()) + " entries");
+  if (dimension != 2 && dimension != 3)
+    throw std::invalid_argument("dimension must be 2 or 3, got " + std::to_string(dimension));
+  if (runs && kernel < 3)
+    throw std::invalid_argument("runs are read through the face neighbours of a k×k stencil: kernel must be >= 3, got " +
+                                std::to_string(kernel));
   if (memory != "none" && memory != "moved")
     throw std::invalid_argument("memory must be none or moved, got '" + memory + "'");
-  if (channels.front() != input_channels())
-    throw std::invalid_argument("channels must start with " + std::to_string(input_channels()) +
-                                (reads_memory() ? " (presence and the memory \"" + memory + "\")" : " (one input feature per cube)") +
-                                ", got " + std::to_string(channels.front()));
+  if (channels.front() != input_channels()) {
+    std::string inputs = "presence";
+    if (reads_memory()) inputs += ", the memory \"" + memory + "\"";
+    if (runs) inputs += ", " + std::to_string(dimension) + " runs";
+    throw std::invalid_argument("channels must start with " + std::to_string(input_channels()) + " (the inputs per cube: " +
+                                inputs + "), got " + std::to_string(channels.front()));
+  }
   for (std::size_t i = 0; i < channels.size(); ++i)
     if (channels[i] <= 0 || channels[i] > kMaxChannels)
       throw std::invalid_argument("channels[" + std::to_string(i) + "] must be in [1, " + std::to_string(kMaxChannels) +
@@ -29,8 +37,6 @@ void ModelConfig::validate() const {
   if (channels.size() > std::size_t(kMaxLayers) + 1)
     throw std::invalid_argument("at most " + std::to_string(kMaxLayers) + " layers, got " +
                                 std::to_string(channels.size() - 1));
-  if (dimension != 2 && dimension != 3)
-    throw std::invalid_argument("dimension must be 2 or 3, got " + std::to_string(dimension));
   std::int64_t dense_weights = 0;  // at most 64 terms below 2^16 · 2^16 · 15³: no overflow
   for (std::size_t i = 0; i + 1 < channels.size(); ++i)
     dense_weights += channels[i] * channels[i + 1] * (i + 2 < channels.size() ? lattice().stencil_width(kernel) : 1);
@@ -68,6 +74,7 @@ nlohmann::json ModelConfig::to_json() const {
   }
   if (dimension != 2) j["dimension"] = dimension;
   if (reads_memory()) j["memory"] = memory;
+  if (runs) j["runs"] = true;
   return j;
 }
 
@@ -104,6 +111,7 @@ ModelConfig ModelConfig::from_json(const nlohmann::json& j) {
     }
     if (j.contains("dimension")) config.dimension = within(j.at("dimension"), "dimension", 2, 3);
     if (j.contains("memory")) config.memory = j.at("memory").get<std::string>();
+    if (j.contains("runs")) config.runs = j.at("runs").get<bool>();
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("model config: ") + e.what());
   }

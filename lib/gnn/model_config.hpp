@@ -10,9 +10,18 @@
 
 namespace cubeswarm::gnn {
 
+/// What a cube reads as its input h⁰, in this order: its presence (always), its memory, its runs.
+struct CubeInputs {
+  bool moved = false;  // memory "moved"
+  bool runs = false;
+  /// Columns of h⁰ on a lattice of `dimension` (one run per axis).
+  std::int64_t channels(int dimension) const { return 1 + (moved ? 1 : 0) + (runs ? dimension : 0); }
+};
+
 /// `channels = [c0, c1, ..., cL, c_out]`: L k×k layers c0 -> c1 -> ... -> cL, then one 1×1 layer
 /// cL -> c_out (32 in the paper). c0 is the number of inputs per cube: 1 (the cube is there) and, with
-/// `memory` "moved", 2 (the second: 1 once the cube has moved in this episode, else 0). For `mr` every ci counts the channels of each of the two blocks
+/// `memory` "moved", 2 (the second: 1 once the cube has moved in this episode, else 0); `runs` adds one
+/// per axis (the straight runs through the cube, longest first, as fractions of N). For `mr` every ci counts the channels of each of the two blocks
 /// x and y (SPEC §5's parameter table). `variant` is "exact" (SPEC §5) or, for mr only, "paper"
 /// (the paper's literal y' = ½(W1 ⋆ x + W0 ⋆ y) + b, not mirror-equivariant for k×k pair layers).
 struct ModelConfig {
@@ -44,9 +53,17 @@ struct ModelConfig {
   /// logits once both look alike within its radius; the cube that just arrived has moved, the arm's
   /// original tip has not (docs/SCALING.md). Each cube knows this of itself, so the policy stays local.
   std::string memory = "none";
+  /// Whether each cube also reads the straight runs through it (graph/straight_runs.hpp): along every
+  /// axis the number of cubes in the unbroken line through it, sorted longest first (so that rotations
+  /// and mirrors keep them) and divided by N (so that they mean the same at every size). Unlike the
+  /// k×k view they reach as far as the lines do: the tip of the line being built and the tip of a short
+  /// arm differ in them at any N. A swarm counts them by messages along its lines (docs/swarm.md).
+  bool runs = false;
 
-  /// Inputs per cube: 1, plus 1 with memory "moved" (channels[0] must say the same).
-  std::int64_t input_channels() const { return memory == "moved" ? 2 : 1; }
+  /// Inputs per cube, in this order: presence (1), the memory (1 with "moved"), the runs (one per axis
+  /// with `runs`); channels[0] must say the same.
+  CubeInputs inputs() const { return {memory == "moved", runs}; }
+  std::int64_t input_channels() const { return inputs().channels(dimension); }
   bool reads_memory() const { return memory != "none"; }
 
   int num_kxk_layers() const { return int(channels.size()) - 2; }
@@ -57,7 +74,7 @@ struct ModelConfig {
   void validate() const;
 
   /// {"family", "kernel", "channels", "variant"}, plus "swarm" and "actions" unless pivot2d,
-  /// "dimension" unless 2 and "memory" unless none (so that earlier files stay as they were).
+  /// "dimension" unless 2, "memory" unless none and "runs" if set (so that earlier files stay as they were).
   nlohmann::json to_json() const;
   /// Parses and validates; throws std::invalid_argument naming the bad field.
   static ModelConfig from_json(const nlohmann::json& j);

@@ -232,6 +232,7 @@ nlohmann::json export_dense(const PolicyNetImpl& net) {
   }
   if (model.dimension != 2) exported["dimension"] = model.dimension;  // conv3d kernels [out][in][k][k][k]
   if (net.config().reads_memory()) exported["memory"] = net.config().memory;  // input channels [presence, moved]
+  if (net.config().runs) exported["runs"] = true;  // then one input channel per axis: the runs, longest first, over N
   return exported;
 }
 
@@ -242,12 +243,15 @@ DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
   if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
     throw std::invalid_argument(std::string("not a ") + kFormat + " file (\"format\" missing or different)");
   DenseModel model;
+  std::string memory;
   try {
     model.family = j.at("family").get<std::string>();
     model.kernel = small_int(j.at("kernel"), "kernel", 1, ModelConfig::kMaxKernel);
     model.variant = j.value("variant", "exact");
     model.actions = j.contains("actions") ? small_int(j["actions"], "actions", 1, ModelConfig::kMaxActions) : 2;
     model.dimension = j.contains("dimension") ? small_int(j["dimension"], "dimension", 2, 3) : 2;
+    memory = j.value("memory", "none");
+    model.runs = j.value("runs", false);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("dense model header: ") + e.what());
   }
@@ -258,7 +262,8 @@ DenseModel convert_export(const nlohmann::json& j, c10::ScalarType dtype) {
                                 std::to_string(model.actions));
   if (!j.contains("layers") || !j["layers"].is_array() || j["layers"].empty())
     throw std::invalid_argument("dense model: \"layers\" must be a non-empty array");
-  std::int64_t channels = 1;
+  if (memory != "none" && memory != "moved") throw std::invalid_argument("dense model: unknown memory '" + memory + "'");
+  std::int64_t channels = CubeInputs{memory == "moved", model.runs}.channels(model.dimension);
   for (std::size_t l = 0; l < j["layers"].size(); ++l) {
     const nlohmann::json& src = j["layers"][l];
     const std::string where = "layers[" + std::to_string(l) + "]";

@@ -24,7 +24,8 @@ PolicyNet load_model(const std::string& dir);
 
 /// The network in cubeswarm-dense-v1 (SPEC §5) plus "variant" (mr: which pair formula the kernels
 /// are composed with; readers that ignore it assume "exact") and, for a model with memory, "memory":
-/// "moved" (the first layer's input channels are then [presence, moved]).
+/// "moved" (the first layer's input channels are then [presence, moved]), and for a model that reads
+/// runs "runs": true (then d more input channels, the runs longest first over N: ModelConfig::runs).
 nlohmann::json export_dense(const PolicyNetImpl& net);
 /// Parses an export back into a DenseModel for dense_run. Throws std::invalid_argument naming the
 /// offending field (format, shapes, kinds).

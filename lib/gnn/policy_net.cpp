@@ -1,11 +1,14 @@
 #include "gnn/policy_net.hpp"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include <torch/torch.h>
+
+#include "graph/straight_runs.hpp"
 
 namespace cubeswarm::gnn {
 
@@ -22,18 +25,44 @@ std::vector<LayerSpec> layer_specs(const ModelConfig& config) {
   return specs;
 }
 
-torch::Tensor initial_features(std::int64_t inputs, const GraphBatch& batch, const torch::TensorOptions& options) {
-  const torch::Tensor present = torch::ones({batch.num_nodes(), 1}, options);
-  if (inputs == 1) return present;
-  if (!batch.moved.defined())
-    throw std::invalid_argument("the network reads what each cube remembers (memory \"moved\"); the batch carries no memory");
-  return torch::cat({present, batch.moved.to(options.dtype()).view({-1, 1})}, 1);
+torch::Tensor initial_features(const CubeInputs& inputs, const GraphBatch& batch, const torch::TensorOptions& options) {
+  const std::int64_t n = batch.num_nodes();
+  std::vector<torch::Tensor> columns{torch::ones({n, 1}, options)};
+  if (inputs.moved) {
+    if (!batch.moved.defined())
+      throw std::invalid_argument("the network reads what each cube remembers (memory \"moved\"); the batch carries no memory");
+    columns.push_back(batch.moved.to(options.dtype()).view({-1, 1}));
+  }
+  if (inputs.runs) {
+    const int d = batch.dimension;
+    const torch::Tensor neighbours = batch.neighbours.contiguous();
+    const std::vector<std::int32_t> runs =
+        graph::straight_runs(neighbours.data_ptr<std::int64_t>(), n, batch.kernel, batch.lattice());
+    torch::Tensor fractions = torch::empty({n, d}, torch::kDouble);
+    double* out = fractions.data_ptr<double>();
+    for (std::int64_t g = 0; g < batch.num_graphs(); ++g)
+      for (std::int64_t i = batch.graph_offsets[g]; i < batch.graph_offsets[g + 1]; ++i) {
+        std::int32_t sorted[3] = {0, 0, 0};
+        for (int a = 0; a < d; ++a) {  // insertion, longest first
+          const std::int32_t run = runs[std::size_t(i * d + a)];
+          int b = a;
+          for (; b > 0 && sorted[b - 1] < run; --b) sorted[b] = sorted[b - 1];
+          sorted[b] = run;
+        }
+        for (int a = 0; a < d; ++a) out[i * d + a] = double(sorted[a]) / double(batch.graph_size(g));
+      }
+    columns.push_back(fractions.to(options.dtype()));
+  }
+  return columns.size() == 1 ? columns.front() : torch::cat(columns, 1);
 }
 
 torch::Tensor extract_features(const std::vector<StencilConv>& layers, const GraphBatch& batch,
-                               const torch::TensorOptions& options) {
+                               const torch::TensorOptions& options, const CubeInputs& inputs) {
+  if (layers.front()->spec().in_channels != inputs.channels(batch.dimension))
+    throw std::invalid_argument("the first layer reads " + std::to_string(layers.front()->spec().in_channels) +
+                                " inputs per cube, the inputs named give " + std::to_string(inputs.channels(batch.dimension)));
   std::map<std::pair<Tying, int>, GatherTable> tables;
-  torch::Tensor h = initial_features(layers.front()->spec().in_channels, batch, options);
+  torch::Tensor h = initial_features(inputs, batch, options);
   for (const StencilConv& layer : layers) {
     const LayerSpec& spec = layer->spec();
     const auto key = std::make_pair(spec.tying, spec.kernel);
@@ -69,7 +98,7 @@ torch::Tensor graph_mean(const torch::Tensor& u, const GraphBatch& batch) {
 
 PolicyOutput PolicyNetImpl::forward(const GraphBatch& batch) {
   const std::int64_t n = batch.num_nodes();
-  const torch::Tensor h = extract_features(layers_, batch, action_weight.options());
+  const torch::Tensor h = extract_features(layers_, batch, action_weight.options(), config_.inputs());
   PolicyOutput out;
   if (!mirror_blocks()) {
     out.logits = torch::addmm(action_bias, h, action_weight);

@@ -18,7 +18,8 @@ struct PolicyOutput {
 };
 
 /// Extractor: L k×k StencilConv layers and one 1×1 layer, each followed by ReLU:
-///   h^0 = 1 ([N, 1]; with memory "moved" [1, m] ([N, 2]), m_i = 1 once cube i has moved),  h^{l+1} = ReLU(layer_l(h^l)),  h = h^{L+1}: [N, C] (mr: [2N, C], rows [x; y]).
+///   h^0 = 1 ([N, 1]; with memory "moved" [1, m] ([N, 2]), m_i = 1 once cube i has moved; with runs the
+///         straight runs through cube i, longest first, over N: [1, (m,) r_1/N, …, r_d/N]),  h^{l+1} = ReLU(layer_l(h^l)),  h = h^{L+1}: [N, C] (mr: [2N, C], rows [x; y]).
 /// Heads (A: action_weight [C, K] for the swarm's K actions per cube (pivot2d: 2), a: action_bias,
 /// v: value_weight [C], c: value_bias [1]):
 ///   cnn/rot: logits_i = h_i A + a (a: [K], column 0 = ccw);      value_g = c + mean_{i in g} v·h_i
@@ -52,14 +53,17 @@ TORCH_MODULE(PolicyNet);
 /// The layers of the extractor of `config`, in order (tyings as above, on the config's lattice).
 std::vector<LayerSpec> layer_specs(const ModelConfig& config);
 
-/// h^0 of a network with `inputs` inputs per cube: 1 ([N, 1]), or with memory [1, batch.moved] ([N, 2]);
-/// throws std::invalid_argument when the network reads memory and the batch has none.
-torch::Tensor initial_features(std::int64_t inputs, const GraphBatch& batch, const torch::TensorOptions& options);
+/// h^0 [N, inputs.channels(d)]: per cube 1 (presence); with inputs.moved its flag m (batch.moved; throws
+/// std::invalid_argument when the batch has none); with inputs.runs its straight runs along the d axes
+/// (graph::straight_runs on batch.neighbours, so the batch's kernel must be >= 3), sorted longest first
+/// and divided by its ensemble's size N.
+torch::Tensor initial_features(const CubeInputs& inputs, const GraphBatch& batch, const torch::TensorOptions& options);
 
 /// The extractor: h^0 = initial_features, h^{l+1} = ReLU(layer_l(h^l)); returns h^{L+1} ([N or 2N, C]).
-/// Layers of equal (tying, kernel) gather along one table. `options` gives h's dtype.
+/// Layers of equal (tying, kernel) gather along one table. `options` gives h's dtype. Throws
+/// std::invalid_argument when the first layer does not read inputs.channels(d) channels.
 torch::Tensor extract_features(const std::vector<StencilConv>& layers, const GraphBatch& batch,
-                               const torch::TensorOptions& options);
+                               const torch::TensorOptions& options, const CubeInputs& inputs = {});
 
 /// Mean of per-node values per graph: out[g] = mean_{i in g} u[i]   (u: [num_nodes] -> [num_graphs]).
 torch::Tensor graph_mean(const torch::Tensor& u, const GraphBatch& batch);

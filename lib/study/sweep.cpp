@@ -157,6 +157,7 @@ std::string model_label(const gnn::ModelConfig& model) {
   for (std::int64_t c : model.channels) label += "-" + std::to_string(c);
   if (model.variant != "exact") label += "-" + model.variant;
   if (model.reads_memory()) label += "-" + model.memory;
+  if (model.runs) label += "-runs";
   return label;
 }
 

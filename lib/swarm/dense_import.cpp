@@ -55,6 +55,9 @@ ControllerWeights convert_export(const nlohmann::json& j) {
     throw std::invalid_argument("export is for swarm '" + swarm + "': the cube controller runs pivot2d models only");
   const std::string memory = j.value("memory", "none");
   if (memory != "none" && memory != "moved") throw std::invalid_argument("export: unknown memory \"" + memory + "\"");
+  if (j.value("runs", false))
+    throw std::invalid_argument("export reads runs (the straight lines of cubes through each cube, model config \"runs\"): "
+                                "the cube controller counts no runs; run such a model with eval or policy");
   ControllerWeights w;
   w.family = field(j, "family", "export").get<std::string>();
   w.paper_variant = j.value("variant", "exact") == "paper";

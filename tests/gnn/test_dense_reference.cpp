@@ -155,6 +155,67 @@ TEST_P(GraphEqualsDense, WithTheCubesMemory) {
   EXPECT_THROW(dense_forward(*net, views), std::invalid_argument);
 }
 
+// A network that reads runs gets them from the graph (graph::straight_runs) on one path and counts them
+// on the image on the other. The two agree, with and without memory, and the runs tell apart the tips
+// of a long and a short line that look alike within the network's radius.
+TEST_P(GraphEqualsDense, WithTheStraightRuns) {
+  const Arch arch = GetParam();
+  const auto ensembles = testing::test_ensembles(212, 30, 17);
+  const auto views = testing::pointers(ensembles);
+  for (const bool memory : {false, true}) {
+    SCOPED_TRACE(memory ? "with memory" : "without memory");
+    std::vector<std::int64_t> channels = small_channels(2);
+    ModelConfig config{arch.family, arch.kernel, channels, arch.variant};
+    config.runs = true;
+    if (memory) config.memory = "moved";
+    config.channels.front() = config.input_channels();
+    PolicyNet net(config);
+    orthogonal_init(*net, 102);
+    randomise_biases(*net, 202);
+    net->to(torch::kDouble);
+    std::vector<std::vector<std::uint8_t>> flags;
+    CubeMemory cube_memory;
+    for (const graph::Ensemble* e : views) {
+      flags.emplace_back(std::size_t(e->size()));
+      for (std::size_t i = 0; i < flags.back().size(); ++i) flags.back()[i] = std::uint8_t(i % 3 == 0);
+      if (memory) cube_memory.push_back(flags.back().data());
+    }
+    const Comparison c = compare_paths(*net, views, cube_memory);
+    EXPECT_LT(c.output, 1e-10);
+    EXPECT_LT(c.gradient, 1e-10);
+  }
+  // Two lines with a 2×2 block at the west end, the second with a column of 20 cubes on the block: their
+  // east tips see the same within radius 4, but the first tip's line holds 14 of 16 cubes, the second's 7 of 29.
+  auto line_with_block = [](int length, int column) {
+    std::vector<graph::Cell> cells{{-2, 0}, {-1, 0}, {-2, 1}, {-1, 1}};
+    for (int x = 0; x < length; ++x) cells.push_back({x, 0});
+    for (int y = 2; y < 2 + column; ++y) cells.push_back({-2, y});
+    return graph::Ensemble(cells);
+  };
+  const graph::Ensemble long_line = line_with_block(12, 0), short_line = line_with_block(5, 20);
+  const std::vector<const graph::Ensemble*> lines{&long_line, &short_line};
+  const std::int64_t long_tip = long_line.size() - 1, short_tip = long_line.size() + 4 + 5 - 1;
+  torch::NoGradGuard no_grad;
+  const ModelConfig stateless{arch.family, arch.kernel, small_channels(2), arch.variant};
+  ModelConfig reading = stateless;
+  reading.runs = true;
+  reading.channels.front() = reading.input_channels();
+  for (const ModelConfig& config : {stateless, reading}) {
+    PolicyNet net(config);
+    orthogonal_init(*net, 103);
+    randomise_biases(*net, 203);
+    const GraphBatch batch = make_batch(lines, arch.kernel);
+    const torch::Tensor h = extract_features(net->layers(), batch, net->action_weight.options(), config.inputs());
+    const int rows = net->mirror_blocks() ? 2 : 1;  // mr: the x and y blocks, rows [x; y]
+    for (int block = 0; block < rows; ++block) {
+      const std::int64_t at = block * batch.num_nodes();
+      const double differ = max_abs(h[at + long_tip] - h[at + short_tip]);
+      if (config.runs) EXPECT_GT(differ, 1e-3) << "the runs tell the tips apart";
+      else EXPECT_LT(differ, 1e-6) << "without runs the tips look alike";
+    }
+  }
+}
+
 TEST(DenseReference, FixedGridEqualsBoundingBox) {
   const auto ensembles = testing::test_ensembles(12, 9, 3);
   const auto views = testing::pointers(ensembles);

@@ -59,6 +59,19 @@ TEST(Equivariance, MrIsRotationInvariantAndMirrorAlternating) {
   }
 }
 
+// The runs are sorted longest first, so a rotation or mirror of the ensemble gives each cube the same
+// inputs: the tied families stay exactly equivariant with them.
+TEST(Equivariance, RunsKeepRotAndMrEquivariant) {
+  ModelConfig rot{"rot", 3, {3, 5, 4, 6}};
+  rot.runs = true;
+  EXPECT_LT(worst_errors(*make_net(rot, 5)).rotation, 1e-10);
+  ModelConfig mr{"mr", 5, {3, 4, 4, 5}};
+  mr.runs = true;
+  const Worst w = worst_errors(*make_net(mr, 6));
+  EXPECT_LT(w.rotation, 1e-10);
+  EXPECT_LT(w.mirror, 1e-10);
+}
+
 TEST(Equivariance, CnnSeesOrientation) {
   PolicyNet net = make_net({"cnn", 3, {1, 5, 4, 6}}, 3);
   const Worst w = worst_errors(*net);

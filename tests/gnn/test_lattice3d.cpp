@@ -154,6 +154,16 @@ TEST(Lattice3d, Pivot3dPolicyEqualsItsDenseFormAndCountsItsParameters) {
   config.family = "cnn";
   EXPECT_EQ(ModelConfig::from_json(config.to_json()).dimension, 3);
   EXPECT_EQ(config.to_json()["dimension"], 3);
+  // With runs (three inputs more: the runs along x, y and z, longest first, over N) the two still agree,
+  // the dense reference counting them on the voxel grid.
+  config.runs = true;
+  config.channels.front() = 4;
+  PolicyNet with_runs(config);
+  orthogonal_init(*with_runs, 8);
+  const PolicyOutput graph_runs = with_runs->forward(make_batch(views(ensembles), 3, cube));
+  const PolicyOutput dense_runs = dense_forward(*with_runs, views(ensembles));
+  EXPECT_LE((graph_runs.logits - dense_runs.logits).abs().max().item<double>() / dense_runs.logits.abs().max().item<double>(), 1e-5);
+  EXPECT_LE((graph_runs.value - dense_runs.value).abs().max().item<double>() / dense_runs.value.abs().max().item<double>(), 1e-5);
 }
 
 }  // namespace

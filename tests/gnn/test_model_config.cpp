@@ -51,6 +51,34 @@ TEST(ModelConfig, MemoryAddsAnInputAndRoundTrips) {
   EXPECT_THROW(ModelConfig::from_json({{"family", "cnn"}, {"kernel", 3}, {"channels", {2, 8, 4}}}), std::invalid_argument);
 }
 
+TEST(ModelConfig, RunsAddOneInputPerAxisAndRoundTrip) {
+  ModelConfig config{"rot", 3, {3, 8, 4}};
+  config.runs = true;
+  EXPECT_EQ(config.input_channels(), 3);
+  const ModelConfig back = ModelConfig::from_json(config.to_json());
+  EXPECT_TRUE(back.runs);
+  EXPECT_EQ(back.channels, config.channels);
+  EXPECT_FALSE(ModelConfig({"cnn", 3, {1, 8, 4}}).to_json().contains("runs"));
+  config.memory = "moved";  // presence, memory, two runs
+  EXPECT_EQ(config.input_channels(), 4);
+  try {
+    config.validate();
+    ADD_FAILURE() << "a layout without the memory's input was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("channels must start with 4 (the inputs per cube: presence, the memory \"moved\", 2 runs)"),
+              std::string::npos)
+        << e.what();
+  }
+  ModelConfig cubic{"cnn", 3, {4, 8, 4}, "exact", "pivot3d", 6, 3};
+  cubic.runs = true;  // three axes
+  EXPECT_NO_THROW(cubic.validate());
+  ModelConfig pointwise{"cnn", 1, {3, 8, 4}};
+  pointwise.runs = true;  // a 1×1 stencil has no face neighbours to follow
+  EXPECT_THROW(pointwise.validate(), std::invalid_argument);
+  EXPECT_THROW(ModelConfig::from_json({{"family", "cnn"}, {"kernel", 3}, {"channels", {1, 8, 4}}, {"runs", true}}),
+               std::invalid_argument);
+}
+
 // What a loader would have to allocate is bounded, and numbers are whole and read unwrapped
 // (tests/fuzz/regressions/model_dir, train_config).
 TEST(ModelConfig, RejectsSizesBeyondTheLimitsAndNumbersThatAreNotWhole) {

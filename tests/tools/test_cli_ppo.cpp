@@ -166,6 +166,34 @@ TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
   EXPECT_GT(compared.at("moves_compared"), 6);
 }
 
+// A model that reads runs trains, evaluates the same on both paths (the incremental one recounting the
+// lines a move changes), answers queries and exports them; the cube controller refuses it by name.
+// (cnn: the rot family's exact ties between symmetric cubes may round apart on the two paths.)
+TEST(CliTrain, RunModelsTrainEvaluateAndExport) {
+  const std::string root = fs::path(trained_dir()).parent_path().string(), out = root + "/runs";
+  const Result r = run("train --config " + root + "/config.json --family cnn --runs on --end-loops on --out " + out + " --quiet");
+  ASSERT_EQ(r.status, 0) << stderr_text();
+  const nlohmann::json model = nlohmann::json::parse(file_text(out + "/model/model.json"));
+  EXPECT_EQ(model.at("runs"), true);
+  EXPECT_EQ(model.at("channels")[0], 3);
+  const std::string eval = "eval --model " + out + " --episodes 6 --end-loops";
+  const Result batched = run(eval), incremental = run(eval + " --incremental");
+  ASSERT_EQ(batched.status, 0) << stderr_text();
+  ASSERT_EQ(incremental.status, 0) << stderr_text();
+  const nlohmann::json b = nlohmann::json::parse(batched.out), i = nlohmann::json::parse(incremental.out);
+  EXPECT_EQ(b.at("success_rate"), i.at("success_rate"));
+  EXPECT_EQ(b.at("moves_per_cube"), i.at("moves_per_cube"));
+  const Result answer = run("policy --model " + out + "/model", R"({"cells": [[0, 0], [1, 0], [2, 0], [2, 1]]})" "\n");
+  ASSERT_EQ(answer.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(answer.out).at("logits").size(), 4u);
+  ASSERT_EQ(run("export-dense --model " + out + "/model --out " + root + "/runs-dense.json").status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(file_text(root + "/runs-dense.json")).at("runs"), true);
+  EXPECT_NE(run("swarm --model " + out + " --episodes 2").status, 0);
+  EXPECT_NE(stderr_text().find("counts no runs"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("train --config " + root + "/config.json --runs maybe --out " + root + "/never").status, 2);
+  EXPECT_NE(stderr_text().find("--runs must be on or off"), std::string::npos) << stderr_text();
+}
+
 // With --select-every the run's model/ is the best validated policy: stdout names its update, and
 // selection.json lists the validations.
 TEST(CliTrain, ModelSelectionWritesTheSelectedAndTheLastModel) {

@@ -97,6 +97,12 @@ double ArgParser::get_double(const std::string& name) const {
   return x;
 }
 
+bool ArgParser::get_on_off(const std::string& name) const {
+  const std::string v = get(name);
+  if (v != "on" && v != "off") throw UsageError("--" + name + " must be on or off, got '" + v + "'");
+  return v == "on";
+}
+
 std::vector<long long> ArgParser::get_int_list(const std::string& name) const {
   const std::string v = get(name);
   std::vector<long long> out;

@@ -54,6 +54,7 @@ class ArgParser {
   long long get_int(const std::string& name) const;
   double get_double(const std::string& name) const;
   std::vector<long long> get_int_list(const std::string& name) const;  // "1,64,512,32"
+  bool get_on_off(const std::string& name) const;  // "on" or "off", else UsageError
   std::string help() const;
 
  private:

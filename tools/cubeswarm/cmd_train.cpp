@@ -144,10 +144,7 @@ int run_train(int argc, char** argv) {
   if (args.has("threads")) config.threads = int(args.get_int("threads"));
   if (args.has("n-steps")) config.n_steps = int(args.get_int("n-steps"));
   auto on_off = [&](const std::string& name, bool& field) {
-    if (!args.has(name)) return;
-    const std::string v = args.get(name);
-    if (v != "on" && v != "off") throw cli::UsageError("--" + name + " must be on or off, got '" + v + "'");
-    field = v == "on";
+    if (args.has(name)) field = args.get_on_off(name);
   };
   on_off("end-loops", config.end_loops);
   on_off("curriculum", config.curriculum);
