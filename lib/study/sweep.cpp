@@ -360,6 +360,8 @@ void execute_run(const SweepRun& run, bool progress) {
               {"kernel", m.kernel},
               {"channels", channels},
               {"variant", m.variant},
+              {"memory", m.memory},
+              {"runs", m.runs},
               {"layers", m.num_kxk_layers()},
               {"radius", policy.receptive_radius()},
               {"parameters", model.at("parameters")},

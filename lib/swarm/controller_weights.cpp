@@ -82,7 +82,10 @@ std::size_t ControllerWeights::parameter_floats() const {
 void ControllerWeights::validate() const {
   if (family != "cnn" && family != "rot" && family != "mr") throw std::invalid_argument("controller weights: unknown family '" + family + "'");
   if (layers.empty()) throw std::invalid_argument("controller weights: no layers");
-  int channels = memory() ? 2 : 1;  // presence, and with memory whether the cube has moved
+  int channels = layers.front().inputs;  // presence (1), memory (2), runs (3), both (4)
+  if (channels < 1 || channels > 4)
+    throw std::invalid_argument("controller weights: the first layer reads 1 to 4 inputs per cube (presence, memory, runs), got " +
+                                std::to_string(channels));
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const ControllerLayer& layer = layers[l];
     const std::string where = "controller weights: layer " + std::to_string(l) + ": ";

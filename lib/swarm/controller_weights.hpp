@@ -44,9 +44,11 @@ struct ControllerWeights {
   Eigen::Vector2f head_bias;   ///< cnn/rot: (p_ccw, p_cw); mr: (p, p)
 
   bool blocks() const { return family == "mr"; }  ///< two channel blocks x, y
-  /// A network with memory (gnn ModelConfig memory "moved"): its first layer reads two inputs per cube,
-  /// presence and whether the cube has moved in this episode.
-  bool memory() const { return !layers.empty() && layers.front().inputs == 2; }
+  /// The first layer's inputs per cube say what else it reads beside presence: 1 nothing, 2 memory
+  /// (gnn ModelConfig memory "moved": whether the cube has moved in this episode), 3 runs (ModelConfig
+  /// runs: the straight lines through the cube, longest first, over N), 4 memory and runs.
+  bool memory() const { return !layers.empty() && (layers.front().inputs == 2 || layers.front().inputs == 4); }
+  bool runs() const { return !layers.empty() && layers.front().inputs >= 3; }
   /// Receptive-field radius Σ_l k_l/2 (SPEC §5).
   int receptive_radius() const;
   /// Floats held (matrices, biases, head).

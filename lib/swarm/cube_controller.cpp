@@ -23,7 +23,7 @@ CubeController::CubeController(const ControllerWeights& weights, int id, int win
 }
 
 int CubeController::input_width(int layer) const {
-  // Layer 0 reads presence from the map; what arrives by message is the cubes' memory, if any.
+  // Layer 0 reads presence from the map; what arrives by message is the cubes' memory and runs, if any.
   return layer == 0 ? weights_->layers.front().inputs - 1 : (weights_->blocks() ? 2 : 1) * weights_->layers[std::size_t(layer)].inputs;
 }
 
@@ -40,6 +40,7 @@ void CubeController::begin_decision(const std::array<bool, 4>& contacts) {
   map_[std::size_t(slot({0, 0}))] = id_;
   for (auto& v : inputs_) std::fill(v.begin(), v.end(), 0.0f);  // a cube that is not heard from counts as absent
   votes_heard_.clear();
+  beyond_.fill(0);
   vote_ = best_heard_ = Vote{};
   multiply_adds_ = 0;
   ++decisions_;
@@ -95,6 +96,11 @@ void CubeController::receive(Message m, int face) {
     flood(m, face);
     return;
   }
+  if (m.kind == Message::Kind::kRunCount) {  // from the face neighbour: pass the count on along the line
+    beyond_[std::size_t(face)] = m.count;
+    if (contacts_[std::size_t(graph::opposite_face(face))]) send_run_count(graph::opposite_face(face));
+    return;
+  }
   if (m.kind == Message::Kind::kConsensus) {
     const Vote heard{m.score, m.action, m.moved_at};
     if (heard.beats(best_heard_)) best_heard_ = heard, best_changed_ = true;
@@ -120,10 +126,36 @@ void CubeController::receive(Message m, int face) {
   }
 }
 
+void CubeController::send_run_count(int face) {
+  Message m;
+  m.kind = Message::Kind::kRunCount;
+  m.origin = id_;
+  m.count = 1 + beyond_[std::size_t(graph::opposite_face(face))];
+  outbox_.emplace_back(face, std::move(m));
+}
+
+void CubeController::start_run_count(int swarm_size) {
+  swarm_size_ = swarm_size;
+  for (int f = 0; f < 4; ++f)
+    if (contacts_[std::size_t(f)] && !contacts_[std::size_t(graph::opposite_face(f))]) send_run_count(f);
+}
+
+std::array<int, 2> CubeController::runs() const {
+  return {1 + beyond_[graph::kEast] + beyond_[graph::kWest], 1 + beyond_[graph::kNorth] + beyond_[graph::kSouth]};
+}
+
 void CubeController::send_inputs_of(int layer) {
   const int radius = weights_->layers[std::size_t(layer)].radius();
-  const std::vector<float> remembered{moved_at_ > 0 ? 1.0f : 0.0f};  // layer 0's input beside presence
-  const std::vector<float>& mine = layer == 0 ? remembered : own_[std::size_t(layer - 1)];
+  std::vector<float> read;  // layer 0's inputs beside presence, as gnn::initial_features has them
+  if (layer == 0) {
+    if (weights_->memory()) read.push_back(moved_at_ > 0 ? 1.0f : 0.0f);
+    if (weights_->runs()) {
+      const std::array<int, 2> r = runs();
+      read.push_back(float(double(std::max(r[0], r[1])) / swarm_size_));
+      read.push_back(float(double(std::min(r[0], r[1])) / swarm_size_));
+    }
+  }
+  const std::vector<float>& mine = layer == 0 ? read : own_[std::size_t(layer - 1)];
   // The cube's own input slot is filled directly; the others arrive by message.
   const std::size_t width = std::size_t(input_width(layer));
   std::copy(mine.begin(), mine.end(), inputs_[std::size_t(layer)].begin() + std::ptrdiff_t(std::size_t(slot({0, 0})) * width));
@@ -157,12 +189,12 @@ void CubeController::compute_layer(int l) {
   for (int r = 0; r < k; ++r)
     for (int c = 0; c < k; ++c) {
       const int o = r * k + c, dx = c - h, dy = h - r;
-      if (l == 0) {  // presence (and memory) input, one block: split's y block reads the mirrored offset
+      if (l == 0) {  // presence (then memory, runs) input, one block: split's y block reads the mirrored offset
         for (int b = 0; b < (blocks ? 2 : 1); ++b) {
           const int x = b == 0 ? dx : -dx;
           if (!occupied(x, dy)) continue;
           gathered_(o * in, b) = 1.0f;
-          if (in == 2) gathered_(o * in + 1, b) = stored[std::size_t(slot({x, dy})) * per_offset];
+          for (int i = 1; i < in; ++i) gathered_(o * in + i, b) = stored[std::size_t(slot({x, dy})) * per_offset + std::size_t(i - 1)];
         }
         continue;
       }

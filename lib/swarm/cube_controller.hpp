@@ -88,8 +88,17 @@ class CubeController {
   void begin_decision(const std::array<bool, 4>& contacts);
   /// Sends this cube's beacon; relays others' while they have crossed fewer than `ttl` faces.
   void start_discovery(int ttl);
+  /// Runs (for a network that reads them): starts counting, along each axis, the cubes of the unbroken
+  /// line through this cube. A cube tells the face neighbour on face f how many cubes the line holds from
+  /// itself on away from that neighbour, 1 + what its neighbour on the opposite face told it, as soon as it
+  /// knows that (at once at the line's end): one message per face in contact, a line of L cubes counted in
+  /// L − 1 rounds. Every cube knows the swarm's size N, and reads its runs over N.
+  void start_run_count(int swarm_size);
+  /// The runs along x and y once the counting is quiet: 1 + what arrived from both sides.
+  std::array<int, 2> runs() const;
   /// Sends the outputs of layer `layer − 1` to every known cube within layer `layer`'s stencil radius
-  /// (layer 0, for a network with memory: whether this cube has moved in the episode).
+  /// (layer 0: what the network reads beside presence, whether this cube has moved in the episode and its
+  /// runs over N).
   void send_inputs_of(int layer);
   /// Computes layer `layer` from what arrived (layer 0 from the map's occupancy and the memory heard).
   void compute_layer(int layer);
@@ -133,6 +142,7 @@ class CubeController {
   // A copy of `m` routed to every known cube within Chebyshev `radius`.
   void send_within(int radius, const Message& m);
   int input_width(int layer) const;
+  void send_run_count(int face);  // 1 + the count heard from the opposite face
 
   const ControllerWeights* weights_;
   int id_, window_, side_, connectivity_radius_;
@@ -154,6 +164,8 @@ class CubeController {
   bool actuator_failed_ = false;
   bool no_return_ = false, just_moved_ = false, stale_ties_ = false;
   int decisions_ = 0, moved_at_ = 0;  // decisions begun; moved_at as in Vote (0: never moved)
+  std::array<int, 4> beyond_{};       // run counts heard per face: the line's cubes beyond that neighbour, it included
+  int swarm_size_ = 0;
   graph::Cell came_from_{};
 };
 

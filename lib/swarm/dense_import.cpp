@@ -55,16 +55,14 @@ ControllerWeights convert_export(const nlohmann::json& j) {
     throw std::invalid_argument("export is for swarm '" + swarm + "': the cube controller runs pivot2d models only");
   const std::string memory = j.value("memory", "none");
   if (memory != "none" && memory != "moved") throw std::invalid_argument("export: unknown memory \"" + memory + "\"");
-  if (j.value("runs", false))
-    throw std::invalid_argument("export reads runs (the straight lines of cubes through each cube, model config \"runs\"): "
-                                "the cube controller counts no runs; run such a model with eval or policy");
   ControllerWeights w;
   w.family = field(j, "family", "export").get<std::string>();
   w.paper_variant = j.value("variant", "exact") == "paper";
   const bool mr = w.family == "mr";
   const nlohmann::json& layers = field(j, "layers", "export");
   if (!layers.is_array() || layers.empty()) throw std::invalid_argument("export: \"layers\" must be a non-empty array");
-  int channels = memory == "moved" ? 2 : 1;  // the first layer's inputs: presence (and whether the cube moved)
+  // The first layer's inputs: presence, whether the cube moved (memory), its two runs (runs).
+  int channels = 1 + (memory == "moved" ? 1 : 0) + (j.value("runs", false) ? 2 : 0);
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const std::string where = "layers[" + std::to_string(l) + "]";
     const nlohmann::json& src = layers[l];

@@ -19,6 +19,7 @@ struct Message {
     kLockGrant,
     kLockDeny,
     kLockRelease,
+    kRunCount,    ///< straight runs: how many cubes the line holds from the sender on, away from the receiver
   };
   Kind kind = Kind::kBeacon;
   int origin = 0;              ///< the cube that wrote it
@@ -29,15 +30,17 @@ struct Message {
   float score = 0;             ///< score, consensus: the best legal logit
   int action = -1;             ///< score, consensus: its action (cube·2 + direction), −1: none
   int moved_at = -1;           ///< score, consensus, with stale ties: the vote's Vote::moved_at (−1: not sent)
+  int count = 0;               ///< run count: the sender and the cubes beyond it in the line
   std::vector<float> payload;  ///< activation values
 
   /// Size on the wire: an 8-byte header (kind, origin, destination, hops), plus 2 bytes of
   /// displacement (beacons and unicasts), 1 byte of layer, 4 per float, 4 + 4 for score and action
-  /// (and 4 for moved_at with stale ties).
+  /// (and 4 for moved_at with stale ties), 4 for a run count.
   std::size_t bytes() const {
     std::size_t n = 8 + 2;
     if (kind == Kind::kActivation) n += 1 + 4 * payload.size();
     if (kind == Kind::kScore || kind == Kind::kConsensus) n += moved_at >= 0 ? 12 : 8;
+    if (kind == Kind::kRunCount) n += 4;
     return n;
   }
 };

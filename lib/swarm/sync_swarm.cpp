@@ -109,8 +109,12 @@ Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
   if (config_.relay_hops > 0)
     for (int i = 0; i < n; ++i) decision.missed_neighbours += cubes_within(ensemble, i, window_) - cubes_[std::size_t(i)].known_within(window_);
 
+  if (weights_.runs()) {
+    for (CubeController& cube : cubes_) cube.start_run_count(n);
+    links_.run_until_quiet(ensemble, cubes_, traffic);
+  }
   for (std::size_t l = 0; l < weights_.layers.size(); ++l) {
-    if (l > 0 || weights_.memory()) {
+    if (l > 0 || weights_.memory() || weights_.runs()) {
       for (CubeController& cube : cubes_) cube.send_inputs_of(int(l));
       links_.run_until_quiet(ensemble, cubes_, traffic);
     }

@@ -18,7 +18,7 @@ struct TestModel {
 
 inline TestModel make_test_model(const gnn::ModelConfig& config, std::uint64_t seed) {
   const std::string dir = ::testing::TempDir() + "swarm-model-" + config.family + std::to_string(config.kernel) + "-" +
-                          config.variant + "-" + std::to_string(seed);
+                          config.variant + (config.runs ? "-runs" : "") + "-" + std::to_string(seed);
   std::filesystem::remove_all(dir);
   gnn::create_model(config, seed, dir);
   return {dir, swarm::weights_from_dense_export(gnn::export_dense_file(dir))};

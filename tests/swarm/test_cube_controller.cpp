@@ -24,17 +24,27 @@ TEST(Vote, NanScoresRankLowestSoEveryCubeAgrees) {
   EXPECT_FALSE(other_nan.beats(nan));
 }
 
+gnn::ModelConfig with_runs(gnn::ModelConfig config) {
+  config.runs = true;
+  config.channels.front() = config.input_channels();
+  return config;
+}
+
 const std::vector<gnn::ModelConfig>& families() {
   static const std::vector<gnn::ModelConfig> models = {{"cnn", 3, {1, 8, 16, 8}, "exact"},
                                                        {"rot", 3, {1, 8, 8, 8}, "exact"},
                                                        {"mr", 5, {1, 8, 16, 8}, "exact"},
                                                        {"mr", 5, {1, 8, 16, 8}, "paper"},
-                                                       {"cnn", 5, {1, 4, 8, 8, 4}, "exact"}};
+                                                       {"cnn", 5, {1, 4, 8, 8, 4}, "exact"},
+                                                       with_runs({"cnn", 3, {1, 8, 16, 8}, "exact"}),
+                                                       with_runs({"mr", 5, {1, 8, 16, 8}, "exact"})};
   return models;
 }
 
 // Every cube's logits, computed from what it heard, equal the graph network's (gnn, float), and its own
-// legality check equals the test-time mask at the same radius, on random ensembles of 1–40 cubes.
+// legality check equals the test-time mask at the same radius, on random ensembles of 1–40 cubes. A
+// network that reads runs has them counted by messages along the lines: each cube's equal counting on
+// the ensemble.
 TEST(CubeController, LogitsAndLegalityEqualTheCentralisedOnes) {
   std::mt19937_64 rng(7);
   for (const gnn::ModelConfig& config : families()) {
@@ -49,6 +59,16 @@ TEST(CubeController, LogitsAndLegalityEqualTheCentralisedOnes) {
       const std::vector<std::uint8_t> mask = legal.compute(ensemble, env::Connectivity::local(config.receptive_radius()));
       for (int i = 0; i < ensemble.size(); ++i) {
         const CubeController& cube = swarm.cubes()[std::size_t(i)];
+        if (config.runs) {
+          auto counted = [&](graph::Cell step) {
+            int n = 1;
+            for (graph::Cell c = ensemble.position(i) + step; ensemble.cube_at(c) != graph::kNoCube; c = c + step) ++n;
+            for (graph::Cell c = ensemble.position(i) - step; ensemble.cube_at(c) != graph::kNoCube; c = c - step) ++n;
+            return n;
+          };
+          ASSERT_EQ(cube.runs()[0], counted({1, 0})) << "cube " << i;
+          ASSERT_EQ(cube.runs()[1], counted({0, 1})) << "cube " << i;
+        }
         for (int d = 0; d < 2; ++d) {
           const double want = expected[std::size_t(i)][std::size_t(d)].get<double>();
           ASSERT_NEAR(cube.logits()[std::size_t(d)], want, 1e-4 * (1 + std::abs(want)))

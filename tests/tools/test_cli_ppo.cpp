@@ -167,7 +167,8 @@ TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
 }
 
 // A model that reads runs trains, evaluates the same on both paths (the incremental one recounting the
-// lines a move changes), answers queries and exports them; the cube controller refuses it by name.
+// lines a move changes), answers queries and exports them, and the swarm, counting them by messages,
+// takes eval's moves.
 // (cnn: the rot family's exact ties between symmetric cubes may round apart on the two paths.)
 TEST(CliTrain, RunModelsTrainEvaluateAndExport) {
   const std::string root = fs::path(trained_dir()).parent_path().string(), out = root + "/runs";
@@ -188,8 +189,10 @@ TEST(CliTrain, RunModelsTrainEvaluateAndExport) {
   EXPECT_EQ(nlohmann::json::parse(answer.out).at("logits").size(), 4u);
   ASSERT_EQ(run("export-dense --model " + out + "/model --out " + root + "/runs-dense.json").status, 0) << stderr_text();
   EXPECT_EQ(nlohmann::json::parse(file_text(root + "/runs-dense.json")).at("runs"), true);
-  EXPECT_NE(run("swarm --model " + out + " --episodes 2").status, 0);
-  EXPECT_NE(stderr_text().find("counts no runs"), std::string::npos) << stderr_text();
+  const Result swarm = run("swarm --model " + out + " --episodes 6 --compare-eval");
+  ASSERT_EQ(swarm.status, 0) << stderr_text();
+  const nlohmann::json compared = nlohmann::json::parse(swarm.out).at("compare_eval");
+  EXPECT_EQ(compared.at("identical"), 6) << compared.dump();
   EXPECT_EQ(run("train --config " + root + "/config.json --runs maybe --out " + root + "/never").status, 2);
   EXPECT_NE(stderr_text().find("--runs must be on or off"), std::string::npos) << stderr_text();
 }

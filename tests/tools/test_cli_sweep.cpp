@@ -42,7 +42,7 @@ TEST(CliSweep, OneRowPerRunWithTheProtocolsColumns) {
   std::stringstream lines(csv);
   std::string header;
   std::getline(lines, header);
-  EXPECT_EQ(header.rfind("target,cubes,family,kernel,channels,variant,layers,radius,parameters,seed,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("target,cubes,family,kernel,channels,variant,memory,runs,layers,radius,parameters,seed,", 0), 0u) << header;
   for (const char* column : {"success_rate", "moves_per_cube", "optimal_ratio", "success_rate_unstuck",
                              "repair_moves_m1", "repair_moves_m2", "repair_ratio_m2"})
     EXPECT_NE(header.find(std::string(",") + column + ","), std::string::npos) << column;
