@@ -146,13 +146,16 @@ int main(int argc, char** argv) {
   std::printf("| network | N | greedy step ms | graph batch | forward | local mask | arg-max | move (global check, overlap) | "
               "incremental greedy step ms | of which forward | rollout step, 16 envs, ms | update minibatch, 64 samples, ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  // The study's networks, and the three-layer cnn whose radius 3 generalises furthest (docs/SCALING.md).
+  // The study's networks, the three-layer cnn whose radius 3 generalises furthest (docs/SCALING.md), and
+  // that network reading runs (whose incremental step recomputes the neighbourhoods of whole lines).
+  gnn::ModelConfig with_runs{"cnn", 3, {3, 64, 64, 512, 32}, "exact"};
+  with_runs.runs = true;
   for (const gnn::ModelConfig& model : {gnn::ModelConfig{"cnn", 3, {1, 64, 512, 32}, "exact"},
-                                        gnn::ModelConfig{"cnn", 3, {1, 64, 64, 512, 32}, "exact"},
+                                        gnn::ModelConfig{"cnn", 3, {1, 64, 64, 512, 32}, "exact"}, with_runs,
                                         gnn::ModelConfig{"mr", 5, {1, 64, 512, 32}, "exact"}}) {
     const int layers = int(model.channels.size()) - 2;  // k×k layers; the last is 1×1
     const std::string name = model.family + " " + std::to_string(model.kernel) + "×" + std::to_string(model.kernel) +
-                             (layers == 2 ? "" : ", " + std::to_string(layers) + " layers");
+                             (layers == 2 ? "" : ", " + std::to_string(layers) + " layers") + (model.runs ? ", runs" : "");
     gnn::PolicyNet net(model);
     gnn::orthogonal_init(*net, 1);
     for (int side : {3, 10, 32, 100}) {

@@ -131,6 +131,26 @@ TEST(CliTrain, EndLoopsAndTheWeightAverageReachTheRun) {
 
 // A model with memory trains, takes the same moves on both paths of eval and in the swarm, and answers
 // policy queries with and without "moved".
+// The batched and the incremental greedy evaluation of a run take the same moves (6 episodes).
+void expect_both_eval_paths_agree(const std::string& run_dir) {
+  const std::string eval = "eval --model " + run_dir + " --episodes 6 --end-loops";
+  const Result batched = run(eval), incremental = run(eval + " --incremental");
+  ASSERT_EQ(batched.status, 0) << stderr_text();
+  ASSERT_EQ(incremental.status, 0) << stderr_text();
+  const nlohmann::json b = nlohmann::json::parse(batched.out), i = nlohmann::json::parse(incremental.out);
+  EXPECT_EQ(b.at("success_rate"), i.at("success_rate"));
+  EXPECT_EQ(b.at("moves_per_cube"), i.at("moves_per_cube"));
+}
+
+// The swarm with global voting takes eval's moves in each of 6 episodes.
+void expect_swarm_takes_evals_moves(const std::string& run_dir) {
+  const Result swarm = run("swarm --model " + run_dir + " --episodes 6 --compare-eval");
+  ASSERT_EQ(swarm.status, 0) << stderr_text();
+  const nlohmann::json compared = nlohmann::json::parse(swarm.out).at("compare_eval");
+  EXPECT_EQ(compared.at("identical"), 6) << compared.dump();
+  EXPECT_GT(compared.at("moves_compared"), 6);
+}
+
 TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
   const std::string root = fs::path(trained_dir()).parent_path().string(), out = root + "/memory";
   const Result r = run("train --config " + root + "/config.json --memory moved --end-loops on --out " + out + " --quiet");
@@ -138,13 +158,7 @@ TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
   const nlohmann::json model = nlohmann::json::parse(file_text(out + "/model/model.json"));
   EXPECT_EQ(model.at("memory"), "moved");
   EXPECT_EQ(model.at("channels")[0], 2);
-  const std::string eval = "eval --model " + out + " --episodes 6 --end-loops";
-  const Result batched = run(eval), incremental = run(eval + " --incremental");
-  ASSERT_EQ(batched.status, 0) << stderr_text();
-  ASSERT_EQ(incremental.status, 0) << stderr_text();
-  const nlohmann::json b = nlohmann::json::parse(batched.out), i = nlohmann::json::parse(incremental.out);
-  EXPECT_EQ(b.at("success_rate"), i.at("success_rate"));
-  EXPECT_EQ(b.at("moves_per_cube"), i.at("moves_per_cube"));
+  expect_both_eval_paths_agree(out);
   const std::string cells = R"("cells": [[0, 0], [1, 0], [2, 0], [2, 1]])";
   const Result answers = run("policy --model " + out + "/model", "{" + cells + "}\n{" + cells + R"(, "moved": [0, 0, 0, 0]})" + "\n{" +
                                                           cells + R"(, "moved": [1, 1, 0, 1]})" + "\n{" + cells +
@@ -159,11 +173,7 @@ TEST(CliTrain, MemoryModelsTrainEvaluateAndAnswer) {
   EXPECT_NE(lines[3].at("error").get<std::string>().find("0 or 1"), std::string::npos);
   // Each cube of the swarm remembers whether it has moved and tells the cubes within its first layer's
   // radius: global voting takes eval's moves (without that message it takes none of them).
-  const Result swarm = run("swarm --model " + out + " --episodes 6 --compare-eval");
-  ASSERT_EQ(swarm.status, 0) << stderr_text();
-  const nlohmann::json compared = nlohmann::json::parse(swarm.out).at("compare_eval");
-  EXPECT_EQ(compared.at("identical"), 6) << compared.dump();
-  EXPECT_GT(compared.at("moves_compared"), 6);
+  expect_swarm_takes_evals_moves(out);
 }
 
 // A model that reads runs trains, evaluates the same on both paths (the incremental one recounting the
@@ -177,22 +187,13 @@ TEST(CliTrain, RunModelsTrainEvaluateAndExport) {
   const nlohmann::json model = nlohmann::json::parse(file_text(out + "/model/model.json"));
   EXPECT_EQ(model.at("runs"), true);
   EXPECT_EQ(model.at("channels")[0], 3);
-  const std::string eval = "eval --model " + out + " --episodes 6 --end-loops";
-  const Result batched = run(eval), incremental = run(eval + " --incremental");
-  ASSERT_EQ(batched.status, 0) << stderr_text();
-  ASSERT_EQ(incremental.status, 0) << stderr_text();
-  const nlohmann::json b = nlohmann::json::parse(batched.out), i = nlohmann::json::parse(incremental.out);
-  EXPECT_EQ(b.at("success_rate"), i.at("success_rate"));
-  EXPECT_EQ(b.at("moves_per_cube"), i.at("moves_per_cube"));
+  expect_both_eval_paths_agree(out);
   const Result answer = run("policy --model " + out + "/model", R"({"cells": [[0, 0], [1, 0], [2, 0], [2, 1]]})" "\n");
   ASSERT_EQ(answer.status, 0) << stderr_text();
   EXPECT_EQ(nlohmann::json::parse(answer.out).at("logits").size(), 4u);
   ASSERT_EQ(run("export-dense --model " + out + "/model --out " + root + "/runs-dense.json").status, 0) << stderr_text();
   EXPECT_EQ(nlohmann::json::parse(file_text(root + "/runs-dense.json")).at("runs"), true);
-  const Result swarm = run("swarm --model " + out + " --episodes 6 --compare-eval");
-  ASSERT_EQ(swarm.status, 0) << stderr_text();
-  const nlohmann::json compared = nlohmann::json::parse(swarm.out).at("compare_eval");
-  EXPECT_EQ(compared.at("identical"), 6) << compared.dump();
+  expect_swarm_takes_evals_moves(out);
   EXPECT_EQ(run("train --config " + root + "/config.json --runs maybe --out " + root + "/never").status, 2);
   EXPECT_NE(stderr_text().find("--runs must be on or off"), std::string::npos) << stderr_text();
 }
