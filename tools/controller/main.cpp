@@ -4,7 +4,9 @@
 // (added if missing) — with {"logits": [ccw, cw], "legal": [ccw, cw], "vote": action or -1,
 // "multiply_adds": n, "messages": m, "weight_bytes", "buffer_bytes"} computed by the same controllers exchanging the same messages
 // as in the swarm simulator, or {"error": ...} for a bad line (the JSON-lines contract of every
-// cubeswarm batch command: the batch goes on, exit 2 at the end).
+// cubeswarm batch command: the batch goes on, exit 2 at the end). One decision has no episode: for a
+// model with memory no cube has moved, and for one that reads runs the cells given are the whole swarm
+// (its N, and the lines counted among them).
 #include <iostream>
 #include <string>
 
