@@ -245,7 +245,9 @@ void expect_episodes_end_at_their_first_return(OnRevisit rule) {
     }
     for (const EpisodeStats& s : v.finished_episodes()) {
       EXPECT_EQ(s.looped, v.loop_lengths()[s.env] > 0);
-      if (s.looped) EXPECT_FALSE(s.success);
+      if (s.looped) {
+        EXPECT_FALSE(s.success);
+      }
     }
   }
   EXPECT_GT(loops, 20) << "random walks on the line revisit often";

@@ -105,7 +105,9 @@ TEST(Connectivity, CutVerticesAndLocalCheckIn3d) {
       ASSERT_EQ(cut[i] == 0, connected);
       ASSERT_EQ(removable(e, i), connected);
       ASSERT_EQ(locally_removable(e, i, 6), connected);  // the window holds the whole cloud
-      if (locally_removable(e, i, 1)) ASSERT_TRUE(connected);
+      if (locally_removable(e, i, 1)) {
+        ASSERT_TRUE(connected);
+      }
     }
   }
 }

@@ -89,7 +89,9 @@ TEST(Evaluate, PathsAreLegalMoveChainsAndMetricsFollowFromThem) {
     }
     EXPECT_DOUBLE_EQ(s.success_rate, successes / 12.0);
     EXPECT_DOUBLE_EQ(s.optimal_move_share, double(optimal_moves) / double(moves));
-    if (successes) EXPECT_NEAR(s.moves_per_cube, moves_per_cube / successes, 1e-12);
+    if (successes) {
+      EXPECT_NEAR(s.moves_per_cube, moves_per_cube / successes, 1e-12);
+    }
     else EXPECT_TRUE(std::isnan(s.moves_per_cube));
   }
 }
@@ -341,7 +343,9 @@ TEST(Evaluate, MemoryModelsTakeTheSameMovesInBothPathsAndLoopWithTheSameCubesMov
     };
     EXPECT_EQ(state(r.moves), state(r.moves - r.loop_length));
     for (int k = 0; k < r.moves; ++k)
-      if (k != r.moves - r.loop_length) ASSERT_NE(state(k), state(r.moves)) << "a loop ends at its first return";
+      if (k != r.moves - r.loop_length) {
+        ASSERT_NE(state(k), state(r.moves)) << "a loop ends at its first return";
+      }
   }
   EXPECT_GT(configuration_only, 0) << "some episodes returned to a configuration with another cube moved, and went on";
 }

@@ -215,7 +215,9 @@ KillCount run_with_kills(const std::vector<std::string>& args, const std::string
           if (!known_temporaries.count(t)) return true;
       return false;
     });
-    if (has_children) EXPECT_TRUE(child.group_gone_within(Seconds(10))) << "a child of the killed sweep lives on";
+    if (has_children) {
+      EXPECT_TRUE(child.group_gone_within(Seconds(10))) << "a child of the killed sweep lives on";
+    }
     if (exit.signal != SIGKILL) {
       EXPECT_EQ(exit.status, 0) << "attempt " << attempt << " failed: " << file_text(cwd + "/run.log");
       ++count.finished_first;
