@@ -32,7 +32,9 @@ TEST(Lattice, CubeGroupHas24RotationsThenTheirMirrorImages) {
     distinct.insert(cube.symmetry(s).m);
     EXPECT_EQ(cube.symmetry(s).determinant(), s < 24 ? 1 : -1) << s;
     EXPECT_EQ(cube.compose(cube.inverse(s), s), 0);
-    if (s >= 24) EXPECT_EQ(cube.apply(s, {1, 2, 3}), cube.apply(s - 24, {-1, 2, 3}));  // rotation after x -> -x
+    if (s >= 24) {  // rotation after x -> -x
+      EXPECT_EQ(cube.apply(s, {1, 2, 3}), cube.apply(s - 24, {-1, 2, 3}));
+    }
   }
   EXPECT_EQ(distinct.size(), 48u);
   EXPECT_EQ(cube.apply(0, {1, 2, 3}), (Cell{1, 2, 3}));
