@@ -102,8 +102,9 @@ TEST(Pivot3d, OnAPlaneActionsZeroAndOneArePivot2d) {
     for (int i = 0; i < e.size(); ++i)
       for (int d = 0; d < 2; ++d) {
         ASSERT_EQ(space[std::size_t(6 * i + d)], plane[std::size_t(2 * i + d)]);
-        if (plane[std::size_t(2 * i + d)])
+        if (plane[std::size_t(2 * i + d)]) {
           ASSERT_EQ(pivot3d().move_of_legal_action(e, 6 * i + d).to, move_of_legal_action(e, 2 * i + d).to);
+        }
       }
   }
 }
@@ -154,9 +155,10 @@ TEST(Pivot3d, WholeSixCubeSpaceReversibleAndSymmetric) {
       for (int a = 0; a < int(mask.size()); ++a) {
         const int mapped = pivot3d().action_of(pivot3d().cube_of(a), pivot3d().symmetric_action(s, pivot3d().direction_of(a)));
         ASSERT_EQ(image_mask[std::size_t(mapped)], mask[std::size_t(a)]) << "symmetry " << s << " action " << a;
-        if (mask[std::size_t(a)])
+        if (mask[std::size_t(a)]) {
           ASSERT_EQ(pivot3d().move_of_legal_action(image_ensemble, mapped).to,
                     cube.apply(s, pivot3d().move_of_legal_action(ensemble, a).to));
+        }
       }
     }
   });
