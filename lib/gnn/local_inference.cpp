@@ -86,9 +86,9 @@ void LocalInference::set_inputs(int n, int cube) {
   *in++ = 1.0f;
   if (reads_memory_) *in++ = float(memory_[cube]);
   if (reads_runs_) {
-    const std::int32_t x = run_lengths_[2 * std::size_t(cube)], y = run_lengths_[2 * std::size_t(cube) + 1];
-    *in++ = float(double(std::max(x, y)) / n);
-    *in = float(double(std::min(x, y)) / n);
+    double fractions[2];
+    graph::run_inputs(&run_lengths_[2 * std::size_t(cube)], 2, n, fractions);
+    in[0] = float(fractions[0]), in[1] = float(fractions[1]);
   }
 }
 

@@ -41,16 +41,8 @@ torch::Tensor initial_features(const CubeInputs& inputs, const GraphBatch& batch
     torch::Tensor fractions = torch::empty({n, d}, torch::kDouble);
     double* out = fractions.data_ptr<double>();
     for (std::int64_t g = 0; g < batch.num_graphs(); ++g)
-      for (std::int64_t i = batch.graph_offsets[g]; i < batch.graph_offsets[g + 1]; ++i) {
-        std::int32_t sorted[3] = {0, 0, 0};
-        for (int a = 0; a < d; ++a) {  // insertion, longest first
-          const std::int32_t run = runs[std::size_t(i * d + a)];
-          int b = a;
-          for (; b > 0 && sorted[b - 1] < run; --b) sorted[b] = sorted[b - 1];
-          sorted[b] = run;
-        }
-        for (int a = 0; a < d; ++a) out[i * d + a] = double(sorted[a]) / double(batch.graph_size(g));
-      }
+      for (std::int64_t i = batch.graph_offsets[g]; i < batch.graph_offsets[g + 1]; ++i)
+        graph::run_inputs(&runs[std::size_t(i * d)], d, batch.graph_size(g), out + i * d);
     columns.push_back(fractions.to(options.dtype()));
   }
   return columns.size() == 1 ? columns.front() : torch::cat(columns, 1);

@@ -44,4 +44,17 @@ std::vector<std::int32_t> straight_runs(const Index* neighbours, std::int64_t nu
   return runs;
 }
 
+/// One cube's runs as a network reads them (gnn ModelConfig::runs): its `dimension` runs sorted longest
+/// first, each divided by the swarm's size N, into out[0 .. dimension). Sorted, they are the same for a
+/// cube and its image under every rotation and mirror.
+inline void run_inputs(const std::int32_t* runs, int dimension, std::int64_t n, double* out) {
+  std::int32_t sorted[3] = {0, 0, 0};
+  for (int a = 0; a < dimension; ++a) {  // insertion, longest first
+    int b = a;
+    for (; b > 0 && sorted[b - 1] < runs[a]; --b) sorted[b] = sorted[b - 1];
+    sorted[b] = runs[a];
+  }
+  for (int a = 0; a < dimension; ++a) out[a] = double(sorted[a]) / double(n);
+}
+
 }  // namespace cubeswarm::graph

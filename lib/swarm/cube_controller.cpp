@@ -5,6 +5,7 @@
 
 #include "env/moves.hpp"
 #include "graph/ensemble.hpp"
+#include "graph/straight_runs.hpp"
 
 namespace cubeswarm::swarm {
 
@@ -151,8 +152,10 @@ void CubeController::send_inputs_of(int layer) {
     if (weights_->memory()) read.push_back(moved_at_ > 0 ? 1.0f : 0.0f);
     if (weights_->runs()) {
       const std::array<int, 2> r = runs();
-      read.push_back(float(double(std::max(r[0], r[1])) / swarm_size_));
-      read.push_back(float(double(std::min(r[0], r[1])) / swarm_size_));
+      double fractions[2];
+      graph::run_inputs(r.data(), 2, swarm_size_, fractions);
+      read.push_back(float(fractions[0]));
+      read.push_back(float(fractions[1]));
     }
   }
   const std::vector<float>& mine = layer == 0 ? read : own_[std::size_t(layer - 1)];
