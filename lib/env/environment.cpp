@@ -31,6 +31,7 @@ void Environment::reset(const std::vector<graph::Cell>& cells) {
   steps_ = 0;
   max_steps_ = step_limit_;
   global_mask_valid_ = false;
+  local_mask_radius_ = -1;
   potential_ = compute_potential();
 }
 
@@ -80,10 +81,11 @@ void Environment::reset_perturbed(int moves, Rng& rng) { reset(perturbed_target(
 
 const std::vector<std::uint8_t>& Environment::legal_mask(Connectivity connectivity) {
   std::vector<std::uint8_t>& mask = connectivity.is_global() ? global_mask_ : local_mask_;
-  if (connectivity.is_global() && global_mask_valid_) return mask;
+  if (connectivity.is_global() ? global_mask_valid_ : local_mask_radius_ == connectivity.radius) return mask;
   mask.resize(num_actions());
   legal_.compute(ensemble_, connectivity, mask.data());
   if (connectivity.is_global()) global_mask_valid_ = true;
+  else local_mask_radius_ = connectivity.radius;
   return mask;
 }
 
@@ -105,6 +107,7 @@ StepResult Environment::step(int action) {
     moved_cubes_ += 1 - moved_[move->cube];
     moved_[move->cube] = 1;
     global_mask_valid_ = false;
+    local_mask_radius_ = -1;
   }
   ++steps_;
   result.overlap = overlap();

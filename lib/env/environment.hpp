@@ -60,7 +60,8 @@ class Environment {
   /// ended and std::invalid_argument for an out-of-range action.
   StepResult step(int action);
 
-  /// Legal-action mask over A·N actions. The global mask is cached until the next move.
+  /// Legal-action mask over A·N actions, cached until the next move (the global one, and the local one
+  /// of the radius last asked for).
   const std::vector<std::uint8_t>& legal_mask(Connectivity connectivity = Connectivity::global());
 
   const graph::Ensemble& ensemble() const { return ensemble_; }
@@ -76,8 +77,10 @@ class Environment {
   const std::vector<std::uint8_t>& moved() const { return moved_; }
   int moved_cubes() const { return moved_cubes_; }
   /// The salt of VisitedConfigurations::visit for a policy that reads the moved flags: equal exactly
-  /// when the moved sets of two moments of this episode are.
-  std::uint64_t moved_salt() const { return 0x9E3779B97F4A7C15ull * std::uint64_t(moved_cubes_); }
+  /// when the moved sets of two moments of this episode are. With `mover` ≥ 0: once that cube has moved.
+  std::uint64_t moved_salt(int mover = -1) const {
+    return 0x9E3779B97F4A7C15ull * std::uint64_t(moved_cubes_ + (mover >= 0 && !moved_[std::size_t(mover)]));
+  }
   int max_steps() const { return max_steps_; }  ///< this episode's step limit
   bool terminated() const { return env::terminates(overlap(), num_cubes()); }
   bool truncated() const { return env::truncates(overlap(), num_cubes(), steps_, max_steps_); }
@@ -97,6 +100,7 @@ class Environment {
   LegalMoves legal_;
   std::vector<std::uint8_t> global_mask_, local_mask_;
   bool global_mask_valid_ = false;
+  int local_mask_radius_ = -1;  // the radius local_mask_ holds; −1: none
   RewardShaping shaping_;
   bool full_budget_reward_ = false;
   std::optional<MoveLowerBound> bound_;  // only with shaping

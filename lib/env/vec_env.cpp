@@ -42,6 +42,12 @@ void VecEnv::set_on_revisit(OnRevisit rule, bool memory) {
   loops_see_memory_ = memory;
 }
 
+namespace {
+
+bool any_legal(const std::vector<std::uint8_t>& mask) { return std::find(mask.begin(), mask.end(), 1) != mask.end(); }
+
+}  // namespace
+
 std::uint64_t VecEnv::loop_salt(int e) const { return loops_see_memory_ ? envs_[e].moved_salt() : 0; }
 
 void VecEnv::set_start_distribution(StartDistribution start) {
@@ -82,11 +88,12 @@ void VecEnv::write_masks() {
   for (int e = 0; e < num_envs(); ++e) mask_offset_[e + 1] = mask_offset_[e] + std::size_t(num_actions(e));
   masks_.resize(mask_offset_.back());  // the same size every step with one target: no reallocation
   for (int e = 0; e < num_envs(); ++e) {
-    const std::vector<std::uint8_t>& m = envs_[e].legal_mask(Connectivity::global());
-    if (std::find(m.begin(), m.end(), std::uint8_t(1)) == m.end())
+    const std::vector<std::uint8_t>* m = &envs_[e].legal_mask(connectivity_);
+    if (!any_legal(*m)) m = &envs_[e].legal_mask(Connectivity::global());  // a start (steps end where none is left)
+    if (!any_legal(*m))
       throw std::runtime_error("environment " + std::to_string(e) + ": no legal action in configuration " +
                                describe_cells(envs_[e].ensemble().positions()));
-    std::copy(m.begin(), m.end(), masks_.begin() + std::ptrdiff_t(mask_offset_[e]));
+    std::copy(m->begin(), m->end(), masks_.begin() + std::ptrdiff_t(mask_offset_[e]));
   }
 }
 
@@ -111,7 +118,10 @@ void VecEnv::step(const std::int64_t* actions) {
                                          : std::nullopt;
     loop_lengths_[e] = first ? env.steps() - *first : 0;
     const bool loop_terminates = first && on_revisit_ == OnRevisit::kTerminate;
-    terminated_[e] = r.terminated || loop_terminates;
+    // A local check left no legal action: evaluation's stuck episode, a failure.
+    const bool stuck = !r.terminated && !r.truncated && !first && !connectivity_.is_global() &&
+                       !any_legal(env.legal_mask(connectivity_));
+    terminated_[e] = r.terminated || loop_terminates || stuck;
     truncated_[e] = r.truncated || (first && !loop_terminates);
     returns_[e] += r.reward;
     if (terminated_[e] || truncated_[e]) {

@@ -65,6 +65,11 @@ class VecEnv {
   /// before reset()). kContinue by default. `memory`: the policy reads the cubes' moved flags
   /// (Environment::moved), so a configuration repeats only with the same cubes moved.
   void set_on_revisit(OnRevisit rule, bool memory = false);
+  /// The check the masks come from: global by default (SPEC §6's training masks); a local one as test
+  /// time has it (SPEC §2) to train as the policy is evaluated. A local check can leave a state without
+  /// a legal action, as it leaves evaluation stuck: such an episode ends there, terminated, a failure. A
+  /// start without one gets the global mask until its first move. Set it before reset().
+  void set_connectivity(Connectivity connectivity) { connectivity_ = connectivity; }
   /// Resets every environment; rewards/terminated/truncated are zeroed, masks filled.
   void reset();
   /// actions[e] in [0, 2·N_e) for every e. Steps all environments, auto-resets the finished ones and fills
@@ -127,6 +132,7 @@ class VecEnv {
   std::vector<double> returns_;
   std::vector<int> start_moves_;
   OnRevisit on_revisit_ = OnRevisit::kContinue;
+  Connectivity connectivity_ = Connectivity::global();
   bool loops_see_memory_ = false;
   std::uint64_t loop_salt(int e) const;  // what besides the configuration must repeat
   std::vector<VisitedConfigurations> visited_;  // per environment, its episode's (unless kContinue)

@@ -14,15 +14,29 @@ std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
 
 }  // namespace
 
-std::optional<int> VisitedConfigurations::visit(const graph::Ensemble& ensemble, int move, std::uint64_t salt) {
+std::uint64_t VisitedConfigurations::hash(const std::vector<graph::Cell>& positions, std::uint64_t salt, int cube,
+                                          graph::Cell to) {
   std::uint64_t h = 0x9e3779b97f4a7c15ULL;
   if (salt) h = mix(h ^ salt);  // salt 0: configurations hash as they always did
-  for (const graph::Cell& c : ensemble.positions()) {
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    const graph::Cell c = int(k) == cube ? to : positions[k];
     h = mix(h ^ (std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)));
     if (c.z != 0) h = mix(h ^ std::uint32_t(c.z));  // 2D configurations hash as they always did
   }
-  if (h == 0) h = 1;  // 0 marks an empty slot
-  return place(h, move);
+  return h ? h : 1;  // 0 marks an empty slot
+}
+
+std::optional<int> VisitedConfigurations::visit(const graph::Ensemble& ensemble, int move, std::uint64_t salt) {
+  return place(hash(ensemble.positions(), salt, -1, {}), move);
+}
+
+bool VisitedConfigurations::contains_after(const graph::Ensemble& ensemble, int cube, graph::Cell to,
+                                           std::uint64_t salt) const {
+  const std::uint64_t h = hash(ensemble.positions(), salt, cube, to);
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = h & mask; slots_[i].hash; i = (i + 1) & mask)
+    if (slots_[i].hash == h) return true;
+  return false;
 }
 
 std::optional<int> VisitedConfigurations::place(std::uint64_t hash, int move) {
@@ -81,12 +95,39 @@ void MoveRecency::moved(int cube, int move) {
   order_.insert(at, cube);
 }
 
-std::uint64_t MoveRecency::order_hash() const {
+std::uint64_t MoveRecency::order_hash_after(int cube) const {
   std::uint64_t h = 0x6a09e667f3bcc909ULL;
-  for (std::size_t k = 0; k < order_.size(); ++k) {
-    const bool with_previous = k > 0 && last_moved_[std::size_t(order_[k])] == last_moved_[std::size_t(order_[k - 1])];
-    h = mix(h ^ (std::uint64_t(order_[k]) << 1 | std::uint64_t(with_previous)));
+  int previous = -1;
+  for (int c : order_) {
+    if (c == cube) continue;  // it moves to the end, a move of its own
+    const bool with_previous = previous >= 0 && last_moved_[std::size_t(c)] == last_moved_[std::size_t(previous)];
+    h = mix(h ^ (std::uint64_t(c) << 1 | std::uint64_t(with_previous)));
+    previous = c;
   }
+  if (cube >= 0) h = mix(h ^ std::uint64_t(cube) << 1);
+  return h ? h : 1;
+}
+
+void CubeWalk::moved(int cube, graph::Cell from, graph::Cell to) {
+  if (cube != cube_) cube_ = cube, cells_.assign(1, from);
+  cells_.push_back(to);
+}
+
+void CubeWalk::clear() {
+  cube_ = -1;
+  cells_.clear();  // keeps the capacity: a walk round 1000 cubes holds thousands of cells
+}
+
+bool CubeWalk::revisits(int cube, graph::Cell cell) const {
+  return cube == cube_ && std::find(cells_.begin(), cells_.end(), cell) != cells_.end();
+}
+
+std::uint64_t CubeWalk::hash() const {
+  if (cube_ < 0) return 0;
+  std::uint64_t h = mix(0xbb67ae8584caa73bULL ^ std::uint64_t(cube_));
+  // A sum over the cells, so that the set and not the order counts; a cell held twice (only without the
+  // rule) counts once per visit, which can only delay a loop's detection.
+  for (const graph::Cell& c : cells_) h += mix(mix(std::uint64_t(std::uint32_t(c.x)) << 32 | std::uint32_t(c.y)) ^ std::uint32_t(c.z));
   return h ? h : 1;
 }
 

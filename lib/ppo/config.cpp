@@ -15,7 +15,7 @@ inline void from_json(const nlohmann::json& j, ModelConfig& m) { m = ModelConfig
 
 namespace cubeswarm::ppo {
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, episode_steps, total_steps, num_envs, end_loops, model, path, n_steps, batch_size, n_epochs,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, episode_steps, total_steps, num_envs, end_loops, mask_radius, model, path, n_steps, batch_size, n_epochs,
                                                 learning_rate, anneal_lr, adam_eps, gamma, gae_lambda, clip_range, ent_coef,
                                                 vf_coef, max_grad_norm, target_kl, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
@@ -82,6 +82,7 @@ void validate(const TrainConfig& c) {
   require(c.shaping_coef >= 0, "shaping_coef must be non-negative");
   require(c.shaping_coef == 0 || c.swarm == "pivot2d",
           "shaping_coef needs the pivot2d move bound (env/lower_bound.hpp); swarm " + c.swarm + " has none");
+  require(c.mask_radius >= -1, "mask_radius must be -1 (global) or a radius >= 0");
   require(c.threads > 0, "threads must be positive");
   require(c.checkpoint_every >= 0, "checkpoint_every must be non-negative");
 }
@@ -127,6 +128,7 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (!config.curriculum_full_budget_reward) j.erase("curriculum_full_budget_reward");
   if (!config.greedy_end_loops) j.erase("greedy_end_loops");
   if (!config.end_loops) j.erase("end_loops");
+  if (config.mask_radius == -1) j.erase("mask_radius");
   if (!config.greedy_random_starts) j.erase("greedy_random_starts");
   if (config.imitation_source == "solver") j.erase("imitation_source");
   if (config.select_every == 0)

@@ -34,6 +34,13 @@ struct TrainConfig {
   /// the runs' collapses began with the sampled policy moving back (docs/SCALING.md). The loop's moves get
   /// the reversal loss however long it was. Off by default (a saved config.json omits it when off).
   bool end_loops = false;
+  /// The connectivity check of the training masks (rollout and greedy shadow): −1 global (SPEC §6, the
+  /// default), R ≥ 0 the local check of radius R that test time uses at the model's receptive-field
+  /// radius (SPEC §2, §7). Trained on global masks, a policy builds shapes at 50 cubes and more whose long
+  /// cycles the local check cannot see round, so that it lets one cube move and nothing else; with R it
+  /// meets those masks in training (docs/SCALING.md). A locally stuck state ends its episode, a failure.
+  /// Omitted from config.json when −1.
+  int mask_radius = -1;
 
   // --- policy (SPEC §5) ---
   gnn::ModelConfig model{"cnn", 3, {1, 64, 512, 32}, "exact"};  ///< family, kernel, channels, variant

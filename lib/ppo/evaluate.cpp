@@ -68,6 +68,22 @@ std::string to_string(TieBreak ties) {
   return "?";
 }
 
+NoRevisit parse_no_revisit(const std::string& text) {
+  if (text == "off") return NoRevisit::kOff;
+  if (text == "walk") return NoRevisit::kWalk;
+  if (text == "configuration") return NoRevisit::kConfiguration;
+  throw std::invalid_argument("unknown no-revisit rule '" + text + "' (expected off, walk or configuration)");
+}
+
+std::string to_string(NoRevisit rule) {
+  switch (rule) {
+    case NoRevisit::kOff: return "off";
+    case NoRevisit::kWalk: return "walk";
+    case NoRevisit::kConfiguration: return "configuration";
+  }
+  return "?";
+}
+
 ActionMode parse_action_mode(const std::string& text) {
   if (text == "greedy") return ActionMode::kGreedy;
   if (text == "sample") return ActionMode::kSample;
@@ -103,17 +119,23 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   std::vector<env::Environment> episodes;
   std::vector<env::Rng> rngs;
   // Configurations seen, per episode: unstuck mode, and greedy with end_loops.
-  const bool track_visits = config.mode == ActionMode::kUnstuck || (config.mode == ActionMode::kGreedy && config.end_loops);
+  const bool tabu = config.no_revisit == NoRevisit::kConfiguration, walking = config.no_revisit == NoRevisit::kWalk;
+  const bool track_visits = config.mode == ActionMode::kUnstuck || (config.mode == ActionMode::kGreedy && config.end_loops) || tabu;
   std::vector<env::VisitedConfigurations> visited;
   std::vector<std::vector<int>> movers;  // per episode with visits tracked: the cube of every move
   const bool stale = config.ties == TieBreak::kStale;
   std::vector<env::MoveRecency> recency;  // per episode with TieBreak::kStale
   const bool memory = net.config().reads_memory();
+  if (config.no_revisit != NoRevisit::kOff && config.mode != ActionMode::kGreedy)
+    throw std::invalid_argument("the no-revisit rules are greedy only");
+  std::vector<env::CubeWalk> walks(walking ? std::size_t(config.episodes) : 0);  // per episode with NoRevisit::kWalk
   // What must repeat besides the configuration for a revisit to prove a loop: the state the policy's
   // choices depend on (stale ties: the order of last moves; memory: which cubes have moved, told apart
-  // by their number since the set only grows).
-  auto loop_salt = [&](int i) {
-    return (stale ? recency[i].order_hash() : 0) ^ (memory ? episodes[i].moved_salt() : 0);
+  // by their number since the set only grows; the walk rule: the walk). `mover` ≥ 0: what it will be
+  // once that cube moves (the configuration rule's look ahead, which has no walk).
+  auto loop_salt = [&](int i, int mover = -1) {
+    return (stale ? recency[i].order_hash_after(mover) : 0) ^ (memory ? episodes[i].moved_salt(mover) : 0) ^
+           (walking ? walks[std::size_t(i)].hash() : 0);
   };
   std::optional<env::MoveLowerBound> bound;
   std::optional<env::Planner> planner;
@@ -150,6 +172,16 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   }
   const int N = target.size();
   std::vector<std::uint8_t> optimal(std::size_t(swarm.num_actions(N)));
+  // Whether only `cubes` (sorted) may move under the test-time mask while another may under the global check.
+  auto locked = [&](env::Environment& episode, const std::vector<int>& cubes) {
+    if (connectivity.is_global()) return false;
+    auto another_moves = [&](const std::vector<std::uint8_t>& mask) {
+      for (std::size_t a = 0; a < mask.size(); ++a)
+        if (mask[a] && !std::binary_search(cubes.begin(), cubes.end(), swarm.cube_of(int(a)))) return true;
+      return false;
+    };
+    return !another_moves(episode.legal_mask(connectivity)) && another_moves(episode.legal_mask(env::Connectivity::global()));
+  };
   // Executes `action` in episode i with its bookkeeping; true when the episode goes on.
   auto act = [&](int i, int action) {
     env::Environment& episode = episodes[i];
@@ -164,7 +196,10 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     }
     if (track_visits) movers[i].push_back(swarm.cube_of(action));
     if (stale) recency[i].moved(swarm.cube_of(action), result.moves);
+    const graph::Cell from = episode.ensemble().position(swarm.cube_of(action));
     const env::StepResult step = episode.step(action);
+    if (walking)
+      walks[std::size_t(i)].moved(swarm.cube_of(action), from, episode.ensemble().position(swarm.cube_of(action)));
     ++result.moves;
     if (config.record_paths) result.path.push_back(episode.ensemble().positions());
     if (step.terminated) result.success = true;
@@ -176,7 +211,9 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
         result.loop_length = result.moves - *first;
         std::vector<int> loop(movers[i].end() - result.loop_length, movers[i].end());
         std::sort(loop.begin(), loop.end());
-        result.loop_cubes = int(std::unique(loop.begin(), loop.end()) - loop.begin());
+        loop.erase(std::unique(loop.begin(), loop.end()), loop.end());
+        result.loop_cubes = int(loop.size());
+        result.locked = locked(episode, loop);
       }
     }
     if (revisiting[i] && config.mode == ActionMode::kGreedy) {
@@ -185,15 +222,45 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     }
     return true;
   };
-  // Test-time mask of episode i; none locally legal: the episode is stuck and ends unsuccessfully.
+  // The greedy action of episode i over its test-time mask, less the moves the no-revisit rule takes
+  // away; −1 (the episode is stuck) when it leaves none.
+  std::vector<std::uint8_t> allowed;
   auto arg_max = [&](int i, const float* scores, const std::uint8_t* mask, std::size_t n) {
-    return greedy_action(scores, mask, n, config.ties, rngs[i],
-                         stale ? recency[i].last_moved().data() : nullptr, swarm.actions_per_cube());
+    auto best = [&](const std::uint8_t* m) {
+      return greedy_action(scores, m, n, config.ties, rngs[i], stale ? recency[i].last_moved().data() : nullptr,
+                           swarm.actions_per_cube());
+    };
+    const graph::Ensemble& ensemble = episodes[std::size_t(i)].ensemble();
+    auto destination = [&](int action) { return swarm.move_of_legal_action(ensemble, action).to; };
+    if (config.no_revisit == NoRevisit::kOff || (walking && walks[std::size_t(i)].cube() < 0)) return best(mask);
+    allowed.assign(mask, mask + n);
+    auto stuck = [&] {
+      if (std::find(allowed.begin(), allowed.end(), 1) != allowed.end()) return false;
+      summary.results[std::size_t(i)].stuck = true;
+      return true;
+    };
+    if (walking) {  // only the walker's moves can go back
+      const env::CubeWalk& walk = walks[std::size_t(i)];
+      for (int k = 0; k < swarm.actions_per_cube(); ++k) {
+        const int a = swarm.action_of(walk.cube(), k);
+        if (allowed[std::size_t(a)] && walk.revisits(walk.cube(), destination(a))) allowed[std::size_t(a)] = 0;
+      }
+      return stuck() ? -1 : best(allowed.data());
+    }
+    // The configuration rule: the best move whose outcome is new, looked at best first (most are).
+    while (!stuck()) {
+      const int a = best(allowed.data());
+      const int cube = swarm.cube_of(a);
+      if (!visited[std::size_t(i)].contains_after(ensemble, cube, destination(a), loop_salt(i, cube))) return a;
+      allowed[std::size_t(a)] = 0;
+    }
+    return -1;
   };
   auto mask_or_stuck = [&](int i) -> const std::vector<std::uint8_t>* {
     const std::vector<std::uint8_t>& mask = episodes[i].legal_mask(connectivity);
     if (std::find(mask.begin(), mask.end(), 1) != mask.end()) return &mask;
     summary.results[i].stuck = true;
+    summary.results[i].locked = locked(episodes[i], {});
     return nullptr;
   };
 
@@ -206,6 +273,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       inference.reset(episodes[i].ensemble(), episodes[i].moved().data());
       while (const std::vector<std::uint8_t>* mask = mask_or_stuck(i)) {
         const int action = arg_max(i, inference.logits().data(), mask->data(), mask->size());
+        if (action < 0) break;
         const int cube = swarm.cube_of(action);
         const graph::Cell from = episodes[i].ensemble().position(cube);
         if (!act(i, action)) break;
@@ -245,7 +313,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       const bool sample = config.mode == ActionMode::kSample || (config.mode == ActionMode::kUnstuck && revisiting[i]);
       const int action = sample ? int(sampled.data_ptr<std::int64_t>()[k])
                                 : arg_max(i, log_probs.data_ptr<float>() + k * width, masks.data() + k * width, width);
-      if (act(i, action)) running.push_back(i);
+      if (action >= 0 && act(i, action)) running.push_back(i);
     }
   }
 
@@ -261,6 +329,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     summary.looped_episodes += r.looped;
     if (r.looped) summary.longest_loop = std::max(summary.longest_loop, r.loop_length);
     summary.single_cube_loops += r.looped && r.loop_cubes == 1;
+    summary.locked_episodes += r.locked;
     summary.frozen_starts += r.frozen;
     summary.planner_starts += r.planner >= 0 || r.planner_failed;
     summary.planner_failures += r.planner_failed;
@@ -313,6 +382,7 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"seed", s.config.seed},
   };
   if (s.config.ties != TieBreak::kFirst) j["ties"] = to_string(s.config.ties);
+  if (s.config.no_revisit != NoRevisit::kOff) j["no_revisit"] = to_string(s.config.no_revisit);
   if (const int m = s.config.start.single_perturbation()) j["perturbation"] = m;
   if (std::isnan(s.optimal_ratio) && !s.results.empty() && s.results[0].lower_bound >= 0) {
     j["lower_bound_ratio"] = number_or_null(s.lower_bound_ratio);
@@ -326,6 +396,7 @@ nlohmann::json to_json(const EvalSummary& s) {
   if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;
   if (s.looped_episodes)
     j["looped_episodes"] = s.looped_episodes, j["longest_loop"] = s.longest_loop, j["single_cube_loops"] = s.single_cube_loops;
+  if (s.looped_episodes || s.stuck_episodes) j["locked_episodes"] = s.locked_episodes;
   return j;
 }
 

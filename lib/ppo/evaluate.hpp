@@ -49,6 +49,17 @@ inline constexpr float kTieTolerance = 1e-5f;
 int greedy_action(const float* scores, const std::uint8_t* mask, std::size_t n, TieBreak ties, env::Rng& rng,
                   const int* last_moved = nullptr, int actions_per_cube = 1);
 
+/// Which moves back a greedy policy is kept from (off: none; every move taken is still the arg-max of
+/// the moves left, and when nothing is left the episode is stuck). walk: the cube that made the last
+/// moves does not move into a cell it held during them (env::CubeWalk), which would close a one-cube
+/// loop; a cube needs only its own moves for that, so the swarm runs it too. configuration: no move to a
+/// configuration the episode had, with the state the policy's choices depend on (the tie rule's order of
+/// last moves, the memory): no loop can close (a tabu list in search terms); it needs the episode's
+/// visited set, so it is eval's only. Both change which move is taken, unlike a tie rule.
+enum class NoRevisit { kOff, kWalk, kConfiguration };
+NoRevisit parse_no_revisit(const std::string& text);  // throws std::invalid_argument
+std::string to_string(NoRevisit rule);
+
 struct EvalConfig {
   int episodes = 500;
   std::uint64_t seed = 1'000'000;  ///< episode i starts from stream derive_seed(seed, i); distinct from training seeds
@@ -67,6 +78,7 @@ struct EvalConfig {
   /// arg-max on the same input repeats the same cycle until S_max. Off by default, because batch
   /// composition can round a near-tie differently; for large N, where S_max grows as N·D.
   bool end_loops = false;
+  NoRevisit no_revisit = NoRevisit::kOff;  ///< greedy only: which moves back the arg-max may not make
   /// Greedy only: step the episodes one after another with gnn::LocalInference, recomputing after a
   /// move only the cubes it can change (cost per step independent of N; for N in the thousands). The
   /// same decisions as the batched forward up to float rounding of near-ties (dense float kernels).
@@ -81,10 +93,14 @@ struct EpisodeResult {
   int optimal = -1;              ///< exact minimum from the start; -1 when not computed
   int globally_illegal = 0;      ///< executed moves the global check would have refused
   int optimal_moves = 0;         ///< executed moves that were optimal (one closer to the target); with the optimum
-  bool stuck = false;            ///< ended early: no locally legal action
+  bool stuck = false;            ///< ended early: no locally legal action (with no_revisit: none it leaves)
   bool looped = false;           ///< ended early: greedy returned to a configuration (end_loops)
   int loop_length = 0;           ///< moves since it first had that configuration (end_loops; unstuck: the last revisit's)
   int loop_cubes = 0;            ///< distinct cubes that moved in that loop (1: one cube walked round and back)
+  /// Ended (loop or no locally legal action) where the test-time mask let no cube move but the loop's,
+  /// while the global check would have let another move: a local check's lock (its window cannot see
+  /// round the ensemble's long cycles), not the policy's choice alone. Never with the global check.
+  bool locked = false;
   bool frozen = false;           ///< the start has no legal move at all (global check): not run
   int lower_bound = -1;          ///< admissible bound from the start; -1 when not computed
   int planner = -1;              ///< the planner's moves from the start; -1 when not computed or it failed
@@ -107,6 +123,7 @@ struct EvalSummary {
   int looped_episodes = 0;
   int longest_loop = 0;                ///< the longest loop_length of the looped episodes
   int single_cube_loops = 0;           ///< looped episodes whose loop was one cube's walk (loop_cubes 1)
+  int locked_episodes = 0;             ///< looped or stuck episodes that the local check had locked (EpisodeResult::locked)
   /// Starts without any legal move (possible above 11 cubes: pivot reconfiguration graphs are not
   /// connected in general). They are counted here and left out of success_rate's denominator.
   int frozen_starts = 0;
@@ -127,9 +144,10 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
 
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,
 /// optimal_moves_per_cube, optimal_move_share, globally_illegal_moves, stuck_episodes, episodes, mode,
-/// radius, seed (ties when random); without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
+/// radius, seed (ties when not first, no_revisit when on); without the optimum also lower_bound_ratio, planner_ratio, planner_moves_per_cube,
 /// moves_per_cube_planner_starts, planner_starts, planner_failures, lower_bound_per_cube; frozen_starts,
-/// and looped_episodes with longest_loop and single_cube_loops, when not zero.
+/// and looped_episodes with longest_loop and single_cube_loops, when not zero; locked_episodes when
+/// some episode looped or was stuck.
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace cubeswarm::ppo

@@ -216,6 +216,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   envs.set_full_budget_reward(config.curriculum_full_budget_reward);
   envs.set_on_revisit(config.end_loops ? env::OnRevisit::kTerminate : env::OnRevisit::kContinue,
                       config.model.reads_memory());
+  const env::Connectivity masks{config.mask_radius};
+  envs.set_connectivity(masks);
   // Demonstrations: the exact solver labels every rollout state with its optimal moves, or the planner
   // the shadow's states with its next move.
   const bool planner_labels = config.imitation_coef > 0 && config.imitation_source != "solver";
@@ -246,6 +248,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                           config.greedy_random_starts ? env::StartDistribution::random_growth() : envs.start_distribution());
   greedy_envs.set_on_revisit(config.greedy_end_loops ? env::OnRevisit::kTruncate : env::OnRevisit::kContinue,
                              config.model.reads_memory());
+  greedy_envs.set_connectivity(masks);
   RolloutBuffer greedy_buffer(greedy_rows > 0 ? n_steps : 1, shadow_envs, envs.max_cubes(), per_cube);
   const bool greedy_advantages = config.greedy_advantage_coef > 0;
   if (greedy_advantages) {  // the shadow's rewards are then the rollout's

@@ -241,12 +241,13 @@ Vote CubeController::decide_candidate() {
   const graph::Ensemble local(cells);
   vote_ = Vote{};
   const bool returning = no_return_ && just_moved_;
+  if (!just_moved_) walk_.clear();  // another cube moved last: a new walk when this one moves
   just_moved_ = false;
   for (int d = 0; d < 2; ++d) {
     const std::optional<env::Move> m = env::legal_move(local, env::action_of(0, d), env::Connectivity::local(connectivity_radius_));
     legal_[d] = m.has_value();
     const Vote candidate{logits_[d], env::action_of(id_, d), stale_ties_ ? moved_at_ : -1};
-    const bool back = returning && m && m->to == came_from_;
+    const bool back = (returning && m && m->to == came_from_) || (no_revisit_ && m && walk_.revisits(id_, here_ + m->to));
     if (legal_[d] && !back && !actuator_failed_ && candidate.beats(vote_)) vote_ = candidate;
   }
   return vote_;

@@ -26,6 +26,7 @@
 
 #include <Eigen/Core>
 
+#include "env/visited_configurations.hpp"
 #include "graph/cell.hpp"
 #include "swarm/controller_weights.hpp"
 #include "swarm/message.hpp"
@@ -67,15 +68,25 @@ class CubeController {
   /// No return (an option): the cube remembers its own last move, made by `displacement`, and at its next
   /// decision does not vote for the move straight back (the 2-cycle the reversal loss trains against).
   void set_no_return(bool on) { no_return_ = on; }
+  /// No revisit (an option, the runtime form of `eval --no-revisit walk`): the cube dead-reckons its own
+  /// moves and keeps the cells of its current walk (its moves at consecutive decisions, env::CubeWalk),
+  /// and does not vote for a move into one of them. With global voting one cube moves per decision, so
+  /// the walk is eval's.
+  void set_no_revisit(bool on) { no_revisit_ = on; }
   /// Stale ties (an option): the cube counts its decisions and remembers the one it last moved at, and its
   /// votes carry it, so that of equal scores the least recently moved cube's wins.
   void set_stale_ties(bool on) { stale_ties_ = on; }
   /// A new episode: the cube forgets its moves (no return's last move, stale ties' decision count).
-  void forget_moves() { just_moved_ = false, decisions_ = 0, moved_at_ = 0; }
+  void forget_moves() { just_moved_ = false, decisions_ = 0, moved_at_ = 0, walk_.clear(), here_ = {}; }
   /// Called after the move the last decision chose, when it was this cube's.
   void moved(graph::Cell displacement) {
     came_from_ = graph::Cell{0, 0} - displacement, just_moved_ = true, moved_at_ = decisions_;
+    walk_.moved(id_, here_, here_ + displacement);
+    here_ = here_ + displacement;
   }
+  /// The hash of the walk it is on (env::CubeWalk::hash), 0 unless it moved at the last decision: what
+  /// no revisit's choices depend on besides the configuration, for finding loops.
+  std::uint64_t walk_hash() const { return just_moved_ ? walk_.hash() : 0; }
 
   // --- messages ---
   /// Messages to send, each with the face (graph::Face) it leaves on. The simulator empties it.
@@ -162,7 +173,9 @@ class CubeController {
   long long multiply_adds_ = 0, undeliverable_ = 0;
   int ttl_ = 0;
   bool actuator_failed_ = false;
-  bool no_return_ = false, just_moved_ = false, stale_ties_ = false;
+  bool no_return_ = false, no_revisit_ = false, just_moved_ = false, stale_ties_ = false;
+  env::CubeWalk walk_;  // no revisit: the cells of its walk, in its dead-reckoned frame
+  graph::Cell here_{};  // where it is in that frame (its episode's start is the origin)
   int decisions_ = 0, moved_at_ = 0;  // decisions begun; moved_at as in Vote (0: never moved)
   std::array<int, 4> beyond_{};       // run counts heard per face: the line's cubes beyond that neighbour, it included
   int swarm_size_ = 0;

@@ -110,7 +110,13 @@ SwarmSummary run_swarm(const ControllerWeights& weights, const env::Target& targ
     // With stale ties a loop is a return to a configuration with the same order of last moves.
     std::optional<env::MoveRecency> recency;
     if (config.swarm.stale_ties) recency.emplace(n);
-    auto state = [&] { return std::make_pair(recency ? recency->order_hash() : 0, ensemble.positions()); };
+    // With no revisit the walk is part of what must repeat.
+    auto state = [&] {
+      std::uint64_t salt = recency ? recency->order_hash() : 0;
+      if (config.swarm.no_revisit)
+        for (const CubeController& cube : swarm.cubes()) salt ^= cube.walk_hash();
+      return std::make_pair(salt, ensemble.positions());
+    };
     std::set<std::pair<std::uint64_t, std::vector<graph::Cell>>> seen{state()};
     for (int step = 0; !episode.success && !episode.frozen && step < max_steps; ++step) {
       const Decision decision = swarm.decide(ensemble);
@@ -202,6 +208,7 @@ nlohmann::json to_json(const SwarmSummary& s) {
   if (s.config.swarm.voting == Voting::kLocal) j["vote_distance"] = s.vote_distance;
   if (s.config.swarm.voting == Voting::kLocal && s.config.swarm.gate >= 0) j["gate"] = s.config.swarm.gate;
   if (s.config.swarm.no_return) j["no_return"] = true;
+  if (s.config.swarm.no_revisit) j["no_revisit"] = "walk";
   if (s.config.swarm.stale_ties) j["ties"] = "stale";
   if (s.config.swarm.relay_hops > 0) j["relay_hops"] = s.config.swarm.relay_hops, j["missed_neighbours"] = s.missed_neighbours;
   if (s.frozen_starts) j["frozen_starts"] = s.frozen_starts;

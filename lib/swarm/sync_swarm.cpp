@@ -94,6 +94,7 @@ Decision SyncSwarm::decide(const graph::Ensemble& ensemble) {
       cubes_.emplace_back(weights_, i, window_, config_.connectivity_radius);
       cubes_.back().set_no_return(config_.no_return);
       cubes_.back().set_stale_ties(config_.stale_ties);
+      cubes_.back().set_no_revisit(config_.no_revisit);
     }
   }
   Decision decision;

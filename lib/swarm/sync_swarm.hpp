@@ -51,6 +51,7 @@ struct SwarmConfig {
   int lock_radius = 0;           ///< asynchronous mode: the map also covers the lock region (async_swarm.hpp)
   bool no_return = false;        ///< a cube does not vote to undo its own last move (CubeController::set_no_return)
   bool stale_ties = false;       ///< of equal scores the least recently moved cube wins (CubeController::set_stale_ties)
+  bool no_revisit = false;       ///< a cube does not vote to go back into a cell of its walk (CubeController::set_no_revisit)
   double loss = 0;               ///< per transmission; lost ones are sent again the next round
   std::uint64_t seed = 1;        ///< of the losses
 };

@@ -323,6 +323,53 @@ TEST(VecEnv, LoopsWithMemoryRepeatTheMovedCubesToo) {
   EXPECT_GT(expect_restored_batch_follows(v, restored, rng), 5);
 }
 
+// Masks from a local check: each is the local mask of the current ensemble (a start without a locally
+// legal action gets the global one), and a step into a state without one ends its episode there,
+// terminated and failed, as evaluation counts such an episode stuck.
+TEST(VecEnv, LocalMasksEndEpisodesWhereNothingIsLocallyLegal) {
+  // Radius 0: only a cube with one neighbour passes, so a configuration without such a leaf is stuck.
+  const Connectivity local = Connectivity::local(0);
+  VecEnv v(line_target(8), 4, 5);
+  v.set_connectivity(local);
+  v.reset();
+  Rng rng(3);
+  LegalMoves legal;
+  int stuck = 0, global_starts = 0;
+  auto none = [](const std::vector<std::uint8_t>& m) { return std::find(m.begin(), m.end(), 1) == m.end(); };
+  for (int t = 0; t < 600; ++t) {
+    std::vector<std::vector<std::uint8_t>> masks(std::size_t(v.num_envs()));
+    for (int e = 0; e < v.num_envs(); ++e) {
+      std::vector<std::uint8_t> expected = legal.compute(v.ensemble(e), local);
+      const bool at_start = v.environment(e).steps() == 0;
+      if (none(expected)) {
+        ASSERT_TRUE(at_start) << "env " << e << " step " << t << ": only a start may lack a locally legal action";
+        expected = legal.compute(v.ensemble(e), Connectivity::global());
+        ++global_starts;
+      }
+      ASSERT_EQ(std::vector<std::uint8_t>(v.mask(e), v.mask(e) + v.num_actions(e)), expected) << "env " << e << " step " << t;
+    }
+    const std::vector<std::int64_t> actions = random_legal_actions(v, rng);
+    std::vector<graph::Ensemble> next;
+    for (int e = 0; e < v.num_envs(); ++e) {
+      next.emplace_back(v.ensemble(e).positions());
+      apply(next.back(), move_of_legal_action(next.back(), int(actions[std::size_t(e)])));
+    }
+    v.step(actions);
+    for (int e = 0; e < v.num_envs(); ++e)
+      if (none(legal.compute(next[std::size_t(e)], local)) && !v.truncated()[e]) {
+        ++stuck;
+        EXPECT_TRUE(v.terminated()[e]) << "env " << e << " step " << t;
+        EXPECT_EQ(v.final_ensemble(e).positions(), next[std::size_t(e)].positions());
+      }
+    for (const EpisodeStats& s : v.finished_episodes())
+      if (none(legal.compute(v.final_ensemble(s.env), local))) {
+        EXPECT_FALSE(s.success);
+      }
+  }
+  EXPECT_GT(stuck, 0) << "no random walk locked itself: the test shows nothing";
+  EXPECT_GT(global_starts, 0);
+}
+
 TEST(VecEnv, WrongNumberOfActionsIsRejected) {
   VecEnv v(builtin_target("line"), 2, 1);
   v.reset();

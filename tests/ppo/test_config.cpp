@@ -93,6 +93,17 @@ TEST(TrainConfig, CurriculumOptionsAreOffAndUnwrittenByDefault) {
   EXPECT_TRUE(train_config_from_json(to_json(c)).curriculum_full_budget_reward);
 }
 
+// Training masks: global (SPEC §6) unless a radius is given; unwritten when global, -2 refused.
+TEST(TrainConfig, MaskRadiusIsGlobalAndUnwrittenByDefault) {
+  TrainConfig c;
+  EXPECT_EQ(c.mask_radius, -1);
+  EXPECT_FALSE(to_json(c).contains("mask_radius"));
+  c.mask_radius = 3;
+  EXPECT_EQ(train_config_from_json(to_json(c)).mask_radius, 3);
+  c.mask_radius = -2;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+}
+
 // The planner as demonstrator: unwritten when "solver", kept beyond the solver's sizes, refused without
 // shadow rows, for other swarms and for a range of sizes.
 TEST(TrainConfig, ImitationSourcePlanner) {

@@ -397,5 +397,107 @@ TEST(Evaluate, PlannerAndPolicyMovesCompareOnTheSameStarts) {
   EXPECT_DOUBLE_EQ(j["moves_per_cube_planner_starts"].get<double>(), s.moves_per_cube_planner_starts);
 }
 
+// The no-revisit rules change only the episodes that return to a configuration without them (elsewhere
+// they take nothing away), in both paths alike. Under the walk rule no cube re-enters a cell of its current run of moves,
+// so no loop is one cube's; under the configuration rule no configuration repeats, so none loops, with
+// the first maximum, with stale ties and with memory (whose look ahead must then predict the salt).
+TEST(Evaluate, NoRevisitRulesChangeOnlyTheEpisodesThatLoop) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::ModelConfig stateless{"cnn", 3, {1, 8, 8, 4}, "exact"}, with_memory = stateless;
+  with_memory.channels[0] = 2;
+  with_memory.memory = "moved";
+  for (const gnn::ModelConfig& model : {stateless, with_memory})
+    for (TieBreak ties : {TieBreak::kFirst, TieBreak::kStale}) {
+      SCOPED_TRACE(model.memory + " " + to_string(ties));
+      gnn::PolicyNet net(model);
+      gnn::orthogonal_init(*net, 3);
+      EvalConfig config;  // random-growth starts
+      config.episodes = 30;
+      config.radius = 2;
+      config.planner_episodes = 0;
+      config.max_steps = 300;
+      config.end_loops = true;
+      config.record_paths = true;
+      config.ties = ties;
+      const EvalSummary off = evaluate(*net, target, config);
+      ASSERT_GT(off.looped_episodes, 0);
+      config.no_revisit = NoRevisit::kWalk;
+      const EvalSummary walk = evaluate(*net, target, config);
+      config.no_revisit = NoRevisit::kConfiguration;
+      const EvalSummary configuration = evaluate(*net, target, config);
+      // The incremental path applies the rules alike. Shorter: this untrained network's logits have
+      // near-ties (gaps of 1e-5) that the two float paths may round apart in long episodes.
+      EvalConfig shorter = config;
+      shorter.max_steps = 80;
+      shorter.no_revisit = NoRevisit::kOff;
+      EXPECT_GT(evaluate(*net, target, shorter).looped_episodes, 0) << "the rules come into play";
+      for (NoRevisit rule : {NoRevisit::kWalk, NoRevisit::kConfiguration}) {
+        shorter.no_revisit = rule;
+        expect_both_paths_agree(*net, target, shorter);
+      }
+      EXPECT_EQ(configuration.looped_episodes, 0);
+      EXPECT_EQ(to_json(configuration)["no_revisit"], "configuration");
+      int unchanged = 0;  // episodes whose path had no configuration twice without a rule
+      for (int i = 0; i < config.episodes; ++i) {
+        const EpisodeResult &o = off.results[i], &w = walk.results[i], &c = configuration.results[i];
+        const bool revisits = std::set<std::vector<graph::Cell>>(o.path.begin(), o.path.end()).size() < o.path.size();
+        unchanged += !revisits;
+        if (!revisits) {
+          EXPECT_EQ(w.path, o.path) << "episode " << i;
+          EXPECT_EQ(c.path, o.path) << "episode " << i;
+        }
+        EXPECT_FALSE(w.looped && w.loop_cubes == 1) << "episode " << i;
+        // The walk rule from the path alone: the mover of consecutive moves never returns to a cell of them.
+        std::vector<graph::Cell> run;
+        int walker = -1;
+        for (std::size_t k = 1; k < w.path.size(); ++k)
+          for (int cube = 0; cube < target.size(); ++cube) {
+            if (w.path[k][cube] == w.path[k - 1][cube]) continue;
+            if (cube != walker) walker = cube, run.assign(1, w.path[k - 1][cube]);
+            EXPECT_EQ(std::find(run.begin(), run.end(), w.path[k][cube]), run.end()) << "episode " << i << " move " << k;
+            run.push_back(w.path[k][cube]);
+          }
+        if (ties == TieBreak::kFirst && model.memory == "none") {  // no state beside the configuration
+          const std::set<std::vector<graph::Cell>> distinct(c.path.begin(), c.path.end());
+          EXPECT_EQ(distinct.size(), c.path.size()) << "episode " << i;
+        }
+      }
+      EXPECT_GT(unchanged, 0);
+    }
+  EvalConfig sampled;
+  sampled.mode = ActionMode::kSample;
+  sampled.no_revisit = NoRevisit::kWalk;
+  gnn::PolicyNet net = untrained(1);
+  EXPECT_THROW(evaluate(*net, target, sampled), std::invalid_argument);
+  EXPECT_EQ(parse_no_revisit("walk"), NoRevisit::kWalk);
+  EXPECT_THROW(parse_no_revisit("cells"), std::invalid_argument);
+}
+
+// A ring of eight cubes with one more on its side: the local check (radius 1) cannot see round the ring,
+// so only the extra cube may move; the episode loops with it, and the loop counts as the local check's
+// lock, since the global check lets ring cubes move. With the global check nothing is locked.
+TEST(Evaluate, LocksOfTheLocalCheckAreCounted) {
+  const env::Target target = env::resolve_target("line:9");
+  gnn::PolicyNet net(gnn::ModelConfig{"cnn", 3, {1, 8, 8, 4}, "exact"});
+  gnn::orthogonal_init(*net, 3);
+  EvalConfig config;
+  config.episodes = 1;
+  config.radius = 1;
+  config.planner_episodes = 0;
+  config.max_steps = 200;
+  config.end_loops = true;
+  config.start_cells = {{0, 0}, {1, 0}, {2, 0}, {0, 1}, {2, 1}, {0, 2}, {1, 2}, {2, 2}, {3, 1}};
+  const EvalSummary local = evaluate(*net, target, config);
+  ASSERT_TRUE(local.results[0].looped);
+  EXPECT_EQ(local.results[0].loop_cubes, 1);
+  EXPECT_TRUE(local.results[0].locked);
+  EXPECT_EQ(local.locked_episodes, 1);
+  EXPECT_EQ(to_json(local)["locked_episodes"], 1);
+  config.radius = -1;
+  const EvalSummary global = evaluate(*net, target, config);
+  EXPECT_FALSE(global.results[0].locked);
+  EXPECT_EQ(global.locked_episodes, 0);
+}
+
 }  // namespace
 }  // namespace cubeswarm::ppo

@@ -1,5 +1,8 @@
 #include "swarm/swarm_episodes.hpp"
 
+#include <algorithm>
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "env/environment.hpp"
@@ -39,6 +42,45 @@ TEST(SwarmEpisodes, SameStartsAsEvalNoCollisionsAndParallelMoves) {
   for (const char* key : {"success_rate", "moves_per_cube", "makespan_per_cube", "rounds_per_cube", "messages_per_cube_per_decision",
                           "bytes_per_cube_per_decision", "collisions", "globally_illegal_moves", "episodes"})
     EXPECT_TRUE(j.contains(key)) << key;
+}
+
+// No revisit (global voting): no cube moves back into a cell of its current walk (checked on the paths
+// alone), and until the plain swarm first does so the two take the same moves.
+TEST(SwarmEpisodes, NoRevisitKeepsEachWalkerOffItsOwnCells) {
+  const testing::TestModel model = testing::make_test_model({"cnn", 3, {1, 8, 16, 8}, "exact"}, 5);
+  const env::Target target = env::line_target(14);
+  SwarmRunConfig config;
+  config.episodes = 16;
+  config.max_steps = 120;
+  config.record_paths = true;
+  config.end_loops = true;
+  const SwarmSummary plain = run_swarm(model.weights, target, config);
+  config.swarm.no_revisit = true;
+  const SwarmSummary rule = run_swarm(model.weights, target, config);
+  EXPECT_EQ(to_json(rule)["no_revisit"], "walk");
+  // The path's first move into a cell of the mover's walk (its run of consecutive moves), or its length.
+  auto first_return = [&](const std::vector<std::vector<graph::Cell>>& path) {
+    int walker = -1;
+    std::vector<graph::Cell> cells;
+    for (std::size_t k = 1; k < path.size(); ++k)
+      for (int cube = 0; cube < target.size(); ++cube) {
+        if (path[k][cube] == path[k - 1][cube]) continue;
+        if (cube != walker) walker = cube, cells.assign(1, path[k - 1][cube]);
+        if (std::find(cells.begin(), cells.end(), path[k][cube]) != cells.end()) return k;
+        cells.push_back(path[k][cube]);
+      }
+    return path.size();
+  };
+  int returns = 0;
+  for (int i = 0; i < config.episodes; ++i) {
+    const std::vector<std::vector<graph::Cell>>&before = plain.results[std::size_t(i)].path, &after = rule.results[std::size_t(i)].path;
+    EXPECT_EQ(first_return(after), after.size()) << "episode " << i;
+    const std::size_t k = first_return(before);
+    returns += k < before.size();
+    ASSERT_GE(after.size(), std::min(k, before.size())) << "episode " << i;
+    EXPECT_TRUE(std::equal(before.begin(), before.begin() + std::ptrdiff_t(k), after.begin())) << "episode " << i;
+  }
+  EXPECT_GT(returns, 0) << "no walker went back without the rule: the test shows nothing";
 }
 
 TEST(PathComparison, CountsIdenticalEpisodesAndSplits) {

@@ -102,6 +102,9 @@ TEST(CliTrain, BadOptionsAreUsageErrors) {
   EXPECT_EQ(run("train --imitation -1 --out /tmp/never").status, 2);
   EXPECT_NE(stderr_text().find("imitation_coef"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --end-loops maybe --out /tmp/never").status, 2);
+  EXPECT_EQ(run("train --mask-radius wide --out /tmp/never").status, 2);
+  EXPECT_EQ(run("train --mask-radius -2 --out /tmp/never").status, 2);
+  EXPECT_NE(stderr_text().find("mask_radius"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --select-every 1 --select-average 1 --out /tmp/never").status, 2);
   EXPECT_NE(stderr_text().find("select_average must be in [0, 1)"), std::string::npos) << stderr_text();
   EXPECT_EQ(run("train --select-average 0.5 --out /tmp/never").status, 2);
@@ -110,16 +113,17 @@ TEST(CliTrain, BadOptionsAreUsageErrors) {
   EXPECT_NE(run("train --help").out.find("--imitation"), std::string::npos);
 }
 
-// --end-loops and --select-average reach the run: its config, metrics.csv's columns, selection.json and
-// stdout say which model was kept.
+// --end-loops, --mask-radius and --select-average reach the run: its config, metrics.csv's columns,
+// selection.json and stdout say which model was kept.
 TEST(CliTrain, EndLoopsAndTheWeightAverageReachTheRun) {
   const std::string root = fs::path(trained_dir()).parent_path().string(), out = root + "/end-loops-average";
   const Result r = run("train --config " + root + "/config.json --end-loops on --select-every 1 --select-episodes 4 "
-                       "--select-average 0.5 --out " + out + " --quiet");
+                       "--select-average 0.5 --mask-radius model --out " + out + " --quiet");
   ASSERT_EQ(r.status, 0) << stderr_text();
   const nlohmann::json result = nlohmann::json::parse(r.out), config = nlohmann::json::parse(file_text(out + "/config.json"));
   const nlohmann::json selection = nlohmann::json::parse(file_text(out + "/selection.json"));
   EXPECT_EQ(config.at("end_loops"), true);
+  EXPECT_EQ(config.at("mask_radius"), 2) << "the receptive-field radius of two 3x3 layers";
   EXPECT_EQ(config.at("select_average"), 0.5);
   EXPECT_EQ(result.at("selected_from"), selection.at("selected_from"));
   EXPECT_TRUE(selection.at("validations")[0].contains("average_success_rate"));
@@ -441,6 +445,10 @@ TEST(CliEval, BadInputSaysWhat) {
   EXPECT_EQ(run("eval --model " + trained_dir() + " --episodes 0").status, 2);
   EXPECT_EQ(run("eval --model " + trained_dir() + " --ties last").status, 2);
   EXPECT_NE(stderr_text().find("--ties"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --no-revisit cells").status, 2);
+  EXPECT_NE(stderr_text().find("--no-revisit"), std::string::npos) << stderr_text();
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --no-revisit walk --mode sample").status, 2);
+  EXPECT_NE(stderr_text().find("greedy"), std::string::npos) << stderr_text();
 }
 
 // Flattens every number of a JSON document, in order.
@@ -540,7 +548,8 @@ TEST(CliMorph, WritesTheAnimationOrNothing) {
 // --- cubeswarm swarm and the stand-alone cube controller (lib/swarm, issue 12) ---
 
 TEST(CliSwarm, GlobalVotingEqualsEvalMoveForMove) {
-  for (const char* ties : {"", " --stale-ties"}) {  // the swarm's rule against eval's --ties stale
+  // the swarm's rules against eval's --ties stale and --no-revisit walk
+  for (const char* ties : {"", " --stale-ties", " --stale-ties --no-revisit"}) {
     const Result compared = run("swarm --model " + trained_dir() + " --episodes 20 --compare-eval" + ties);
     ASSERT_EQ(compared.status, 0) << stderr_text();
     const nlohmann::json out = nlohmann::json::parse(compared.out);

@@ -70,7 +70,7 @@ int run_eval(int argc, char** argv) {
     for (const ppo::EpisodeResult& r : summary.results) {
       nlohmann::json episode = {{"success", r.success}, {"moves", r.moves}, {"optimal", r.optimal},
                                 {"lower_bound", r.lower_bound}, {"planner", r.planner}, {"stuck", r.stuck},
-                                {"looped", r.looped}, {"loop_length", r.loop_length}, {"loop_cubes", r.loop_cubes}, {"frozen", r.frozen},
+                                {"looped", r.looped}, {"loop_length", r.loop_length}, {"loop_cubes", r.loop_cubes}, {"locked", r.locked}, {"frozen", r.frozen},
                                 {"globally_illegal", r.globally_illegal}};
       if (config.record_starts) {
         nlohmann::json cells = nlohmann::json::array();

@@ -41,6 +41,7 @@ int run_swarm(int argc, char** argv) {
        {"vote-distance", "D", "local voting: a cube moves when it beats every cube within D (0: the smallest safe D)", "0"},
        {"gate", "G", "local voting: a winner moves only if its logit is within G of the best (a consensus flood); -1: off", "-1"},
        {"no-return", "", "a cube does not vote to undo its own last move (local or global voting)"},
+       {"no-revisit", "", "a cube does not vote to go back into a cell it held during its current walk (as eval --no-revisit walk)"},
        {"stale-ties", "", "of equal best scores the cube that moved least recently wins (as eval --ties stale)"},
        {"relay-hops", "H", "discovery floods H faces (0: as many as the ensemble needs)", "0"},
        {"radius", "R", "connectivity radius of the cubes' legality check (default: the model's receptive radius)"},
@@ -73,6 +74,7 @@ int run_swarm(int argc, char** argv) {
   config.swarm.gate = args.get_double("gate");
   config.swarm.no_return = args.has("no-return");
   config.swarm.stale_ties = args.has("stale-ties");
+  config.swarm.no_revisit = args.has("no-revisit");
   if (config.swarm.vote_distance < 0) throw cli::UsageError("--vote-distance must be >= 0");
   config.swarm.connectivity_radius = args.has("radius") ? int(args.get_int("radius")) : model.receptive_radius();
   if (config.swarm.connectivity_radius < 0) throw cli::UsageError("--radius must be >= 0");
@@ -123,6 +125,7 @@ int run_swarm(int argc, char** argv) {
     eval.planner_episodes = 0;
     eval.record_paths = true;
     eval.ties = config.swarm.stale_ties ? ppo::TieBreak::kStale : ppo::TieBreak::kFirst;
+    eval.no_revisit = config.swarm.no_revisit ? ppo::NoRevisit::kWalk : ppo::NoRevisit::kOff;
     const ppo::EvalSummary centralised = model.evaluate_on(target, eval);
     std::vector<std::vector<std::vector<graph::Cell>>> eval_paths;
     for (const ppo::EpisodeResult& r : centralised.results) eval_paths.push_back(r.path);

@@ -85,6 +85,7 @@ int run_train(int argc, char** argv) {
        {"threads", "N", "intra-op threads"},
        {"n-steps", "N", "rollout length per environment (steps per update = n-steps × envs)"},
        {"end-loops", "on|off", "a training episode that returns to a configuration it had ends there as a failure (as eval --end-loops counts it)"},
+       {"mask-radius", "global|model|R", "connectivity check of the training masks: global (SPEC §6), the model's receptive-field radius (as evaluation's masks), or radius R", "global"},
        {"curriculum", "on|off", "adaptive start distribution: perturbed targets by success per level, mixed with random starts"},
        {"curriculum-max", "M", "the curriculum's largest level: starts perturbed by 1, 2, 4, …, M random moves (a power of two up to " + std::to_string(ppo::kMaxCurriculumLevel) + ")", "32"},
        {"curriculum-gated", "on|off", "a level is drawn only in proportion to the success of the level before it (for --curriculum-max in the thousands)"},
@@ -147,6 +148,10 @@ int run_train(int argc, char** argv) {
     if (args.has(name)) field = args.get_on_off(name);
   };
   on_off("end-loops", config.end_loops);
+  if (args.has("mask-radius")) {
+    const std::string radius = args.get("mask-radius");
+    config.mask_radius = radius == "global" ? -1 : radius == "model" ? config.model.receptive_radius() : int(args.get_int("mask-radius"));
+  }
   on_off("curriculum", config.curriculum);
   on_off("curriculum-gated", config.curriculum_gated);
   on_off("curriculum-full-budget-reward", config.curriculum_full_budget_reward);
