@@ -17,6 +17,14 @@
 namespace cubeswarm::ppo {
 namespace {
 
+// Untied weights: a rotation-tied network gives symmetric cubes exactly equal logits, whose tie the two
+// float paths may round apart.
+gnn::PolicyNet untied(std::uint64_t seed) {
+  gnn::PolicyNet net(gnn::ModelConfig{"cnn", 3, {1, 8, 8, 4}, "exact"});
+  gnn::orthogonal_init(*net, seed);
+  return net;
+}
+
 gnn::PolicyNet untrained(std::uint64_t seed) {
   gnn::PolicyNet net(gnn::ModelConfig{"rot", 3, {1, 8, 8, 4}, "exact"});
   gnn::orthogonal_init(*net, seed);
@@ -31,6 +39,19 @@ EvalConfig near_target_config(int episodes, int planned, int perturbation) {
   config.planner_episodes = planned;
   config.start = env::StartDistribution::perturbed(perturbation);
   config.max_steps = 300;
+  return config;
+}
+
+// Greedy episodes from random growth on the 14-cube line, long enough for untrained networks to loop,
+// their paths recorded and loops ending them.
+EvalConfig looping_config(int episodes) {
+  EvalConfig config;
+  config.episodes = episodes;
+  config.radius = 2;
+  config.planner_episodes = 0;
+  config.max_steps = 300;
+  config.end_loops = true;
+  config.record_paths = true;
   return config;
 }
 
@@ -191,16 +212,8 @@ long long total_moves(const EvalSummary& summary) {
 
 TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
   const env::Target target = env::resolve_target("line:14");
-  // Untied weights: a rotation-tied network gives symmetric cubes exactly equal logits, whose tie the
-  // two float paths may round apart.
-  gnn::PolicyNet net(gnn::ModelConfig{"cnn", 3, {1, 8, 8, 4}, "exact"});
-  gnn::orthogonal_init(*net, 3);
-  EvalConfig config;
-  config.episodes = 8;
-  config.radius = 2;
-  config.planner_episodes = 0;
-  config.end_loops = true;
-  config.record_paths = true;
+  gnn::PolicyNet net = untied(3);
+  EvalConfig config = looping_config(8);
   config.max_steps = 200;
   for (const env::StartDistribution& start : {env::StartDistribution::perturbed(4), env::StartDistribution::random_growth()}) {
     config.start = start;
@@ -319,13 +332,7 @@ TEST(Evaluate, MemoryModelsTakeTheSameMovesInBothPathsAndLoopWithTheSameCubesMov
   model.memory = "moved";
   gnn::PolicyNet net(model);
   gnn::orthogonal_init(*net, 3);
-  EvalConfig config;  // random-growth starts
-  config.episodes = 40;
-  config.radius = 2;
-  config.planner_episodes = 0;
-  config.max_steps = 300;
-  config.end_loops = true;
-  config.record_paths = true;
+  const EvalConfig config = looping_config(40);
   const EvalSummary batched = expect_both_paths_agree(*net, target, config);
   EXPECT_GT(total_moves(batched), 2 * config.episodes) << "the episodes moved";
   ASSERT_GT(batched.looped_episodes, 0);
@@ -411,13 +418,7 @@ TEST(Evaluate, NoRevisitRulesChangeOnlyTheEpisodesThatLoop) {
       SCOPED_TRACE(model.memory + " " + to_string(ties));
       gnn::PolicyNet net(model);
       gnn::orthogonal_init(*net, 3);
-      EvalConfig config;  // random-growth starts
-      config.episodes = 30;
-      config.radius = 2;
-      config.planner_episodes = 0;
-      config.max_steps = 300;
-      config.end_loops = true;
-      config.record_paths = true;
+      EvalConfig config = looping_config(30);
       config.ties = ties;
       const EvalSummary off = evaluate(*net, target, config);
       ASSERT_GT(off.looped_episodes, 0);
@@ -478,14 +479,9 @@ TEST(Evaluate, NoRevisitRulesChangeOnlyTheEpisodesThatLoop) {
 // lock, since the global check lets ring cubes move. With the global check nothing is locked.
 TEST(Evaluate, LocksOfTheLocalCheckAreCounted) {
   const env::Target target = env::resolve_target("line:9");
-  gnn::PolicyNet net(gnn::ModelConfig{"cnn", 3, {1, 8, 8, 4}, "exact"});
-  gnn::orthogonal_init(*net, 3);
-  EvalConfig config;
-  config.episodes = 1;
+  gnn::PolicyNet net = untied(3);
+  EvalConfig config = looping_config(1);
   config.radius = 1;
-  config.planner_episodes = 0;
-  config.max_steps = 200;
-  config.end_loops = true;
   config.start_cells = {{0, 0}, {1, 0}, {2, 0}, {0, 1}, {2, 1}, {0, 2}, {1, 2}, {2, 2}, {3, 1}};
   const EvalSummary local = evaluate(*net, target, config);
   ASSERT_TRUE(local.results[0].looped);

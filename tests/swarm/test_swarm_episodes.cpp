@@ -14,15 +14,21 @@
 namespace cubeswarm::swarm {
 namespace {
 
+// `episodes` swarm episodes of at most `max_steps` decisions, their paths recorded.
+SwarmRunConfig recorded(int episodes, int max_steps) {
+  SwarmRunConfig config;
+  config.episodes = episodes;
+  config.max_steps = max_steps;
+  config.record_paths = true;
+  return config;
+}
+
 // Episodes start where eval's do, never collide or make a globally illegal move, and local voting
 // needs fewer rounds with moves than moves on a 40-cube line.
 TEST(SwarmEpisodes, SameStartsAsEvalNoCollisionsAndParallelMoves) {
   const testing::TestModel model = testing::make_test_model({"cnn", 3, {1, 8, 16, 8}, "exact"}, 21);
   const env::Target target = env::line_target(40);
-  SwarmRunConfig config;
-  config.episodes = 3;
-  config.max_steps = 60;
-  config.record_paths = true;
+  SwarmRunConfig config = recorded(3, 60);
   config.swarm.voting = Voting::kLocal;
   const SwarmSummary s = run_swarm(model.weights, target, config);
   ASSERT_EQ(s.results.size(), 3u);
@@ -49,10 +55,7 @@ TEST(SwarmEpisodes, SameStartsAsEvalNoCollisionsAndParallelMoves) {
 TEST(SwarmEpisodes, NoRevisitKeepsEachWalkerOffItsOwnCells) {
   const testing::TestModel model = testing::make_test_model({"cnn", 3, {1, 8, 16, 8}, "exact"}, 5);
   const env::Target target = env::line_target(14);
-  SwarmRunConfig config;
-  config.episodes = 16;
-  config.max_steps = 120;
-  config.record_paths = true;
+  SwarmRunConfig config = recorded(16, 120);
   config.end_loops = true;
   const SwarmSummary plain = run_swarm(model.weights, target, config);
   config.swarm.no_revisit = true;
