@@ -230,9 +230,9 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
       return greedy_action(scores, m, n, config.ties, rngs[i], stale ? recency[i].last_moved().data() : nullptr,
                            swarm.actions_per_cube());
     };
+    if (config.no_revisit == NoRevisit::kOff || (walking && walks[std::size_t(i)].cube() < 0)) return best(mask);
     const graph::Ensemble& ensemble = episodes[std::size_t(i)].ensemble();
     auto destination = [&](int action) { return swarm.move_of_legal_action(ensemble, action).to; };
-    if (config.no_revisit == NoRevisit::kOff || (walking && walks[std::size_t(i)].cube() < 0)) return best(mask);
     allowed.assign(mask, mask + n);
     auto stuck = [&] {
       if (std::find(allowed.begin(), allowed.end(), 1) != allowed.end()) return false;
