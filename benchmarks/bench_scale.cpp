@@ -137,21 +137,29 @@ std::pair<double, double> rollout_and_update(gnn::PolicyNetImpl& net, const env:
 int main(int argc, char** argv) {
   keep_freed_memory_for_reuse();
   int threads = 1, max_cubes = 10000;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--max-cubes")) max_cubes = std::atoi(argv[i + 1]);
+  for (int i = 1; i < argc; i += 2) {
+    if (i + 1 < argc && !std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    else if (i + 1 < argc && !std::strcmp(argv[i], "--max-cubes")) max_cubes = std::atoi(argv[i + 1]);
+    else {
+      const bool help = !std::strcmp(argv[i], "--help");
+      std::fprintf(help ? stdout : stderr, "usage: bench_scale [--threads T] [--max-cubes N]\n");
+      if (!help) std::fprintf(stderr, "bench_scale: %s is unknown or has no value\n", argv[i]);
+      return help ? 0 : 2;
+    }
   }
   at::set_num_threads(threads);
   std::printf("torch threads: %d\n\n", threads);
   std::printf("| network | N | greedy step ms | graph batch | forward | local mask | arg-max | move (global check, overlap) | "
               "incremental greedy step ms | of which forward | rollout step, 16 envs, ms | update minibatch, 64 samples, ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  // The study's networks, the three-layer cnn whose radius 3 generalises furthest (docs/SCALING.md), and
-  // that network reading runs (whose incremental step recomputes the neighbourhoods of whole lines).
+  // The study's networks, the three-layer cnn whose radius 3 generalises furthest (docs/SCALING.md),
+  // that network reading runs (whose incremental step recomputes the neighbourhoods of whole lines), and
+  // the eight-layer cnn whose radius 8 gives its local check the reach of the wider-check study.
   gnn::ModelConfig with_runs{"cnn", 3, {3, 64, 64, 512, 32}, "exact"};
   with_runs.runs = true;
   for (const gnn::ModelConfig& model : {gnn::ModelConfig{"cnn", 3, {1, 64, 512, 32}, "exact"},
                                         gnn::ModelConfig{"cnn", 3, {1, 64, 64, 512, 32}, "exact"}, with_runs,
+                                        gnn::ModelConfig{"cnn", 3, {1, 64, 64, 64, 64, 64, 64, 64, 512, 32}, "exact"},
                                         gnn::ModelConfig{"mr", 5, {1, 64, 512, 32}, "exact"}}) {
     const int layers = int(model.channels.size()) - 2;  // k×k layers; the last is 1×1
     const std::string name = model.family + " " + std::to_string(model.kernel) + "×" + std::to_string(model.kernel) +

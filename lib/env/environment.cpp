@@ -107,7 +107,9 @@ StepResult Environment::step(int action) {
     moved_cubes_ += 1 - moved_[move->cube];
     moved_[move->cube] = 1;
     global_mask_valid_ = false;
-    local_mask_radius_ = -1;
+    // Only the cubes near the move can change their local entries.
+    if (local_mask_radius_ >= 0)
+      legal_.update_local(ensemble_, Connectivity::local(local_mask_radius_), local_mask_.data(), move->from, move->to);
   }
   ++steps_;
   result.overlap = overlap();

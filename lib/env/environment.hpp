@@ -60,8 +60,8 @@ class Environment {
   /// ended and std::invalid_argument for an out-of-range action.
   StepResult step(int action);
 
-  /// Legal-action mask over A·N actions, cached until the next move (the global one, and the local one
-  /// of the radius last asked for).
+  /// Legal-action mask over A·N actions: the global one cached until the next move, the local one of
+  /// the radius last asked for kept up to date by each move (LegalMoves::update_local).
   const std::vector<std::uint8_t>& legal_mask(Connectivity connectivity = Connectivity::global());
 
   const graph::Ensemble& ensemble() const { return ensemble_; }

@@ -94,20 +94,38 @@ const SwarmModel& pivot2d() {
 }
 
 void LegalMoves::compute(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask) {
-  const int n = ensemble.size(), per_cube = model_->actions_per_cube();
   if (connectivity.is_global()) graph::cut_vertices(ensemble, cut_, scratch_);
+  for (int i = 0; i < ensemble.size(); ++i) compute_cube(ensemble, i, connectivity, mask);
+}
+
+void LegalMoves::compute_cube(const graph::Ensemble& ensemble, int cube, Connectivity connectivity, std::uint8_t* mask) {
+  const int per_cube = model_->actions_per_cube();
+  std::uint8_t* cube_mask = mask + std::size_t(per_cube) * cube;
+  std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
+  if (connectivity.is_global() && cut_[cube]) return;
+  const graph::Cell at = ensemble.position(cube);
   words_.resize(model_->planes().size());
-  for (int i = 0; i < n; ++i) {
-    std::uint8_t* cube_mask = mask + std::size_t(per_cube) * i;
+  for (std::size_t p = 0; p < words_.size(); ++p) words_[p] = surrounding_word_at(ensemble, at, cube, model_->planes()[p]);
+  bool any = false;
+  for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(words_[model_->plane_index(k)], k);
+  if (any && !connectivity.is_global() && !graph::locally_removable(ensemble, cube, connectivity.radius))
     std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
-    if (connectivity.is_global() && cut_[i]) continue;
-    const graph::Cell at = ensemble.position(i);
-    for (std::size_t p = 0; p < words_.size(); ++p) words_[p] = surrounding_word_at(ensemble, at, i, model_->planes()[p]);
-    bool any = false;
-    for (int k = 0; k < per_cube; ++k) any |= cube_mask[k] = model_->any_fits(words_[model_->plane_index(k)], k);
-    if (any && !connectivity.is_global() && !graph::locally_removable(ensemble, i, connectivity.radius))
-      std::fill(cube_mask, cube_mask + per_cube, std::uint8_t(0));
-  }
+}
+
+void LegalMoves::update_local(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask,
+                              graph::Cell from, graph::Cell to) {
+  if (connectivity.is_global()) throw std::logic_error("update_local needs a local connectivity check");
+  // The surrounding words reach 2 cells in every plane of the model; the local window reaches r (in z
+  // too once the ensemble spans depth, and a move may be what makes it span depth: so z always).
+  const int reach = std::max(connectivity.radius, 2);
+  const graph::Cell low{std::min(from.x, to.x) - reach, std::min(from.y, to.y) - reach, std::min(from.z, to.z) - reach};
+  const graph::Cell high{std::max(from.x, to.x) + reach, std::max(from.y, to.y) + reach, std::max(from.z, to.z) + reach};
+  const bool depth = ensemble.spans_depth() || from.z != to.z;
+  for (int z = depth ? low.z : from.z; z <= (depth ? high.z : from.z); ++z)
+    for (int y = low.y; y <= high.y; ++y)
+      for (int x = low.x; x <= high.x; ++x)
+        if (const int cube = ensemble.cube_at({x, y, z}); cube != graph::kNoCube)
+          compute_cube(ensemble, cube, connectivity, mask);
 }
 
 std::vector<std::uint8_t> LegalMoves::compute(const graph::Ensemble& ensemble, Connectivity connectivity) {

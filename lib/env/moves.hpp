@@ -87,9 +87,16 @@ class LegalMoves {
   /// Global: O(N). Local radius r: O(N) plus O(r²) per cube whose manoeuvre fits.
   void compute(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask);
   std::vector<std::uint8_t> compute(const graph::Ensemble& ensemble, Connectivity connectivity);
+  /// Brings a local mask of the ensemble before a move from `from` to `to` up to date after it
+  /// (`ensemble` is the one after). A cube's entries depend only on the cells within Chebyshev distance
+  /// max(r, 2) of it (its 5×5 surrounding words and the window of the local search), so only the cubes
+  /// that near `from` or `to` are recomputed: O(max(r, 2)^d · r²) instead of O(N · r²).
+  void update_local(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask,
+                    graph::Cell from, graph::Cell to);
   const SwarmModel& model() const { return *model_; }
 
  private:
+  void compute_cube(const graph::Ensemble& ensemble, int cube, Connectivity connectivity, std::uint8_t* mask);
   const SwarmModel* model_;
   std::vector<std::uint8_t> cut_;
   std::vector<std::uint32_t> words_;  // one surrounding word per plane of the model

@@ -214,6 +214,40 @@ TEST(Environment, LocalMaskIsAvailableAndNoLooser) {
   for (std::size_t a = 0; a < global.size(); ++a) EXPECT_LE(local[a], global[a]);
 }
 
+// The local mask kept up to date move by move equals the mask computed afresh, for every radius the
+// windows and surroundings can meet at (0 and 1 below the surrounding's 2) and every swarm model.
+TEST(Environment, LocalMaskFollowsEachMoveAsIfComputedAfresh) {
+  const std::vector<Target> targets = {resolve_target("line:30"), resolve_target("chair*2"),
+                                       resolve_target("line:20", swarm_model("slide2d")),
+                                       resolve_target("box:3x3x2", pivot3d())};
+  for (const Target& target : targets) {
+    for (int radius : {0, 1, 2, 3, 5, 8}) {
+      SCOPED_TRACE(target.name + " radius " + std::to_string(radius));
+      Environment env(target, 150);
+      LegalMoves fresh(env.swarm());
+      Rng rng(std::uint64_t(radius) + 31);
+      env.reset_random_growth(rng);
+      bool off_plane = false;
+      while (!env.done()) {
+        ASSERT_EQ(env.legal_mask(Connectivity::local(radius)),
+                  fresh.compute(env.ensemble(), Connectivity::local(radius)));
+        // Moves drawn from the global mask, which the local one may forbid, so that the ensembles grow
+        // the long cycles where the two differ.
+        const std::vector<std::uint8_t>& mask = env.legal_mask();
+        std::vector<int> legal;
+        for (int a = 0; a < env.num_actions(); ++a)
+          if (mask[a]) legal.push_back(a);
+        ASSERT_FALSE(legal.empty());
+        env.step(legal[uniform_below(rng, legal.size())]);
+        off_plane |= env.ensemble().spans_depth();
+      }
+      if (target.swarm == &pivot3d()) {
+        EXPECT_TRUE(off_plane) << "the 3D episodes must leave the plane";
+      }
+    }
+  }
+}
+
 TEST(Environment, ResetRejectsBadConfigurations) {
   Environment env(builtin_target("line"));
   EXPECT_THROW(env.reset({{0, 0}, {1, 0}}), std::invalid_argument);  // wrong number of cubes
