@@ -115,8 +115,8 @@ void LegalMoves::compute_cube(const graph::Ensemble& ensemble, int cube, Connect
 void LegalMoves::update_local(const graph::Ensemble& ensemble, Connectivity connectivity, std::uint8_t* mask,
                               graph::Cell from, graph::Cell to) {
   if (connectivity.is_global()) throw std::logic_error("update_local needs a local connectivity check");
-  // The surrounding words reach 2 cells in every plane of the model; the local window reaches r (in z
-  // too once the ensemble spans depth, and a move may be what makes it span depth: so z always).
+  // The surrounding words reach 2 cells in every plane of the model, the local window r; along z only
+  // when the ensemble spans depth or this move changed z (else every cube sits in the move's plane).
   const int reach = std::max(connectivity.radius, 2);
   const graph::Cell low{std::min(from.x, to.x) - reach, std::min(from.y, to.y) - reach, std::min(from.z, to.z) - reach};
   const graph::Cell high{std::max(from.x, to.x) + reach, std::max(from.y, to.y) + reach, std::max(from.z, to.z) + reach};
