@@ -13,6 +13,8 @@ add_library(cubeswarm_gnn
   model_io.cpp
   model_files.cpp
   local_inference.cpp
+  policy_ensemble.cpp
+  mirror.cpp
   blas_check.cpp
 )
 target_include_directories(cubeswarm_gnn PUBLIC ${CMAKE_SOURCE_DIR}/lib)

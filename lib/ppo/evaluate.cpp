@@ -14,8 +14,8 @@
 #include "env/planner.hpp"
 #include "env/visited_configurations.hpp"
 #include "env/solver.hpp"
-#include "gnn/local_inference.hpp"
 #include "gnn/masked_categorical.hpp"
+#include "gnn/policy_ensemble.hpp"
 #include "gnn/policy_net.hpp"
 
 namespace cubeswarm::ppo {
@@ -101,11 +101,15 @@ std::string to_string(ActionMode mode) {
 }
 
 EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const EvalConfig& config) {
+  return evaluate(gnn::PolicyEnsemble({&net}), target, config);
+}
+
+EvalSummary evaluate(const gnn::PolicyEnsemble& policy, const env::Target& target, const EvalConfig& config) {
   if (config.episodes <= 0) throw std::invalid_argument("evaluation needs at least one episode");
   const env::SwarmModel& swarm = *target.swarm;
-  if (net.config().swarm != swarm.name() || net.config().actions != swarm.actions_per_cube())
-    throw std::invalid_argument("the model is for swarm " + net.config().swarm + ", the target '" + target.name +
-                                "' for " + swarm.name() + " (pass --swarm " + net.config().swarm + ")");
+  if (policy.swarm() != swarm.name() || policy.actions() != swarm.actions_per_cube())
+    throw std::invalid_argument("the model is for swarm " + policy.swarm() + ", the target '" + target.name +
+                                "' for " + swarm.name() + " (pass --swarm " + policy.swarm() + ")");
   EvalSummary summary;
   summary.config = config;
   summary.num_cubes = target.size();
@@ -125,7 +129,7 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   std::vector<std::vector<int>> movers;  // per episode with visits tracked: the cube of every move
   const bool stale = config.ties == TieBreak::kStale;
   std::vector<env::MoveRecency> recency;  // per episode with TieBreak::kStale
-  const bool memory = net.config().reads_memory();
+  const bool memory = policy.reads_memory();
   if (config.no_revisit != NoRevisit::kOff && config.mode != ActionMode::kGreedy)
     throw std::invalid_argument("the no-revisit rules are greedy only");
   std::vector<env::CubeWalk> walks(walking ? std::size_t(config.episodes) : 0);  // per episode with NoRevisit::kWalk
@@ -265,10 +269,10 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
   };
 
   torch::NoGradGuard no_grad;
-  net.eval();
+  policy.eval();
   if (config.incremental) {
     if (config.mode != ActionMode::kGreedy) throw std::invalid_argument("incremental evaluation is greedy only");
-    gnn::LocalInference inference(net);
+    gnn::EnsembleInference inference(policy);
     for (int i : running) {
       inference.reset(episodes[i].ensemble(), episodes[i].moved().data());
       while (const std::vector<std::uint8_t>* mask = mask_or_stuck(i)) {
@@ -300,8 +304,8 @@ EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const E
     running.clear();
     if (acting.empty()) break;
 
-    const gnn::GraphBatch batch = gnn::make_batch(ensembles, net.config().kernel, net.config().lattice(), moved);
-    const gnn::PolicyOutput out = net.forward(batch);
+    const gnn::GraphBatch batch = gnn::make_batch(ensembles, policy.kernel(), policy.lattice(), moved);
+    const gnn::PolicyOutput out = policy.forward(batch);
     const torch::Tensor mask_tensor =
         torch::from_blob(masks.data(), {std::int64_t(acting.size()), std::int64_t(swarm.num_actions(N))}, torch::kUInt8).to(torch::kBool);
     const gnn::MaskedCategorical dist(out.logits, mask_tensor, batch);

@@ -15,6 +15,7 @@
 
 namespace cubeswarm::gnn {
 class PolicyNetImpl;
+class PolicyEnsemble;
 }
 
 namespace cubeswarm::ppo {
@@ -139,7 +140,10 @@ struct EvalSummary {
   std::vector<EpisodeResult> results;
 };
 
-/// Runs all episodes as one batch (one forward per step for every episode still running).
+/// Runs all episodes as one batch (one forward per step for every episode still running), or one by one
+/// with config.incremental. The policy is one network, or an ensemble acting on its members' mean logits
+/// (gnn/policy_ensemble.hpp).
+EvalSummary evaluate(const gnn::PolicyEnsemble& policy, const env::Target& target, const EvalConfig& config);
 EvalSummary evaluate(gnn::PolicyNetImpl& net, const env::Target& target, const EvalConfig& config);
 
 /// The JSON object `cubeswarm eval` prints: success_rate, moves_per_cube, optimal_ratio,

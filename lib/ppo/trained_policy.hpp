@@ -18,12 +18,14 @@ class TrainedPolicy {
   /// Reads dir/config.json and the model in dir/model; or, for a model directory of a run (RUN/model,
   /// RUN/last-model: it holds model.json), that model with RUN/config.json. Throws std::runtime_error or
   /// std::invalid_argument naming the missing or malformed file.
-  explicit TrainedPolicy(const std::string& dir);
+  /// `ensemble`: more such directories whose networks act with dir's as one policy, on their mean logits
+  /// (gnn/policy_ensemble.hpp); config() and target() stay dir's, and the members must act for its swarm.
+  explicit TrainedPolicy(const std::string& dir, const std::vector<std::string>& ensemble = {});
   ~TrainedPolicy();
 
   const TrainConfig& config() const;
   const env::Target& target() const;
-  int receptive_radius() const;
+  int receptive_radius() const;  // the largest member's
   /// evaluate() on the model's own target; config.max_steps = 0 takes the training episode length.
   EvalSummary evaluate(EvalConfig config) const;
   /// evaluate() on any target (the network takes any number of cubes with the same weights);
@@ -37,5 +39,11 @@ class TrainedPolicy {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The mirror image of the network of `dir` (a run directory or a model directory of one, as
+/// TrainedPolicy reads it; gnn/mirror.hpp) written as a run directory: out_dir/config.json (the run's)
+/// and out_dir/model. Returns the model's metadata. Throws as TrainedPolicy, and std::invalid_argument
+/// for a network that has no mirror image to derive (mr, other swarms).
+nlohmann::json write_mirrored_run(const std::string& dir, const std::string& out_dir);
 
 }  // namespace cubeswarm::ppo

@@ -12,6 +12,7 @@
 #include "env/overlap.hpp"
 #include "env/solver.hpp"
 #include "gnn/orthogonal_init.hpp"
+#include "gnn/policy_ensemble.hpp"
 #include "gnn/policy_net.hpp"
 
 namespace cubeswarm::ppo {
@@ -189,11 +190,11 @@ TEST(Evaluate, LargeTargetsReportBoundsAndPlannerAndEndLoops) {
 // the same moves, outcomes and paths from the same starts, for random-growth starts too (no near-ties).
 // Runs `config` on the batched and on the incremental path, expects the same episodes move for move,
 // and returns the batched path's summary.
-EvalSummary expect_both_paths_agree(gnn::PolicyNetImpl& net, const env::Target& target, EvalConfig config) {
+EvalSummary expect_both_paths_agree(const gnn::PolicyEnsemble& policy, const env::Target& target, EvalConfig config) {
   config.incremental = false;
-  const EvalSummary batched = evaluate(net, target, config);
+  const EvalSummary batched = evaluate(policy, target, config);
   config.incremental = true;
-  const EvalSummary incremental = evaluate(net, target, config);
+  const EvalSummary incremental = evaluate(policy, target, config);
   for (int i = 0; i < config.episodes; ++i) {
     const EpisodeResult &b = batched.results[i], &c = incremental.results[i];
     EXPECT_EQ(c.path, b.path) << "episode " << i;
@@ -217,11 +218,31 @@ TEST(Evaluate, IncrementalGreedyEqualsTheBatchedForward) {
   config.max_steps = 200;
   for (const env::StartDistribution& start : {env::StartDistribution::perturbed(4), env::StartDistribution::random_growth()}) {
     config.start = start;
-    EXPECT_GT(total_moves(expect_both_paths_agree(*net, target, config)), 2 * config.episodes) << "the episodes moved";
+    EXPECT_GT(total_moves(expect_both_paths_agree(gnn::PolicyEnsemble({net.get()}), target, config)), 2 * config.episodes) << "the episodes moved";
   }
   config.incremental = true;
   config.mode = ActionMode::kSample;
   EXPECT_THROW(evaluate(*net, target, config), std::invalid_argument);
+}
+
+// An ensemble acts on its members' mean logits on both paths: a network with itself takes the network's
+// own moves (the mean of equal floats is exact), and two networks take moves of their own (seeds whose
+// episodes meet no near-tie the two paths round apart, as above).
+TEST(Evaluate, EnsemblesActOnTheMeanOfTheirMembersOnBothPaths) {
+  const env::Target target = env::resolve_target("line:14");
+  gnn::PolicyNet net = untied(3), other = untied(5);
+  EvalConfig config = looping_config(8);
+  config.max_steps = 200;
+  config.start = env::StartDistribution::random_growth();
+  const EvalSummary alone = expect_both_paths_agree(gnn::PolicyEnsemble({net.get()}), target, config);
+  const EvalSummary twice = expect_both_paths_agree(gnn::PolicyEnsemble({net.get(), net.get()}), target, config);
+  const EvalSummary pair = expect_both_paths_agree(gnn::PolicyEnsemble({net.get(), other.get()}), target, config);
+  int differ = 0;
+  for (int i = 0; i < config.episodes; ++i) {
+    EXPECT_EQ(twice.results[i].path, alone.results[i].path) << "episode " << i;
+    differ += pair.results[i].path != alone.results[i].path;
+  }
+  EXPECT_GT(differ, 0) << "another member changes the moves";
 }
 
 // The arg-max's tie rule: the first of the legal maxima, or each of them (those within kTieTolerance of
@@ -333,7 +354,7 @@ TEST(Evaluate, MemoryModelsTakeTheSameMovesInBothPathsAndLoopWithTheSameCubesMov
   gnn::PolicyNet net(model);
   gnn::orthogonal_init(*net, 3);
   const EvalConfig config = looping_config(40);
-  const EvalSummary batched = expect_both_paths_agree(*net, target, config);
+  const EvalSummary batched = expect_both_paths_agree(gnn::PolicyEnsemble({net.get()}), target, config);
   EXPECT_GT(total_moves(batched), 2 * config.episodes) << "the episodes moved";
   ASSERT_GT(batched.looped_episodes, 0);
   int configuration_only = 0;  // returns to a configuration with other cubes moved: not loops
@@ -434,7 +455,7 @@ TEST(Evaluate, NoRevisitRulesChangeOnlyTheEpisodesThatLoop) {
       EXPECT_GT(evaluate(*net, target, shorter).looped_episodes, 0) << "the rules come into play";
       for (NoRevisit rule : {NoRevisit::kWalk, NoRevisit::kConfiguration}) {
         shorter.no_revisit = rule;
-        expect_both_paths_agree(*net, target, shorter);
+        expect_both_paths_agree(gnn::PolicyEnsemble({net.get()}), target, shorter);
       }
       EXPECT_EQ(configuration.looped_episodes, 0);
       EXPECT_EQ(to_json(configuration)["no_revisit"], "configuration");

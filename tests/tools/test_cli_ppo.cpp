@@ -451,6 +451,37 @@ TEST(CliEval, BadInputSaysWhat) {
   EXPECT_NE(stderr_text().find("greedy"), std::string::npos) << stderr_text();
 }
 
+// A mirrored model is a run of its own that eval reads; an ensemble of a model with itself acts as the
+// model does, and the members are named in the output.
+TEST(CliEval, MirroredModelsAndEnsembles) {
+  const std::string mirrored = temp_path("mirrored-run");
+  fs::remove_all(mirrored);
+  const Result m = run("mirror --model " + trained_dir() + " --out " + mirrored);
+  ASSERT_EQ(m.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(m.out)["family"], "rot");
+  for (const char* file : {"config.json", "model/model.json", "model/model.pt"})
+    EXPECT_TRUE(fs::exists(mirrored + "/" + file)) << file;
+  EXPECT_EQ(run("mirror --model " + trained_dir() + " --out " + mirrored).status, 2) << "an existing run is kept";
+  EXPECT_NE(stderr_text().find("holds a run"), std::string::npos) << stderr_text();
+
+  const std::string options = " --episodes 12 --end-loops";
+  const nlohmann::json alone = nlohmann::json::parse(run("eval --model " + trained_dir() + options).out);
+  const Result twice = run("eval --model " + trained_dir() + " --ensemble " + trained_dir() + options);
+  ASSERT_EQ(twice.status, 0) << stderr_text();
+  nlohmann::json same = nlohmann::json::parse(twice.out);
+  EXPECT_EQ(same["ensemble"], nlohmann::json::array({trained_dir()}));
+  same.erase("ensemble");
+  EXPECT_EQ(same, alone);
+  const Result with_image = run("eval --model " + trained_dir() + " --ensemble " + mirrored + options);
+  ASSERT_EQ(with_image.status, 0) << stderr_text();
+  EXPECT_EQ(nlohmann::json::parse(with_image.out)["ensemble"], nlohmann::json::array({mirrored}));
+
+  EXPECT_EQ(run("eval --model " + trained_dir() + " --ensemble " + mirrored + ",").status, 2);
+  EXPECT_NE(stderr_text().find("empty item"), std::string::npos) << stderr_text();
+  EXPECT_NE(run("eval --model " + trained_dir() + " --ensemble /nonexistent/member").status, 0);
+  EXPECT_NE(stderr_text().find("/nonexistent/member"), std::string::npos) << stderr_text();
+}
+
 // Flattens every number of a JSON document, in order.
 void numbers_of(const nlohmann::json& j, std::vector<double>& out) {
   if (j.is_number()) out.push_back(j.get<double>());

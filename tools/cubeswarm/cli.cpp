@@ -1,5 +1,6 @@
 #include "cubeswarm/cli.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -103,12 +104,21 @@ bool ArgParser::get_on_off(const std::string& name) const {
   return v == "on";
 }
 
-std::vector<long long> ArgParser::get_int_list(const std::string& name) const {
+std::vector<std::string> ArgParser::get_list(const std::string& name) const {
   const std::string v = get(name);
+  std::vector<std::string> out;
+  for (std::size_t begin = 0; begin <= v.size();) {
+    const std::size_t end = std::min(v.find(',', begin), v.size());
+    if (end == begin) throw UsageError("option --" + name + " has an empty item in '" + v + "'");
+    out.push_back(v.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return out;
+}
+
+std::vector<long long> ArgParser::get_int_list(const std::string& name) const {
   std::vector<long long> out;
-  std::stringstream ss(v);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  for (const std::string& item : get_list(name)) {
     std::size_t used = 0;
     long long x = 0;
     try {
@@ -116,11 +126,9 @@ std::vector<long long> ArgParser::get_int_list(const std::string& name) const {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (item.empty() || used != item.size())
-      throw UsageError("option --" + name + " needs comma-separated integers, got '" + v + "'");
+    if (used != item.size()) throw UsageError("option --" + name + " needs comma-separated integers, got '" + get(name) + "'");
     out.push_back(x);
   }
-  if (out.empty()) throw UsageError("option --" + name + " needs comma-separated integers, got '" + v + "'");
   return out;
 }
 

@@ -53,6 +53,7 @@ class ArgParser {
   std::optional<std::string> get_optional(const std::string& name) const;
   long long get_int(const std::string& name) const;
   double get_double(const std::string& name) const;
+  std::vector<std::string> get_list(const std::string& name) const;  // "a,b,c"; an empty item is a UsageError
   std::vector<long long> get_int_list(const std::string& name) const;  // "1,64,512,32"
   bool get_on_off(const std::string& name) const;  // "on" or "off", else UsageError
   std::string help() const;

@@ -1,6 +1,8 @@
 // cubeswarm eval: the evaluation protocol of SPEC §7 for a trained model.
 #include <algorithm>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "cubeswarm/cli.hpp"
 #include "cubeswarm/eval_options.hpp"
@@ -25,6 +27,8 @@ int run_eval(int argc, char** argv) {
       [] {
         std::vector<cli::Option> options = {
             {"model", "DIR", "trained run directory, or a model directory of one (RUN/model, RUN/last-model)"},
+            {"ensemble", "DIR,DIR...", "more trained models acting with --model as one policy on their mean logits (a product of\n"
+                                      "experts; the check's radius is the largest member's)"},
             {"target", "NAME|FILE", "evaluate on this target instead of the model's (line:N, rect:WxH, SHAPE*k, ...)"},
             {"swarm", "NAME", "the model's swarm (default; another is refused with an error)"},
             {"planner-episodes", "K", "starts also solved by the planner, above 11 cubes", "50"},
@@ -38,7 +42,8 @@ int run_eval(int argc, char** argv) {
         return options;
       }());
   if (!args.parse(argc, argv)) return 0;
-  const ppo::TrainedPolicy model(args.get("model"));
+  const std::vector<std::string> ensemble = args.has("ensemble") ? args.get_list("ensemble") : std::vector<std::string>{};
+  const ppo::TrainedPolicy model(args.get("model"), ensemble);
   const env::SwarmModel& swarm = *model.target().swarm;
   if (args.has("swarm") && args.get("swarm") != swarm.name())
     throw cli::UsageError("--swarm " + args.get("swarm") + ": the model " + args.get("model") + " is for swarm " +
@@ -61,6 +66,7 @@ int run_eval(int argc, char** argv) {
       args.has("target") ? model.evaluate_on(target, config) : model.evaluate(config);
   nlohmann::json result = ppo::to_json(summary);
   result["model"] = args.get("model");
+  if (!ensemble.empty()) result["ensemble"] = ensemble;
   result["target"] = target.name;
   // Self-describing result files (zero-shot studies draw them beside sweep rows).
   result["trained_target"] = model.config().target;
