@@ -43,14 +43,8 @@ TrainedPolicy::TrainedPolicy(const std::string& dir, const std::vector<std::stri
   // A model trained on a range of sizes opens with its largest (eval --target picks any other).
   env::Target target = env::largest_target(env::resolve_targets(config.target, env::swarm_model(config.swarm)));
   impl_ = std::make_unique<Impl>(Impl{std::move(config), std::move(target), {std::move(net)}});
-  for (const std::string& member : ensemble) {
-    auto [member_config, member_net] = open_run(member);
-    if (member_config.swarm != impl_->config.swarm)
-      throw std::invalid_argument("ensemble member " + member + " was trained for swarm " + member_config.swarm + ", " +
-                                  dir + " for " + impl_->config.swarm);
-    impl_->nets.push_back(std::move(member_net));
-  }
-  impl_->policy();  // checks that the networks can act as one
+  for (const std::string& member : ensemble) impl_->nets.push_back(open_run(member).second);
+  impl_->policy();  // checks that the networks can act as one (one swarm, one lattice)
 }
 
 TrainedPolicy::~TrainedPolicy() = default;
