@@ -72,7 +72,10 @@ with tempfile.TemporaryDirectory() as scratch:
     weight_kinds = ["model", "average"] if args.averages else ["model"]
     if args.validated:
         # Training validated every K-th update on its own starts: usable only if they are these.
-        with open(os.path.join(args.run, "selection.json")) as f:
+        selection_file = os.path.join(args.run, "selection.json")
+        if not os.path.isfile(selection_file):
+            sys.exit(f"--validated: {selection_file} does not exist (the run was trained without --select-every)")
+        with open(selection_file) as f:
             selection = json.load(f)
         if (selection["episodes"], selection["seed"]) != (args.episodes, args.validation_seed) or args.target:
             sys.exit(f"{args.run}/selection.json validated on {selection['episodes']} starts of seed "
