@@ -52,9 +52,9 @@ def evaluate(model_dirs, *options):
     return json.loads(out.stdout)
 
 
-checkpoints = sorted(glob.glob(os.path.join(args.run, "checkpoints", "update-*")))
-checkpoints = [c for c in checkpoints if int(c.rsplit("-", 1)[1]) >= args.first]
-if not checkpoints:
+updates = sorted(int(c.rsplit("-", 1)[1]) for c in glob.glob(os.path.join(args.run, "checkpoints", "update-*")))
+updates = [u for u in updates if u >= args.first]
+if not updates:
     sys.exit(f"no checkpoints from update {args.first} on in {args.run}/checkpoints")
 validation = []
 with tempfile.TemporaryDirectory() as scratch:
@@ -69,7 +69,6 @@ with tempfile.TemporaryDirectory() as scratch:
         shutil.copy(os.path.join(args.run, "config.json"), os.path.join(d, "config.json"))
         return d
     validation_options = ["--episodes", str(args.episodes), "--seed", str(args.validation_seed), "--planner-episodes", "0"]
-    weight_kinds = ["model", "average"] if args.averages else ["model"]
     if args.validated:
         # Training validated every K-th update on its own starts: usable only if they are these.
         selection_file = os.path.join(args.run, "selection.json")
@@ -80,7 +79,6 @@ with tempfile.TemporaryDirectory() as scratch:
         if (selection["episodes"], selection["seed"]) != (args.episodes, args.validation_seed) or args.target:
             sys.exit(f"{args.run}/selection.json validated on {selection['episodes']} starts of seed "
                      f"{selection['seed']} at the trained target, not on the starts asked for")
-        updates = {int(c.rsplit("-", 1)[1]) for c in checkpoints}
         for v in selection["validations"]:
             if v["update"] not in updates:
                 continue
@@ -88,9 +86,8 @@ with tempfile.TemporaryDirectory() as scratch:
             if args.averages and "average_success_rate" in v:
                 validation.append({"update": v["update"], "weights": "average", "success_rate": v["average_success_rate"]})
     else:
-        for c in checkpoints:
-            update = int(c.rsplit("-", 1)[1])
-            for weights in weight_kinds:
+        for update in updates:
+            for weights in ["model", "average"] if args.averages else ["model"]:
                 r = evaluate([model_of(update, weights)], *validation_options)
                 validation.append({"update": update, "weights": weights, "success_rate": r["success_rate"]})
                 print(f"update {update} {weights}: {100 * r['success_rate']:.1f}% on validation starts", file=sys.stderr)
