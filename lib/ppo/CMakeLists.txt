@@ -9,6 +9,7 @@ add_library(cubeswarm_ppo
   checkpoint.cpp
   rollout.cpp
   reversals.cpp
+  success_replay.cpp
   start_curriculum.cpp
   weights.cpp
   trainer.cpp

@@ -62,6 +62,7 @@ void save_checkpoint(const std::string& out_dir, const TrainingState& state, gnn
   write_file_atomically((dir / "environments.txt").string(), envs.save_state());
   write_file_atomically((dir / "curriculum.txt").string(), state.curriculum);
   write_file_atomically((dir / "greedy-environments.txt").string(), state.greedy_environments);
+  if (!state.self_imitation.empty()) write_file_atomically((dir / "self-imitation.bin").string(), state.self_imitation);
   nlohmann::json state_json = {{"update", state.update}, {"episode_start", state.episode_start}};
   if (has_selected) state_json["selected_update"] = state.selected_update, state_json["selected_success"] = state.selected_success;
   if (has_selected && state.selected_average) state_json["selected_average"] = true;
@@ -126,6 +127,7 @@ TrainingState load_latest_checkpoint(const std::string& out_dir, gnn::PolicyNetI
     TrainingState state = read_state_json(dir / "state.json");
     state.curriculum = read_text(dir / "curriculum.txt");
     state.greedy_environments = read_text(dir / "greedy-environments.txt");
+    if (fs::exists(dir / "self-imitation.bin")) state.self_imitation = read_text(dir / "self-imitation.bin");
     if (int(state.episode_start.size()) != envs.num_envs())
       throw std::runtime_error("checkpoint " + dir.string() + " holds " + std::to_string(state.episode_start.size()) +
                                " environments, the config asks for " + std::to_string(envs.num_envs()));

@@ -29,6 +29,7 @@ struct TrainingState {
   std::vector<std::uint8_t> episode_start; ///< per environment: its current observation starts an episode
   std::string curriculum;                  ///< StartCurriculum::save_state()
   std::string greedy_environments;         ///< the greedy shadow environment (VecEnv::save_state())
+  std::string self_imitation = {};         ///< the self-imitation replay (SuccessReplay::save_state(); "": none)
   int selected_update = 0;                 ///< model selection (select_every): the best policy's update (0: none yet)
   double selected_success = 0;             ///< its validation success
   bool selected_average = false;           ///< the selected weights are that update's weight average (select_average)

@@ -20,7 +20,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, epis
                                                 vf_coef, max_grad_norm, target_kl, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, curriculum_gated, curriculum_full_budget_reward, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, select_every, select_episodes, select_seed, select_average, shaping_coef, init_model, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, self_imitation_coef, self_imitation_rows, self_imitation_capacity, select_every, select_episodes, select_seed, select_average, shaping_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -75,6 +75,9 @@ void validate(const TrainConfig& c) {
           "greedy_advantage_coef needs greedy_revisit_rows > 0 (the shadow rows it trains on)");
   require(!c.greedy_end_loops || c.greedy_revisit_rows > 0, "greedy_end_loops needs greedy_revisit_rows > 0");
   require(!c.greedy_random_starts || c.greedy_revisit_rows > 0, "greedy_random_starts needs greedy_revisit_rows > 0");
+  require(c.self_imitation_coef >= 0, "self_imitation_coef must be non-negative");
+  require(c.self_imitation_rows >= 1 && c.self_imitation_capacity >= 1,
+          "self_imitation_rows and self_imitation_capacity must be positive");
   require(c.select_every >= 0, "select_every must be non-negative (0 = no model selection)");
   require(c.select_episodes >= 1, "select_episodes must be positive");
   require(c.select_average >= 0 && c.select_average < 1, "select_average must be in [0, 1) (0 = no weight average)");
@@ -134,6 +137,8 @@ nlohmann::json to_json(const TrainConfig& config) {
   if (config.select_every == 0)
     for (const char* key : {"select_every", "select_episodes", "select_seed"}) j.erase(key);
   if (config.select_average == 0) j.erase("select_average");
+  if (config.self_imitation_coef == 0)
+    for (const char* key : {"self_imitation_coef", "self_imitation_rows", "self_imitation_capacity"}) j.erase(key);
   return j;
 }
 

@@ -145,6 +145,20 @@ struct TrainConfig {
   /// from the curriculum's distribution. Needs greedy_revisit_rows > 0; off by default (omitted when off).
   bool greedy_random_starts = false;
 
+  // --- self-imitation ---
+  /// > 0: self-imitation learning (Oh et al. 2018, ICML): the states of the training episodes that reached
+  /// the target are kept with the action taken and the discounted return R that followed
+  /// (ppo/success_replay.hpp), and every minibatch gets self_imitation_rows of them, drawn at random, as
+  /// rows of the loss  −log π(a|s)·(R − V(s))₊ + ½·0.01·((R − V(s))₊)²  (mean over the rows; (R − V)₊
+  /// not differentiated in the first term, 0.01 Oh et al.'s value weight), with this weight. The greedy
+  /// policy loops where the sampled one, whose successful episodes are loop-free with end_loops, gets
+  /// through (docs/SCALING.md): this raises the arg-max toward the moves of the episodes that got through,
+  /// where they did better than the critic expected. One rank only; 0 = off (a saved config.json omits the
+  /// three keys when off).
+  double self_imitation_coef = 0;
+  int self_imitation_rows = 16;
+  int self_imitation_capacity = 20000;  ///< states kept (the oldest go first)
+
   // --- model selection ---
   /// > 0: every select_every updates, and after the last, the policy is evaluated as `eval --end-loops`
   /// does (greedy, masks at the model's receptive-field radius, an episode that returns to a configuration

@@ -56,6 +56,8 @@ const std::vector<Column>& columns() {
       CUBESWARM_COLUMN(start_random_share), CUBESWARM_COLUMN(random_growth_success),
       CUBESWARM_COLUMN(validation_success), CUBESWARM_COLUMN(validation_seconds),
       CUBESWARM_COLUMN(validation_average_success), CUBESWARM_COLUMN(loop_rate),
+      CUBESWARM_COLUMN(self_imitation_loss), CUBESWARM_COLUMN(self_imitation_positive),
+      CUBESWARM_COLUMN(self_imitation_states),
   };
   static const std::vector<Column> with_levels = [] {
     std::vector<Column> all = table;

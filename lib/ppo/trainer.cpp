@@ -32,6 +32,7 @@
 #include "ppo/rollout.hpp"
 #include "ppo/rollout_buffer.hpp"
 #include "ppo/start_curriculum.hpp"
+#include "ppo/success_replay.hpp"
 #include "ppo/timing.hpp"
 #include "ppo/weights.hpp"
 
@@ -188,10 +189,11 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   Communicator single_process;
   Communicator& ranks = options.ranks ? *options.ranks : single_process;
   const bool writes_files = ranks.rank() == 0;
-  if (ranks.world_size() > 1 && (options.resume || config.imitation_greedy_rows > 0 || config.greedy_revisit_rows > 0))
+  if (ranks.world_size() > 1 && (options.resume || config.imitation_greedy_rows > 0 || config.greedy_revisit_rows > 0 ||
+                                 config.self_imitation_coef > 0))
     throw std::invalid_argument(
         "training on several ranks supports neither resuming nor imitation_greedy_rows and greedy_revisit_rows (the "
-        "greedy shadow environments); train on one rank for those");
+        "greedy shadow environments) nor self_imitation_coef; train on one rank for those");
   const env::SwarmModel& swarm = env::swarm_model(config.swarm);
   const std::vector<env::Target> targets = env::resolve_targets(config.target, swarm);
   const env::Target& target = targets.front();
@@ -255,6 +257,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     greedy_envs.set_shaping({config.shaping_coef});
     greedy_envs.set_full_budget_reward(config.curriculum_full_budget_reward);
   }
+  // Self-imitation: the successful episodes' states (one rank: share.count is every environment).
+  const bool self_imitates = config.self_imitation_coef > 0;
+  SuccessReplay replay(share.count, config.self_imitation_capacity, float(config.gamma));
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
                                       greedy_advantages};
   // Model selection: a copy of the best weights so far on the validation starts. Every rank evaluates
@@ -284,6 +289,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     summary.selected_average = state.selected_average;
     curriculum.load_state(state.curriculum);
     greedy_envs.load_state(state.greedy_environments);  // also when unused: the next checkpoint saves it
+    replay.load_state(state.self_imitation);
     episode_start = state.episode_start;
     summary.log = read_metrics_csv(options.out_dir + "/metrics.csv", state.update);
     if (!summary.log.empty()) summary.steps = summary.log.back().steps, summary.seconds = summary.log.back().seconds;
@@ -322,6 +328,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         whole_rollout(ranks, {&buffer.values, &buffer.returns, &buffer.advantages}, n_steps, num_envs);
     const std::vector<float>& rollout_advantages = whole[2];
     log.explained_variance = explained_variance(whole[0], whole[1]);
+    if (self_imitates) replay.record(buffer, rollout.finished, rollout.finished_steps);
+    log.self_imitation_states = replay.size();
     // The shadow's own advantages, normalised over the whole shadow rollout (its minibatch rows are few).
     if (greedy_advantages) {
       compute_gae(n_steps, shadow_envs, greedy_buffer.rewards.data(), greedy_buffer.values.data(),
@@ -392,6 +400,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       const torch::Tensor greedy_order =
           greedy_rows > 0 ? torch::randperm(greedy_buffer.size(), generator, torch::kInt64) : torch::Tensor();
       int greedy_cursor = 0;
+      const int replay_rows = self_imitates && replay.size() > 0 ? config.self_imitation_rows : 0;
       for (int start = 0; start < rollout_size; start += config.batch_size) {
         const int B = std::min(config.batch_size, rollout_size - start);
         auto t = Clock::now();
@@ -408,6 +417,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
               (minibatch_advantages - minibatch_advantages.mean()) / (minibatch_advantages.std() + 1e-8);
         // Each rank's loss is its rows' share of the minibatch means, so the gradients summed over the
         // ranks are those of the whole minibatch (with one rank: share 1, the loss itself).
+        // Rows: the rollout's own samples, the shadow's states, then the replay's (self-imitation).
         const int own = int(own_rows.size()), rows = own + greedy_rows;
         const double share_of_minibatch = double(own) / B;
         observations.clear();
@@ -454,11 +464,23 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
             greedy_advantage.data_ptr<float>()[b - own] = greedy_buffer.advantages[i];
           }
         }
+        const torch::Tensor replay_picks =
+            replay_rows > 0 ? torch::randint(replay.size(), {replay_rows}, generator, torch::kInt64) : torch::Tensor();
+        torch::Tensor replay_actions = torch::empty({replay_rows}, torch::kInt64), replay_returns = torch::empty({replay_rows});
+        for (int b = 0; b < replay_rows; ++b) {
+          const SuccessReplay::State& state = replay[int(replay_picks.data_ptr<std::int64_t>()[b])];
+          nodes += std::int64_t(state.positions.size());
+          observations.emplace_back(state.positions);
+          observation_memory.push_back(state.moved.data());
+          masks.insert(masks.end(), state.mask.begin(), state.mask.end());
+          replay_actions.data_ptr<std::int64_t>()[b] = state.action;
+          replay_returns.data_ptr<float>()[b] = state.return_;
+        }
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
 
         // This rank's statistics of the minibatch, as its shares of them: approx KL, clip fraction,
         // policy, value, entropy, imitation, reversal and greedy policy loss; and max |ratio − 1| over its rows.
-        std::array<double, 8> statistics{};
+        std::array<double, 10> statistics{};
         double ratio_error = 0;
         torch::Tensor loss;
         optimizer.zero_grad();
@@ -514,6 +536,18 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                 std::get<2>(clipped_objective(own, greedy_rows, greedy_actions, greedy_old_log_prob, greedy_advantage));
             loss = loss + config.greedy_advantage_coef * greedy_policy_loss;
           }
+          // Self-imitation (Oh et al. 2018): the replay's moves where their episode did better than V(s).
+          torch::Tensor self_imitation_loss, pulls;
+          if (replay_rows > 0) {
+            const int first = rows;
+            const torch::Tensor lp =
+                dist.log_probs().narrow(0, first, replay_rows).gather(1, replay_actions.view({-1, 1})).squeeze(1);
+            const torch::Tensor gap = (replay_returns - out.value.narrow(0, first, replay_rows)).clamp_min(0);
+            constexpr double kValueWeight = 0.01;  // Oh et al.'s β
+            self_imitation_loss = -(lp * gap.detach()).mean() + 0.5 * kValueWeight * gap.pow(2).mean();
+            pulls = gap.gt(0).to(torch::kFloat).mean();
+            loss = loss + config.self_imitation_coef * self_imitation_loss;
+          }
           log.update_forward_seconds += seconds_since(t);
 
           torch::NoGradGuard no_grad;
@@ -526,7 +560,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                         entropy_loss.item<double>(),
                         labelled ? imitation_loss.item<double>() : 0,
                         config.reversal_coef > 0 ? reversal_loss.item<double>() : 0,
-                        greedy_advantages ? greedy_policy_loss.item<double>() : 0};
+                        greedy_advantages ? greedy_policy_loss.item<double>() : 0,
+                        replay_rows > 0 ? self_imitation_loss.item<double>() : 0,
+                        replay_rows > 0 ? pulls.item<double>() : 0};
           ratio_error = (ratio - 1).abs().max().item<double>();
         }
 
@@ -534,7 +570,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         ranks.sum(summed);
         double* const totals[] = {&log.approx_kl,      &log.clip_fraction,  &log.policy_loss,
                                   &log.value_loss,     &log.entropy_loss,   &log.imitation_loss,
-                                  &log.reversal_loss,  &log.greedy_policy_loss};
+                                  &log.reversal_loss,  &log.greedy_policy_loss, &log.self_imitation_loss,
+                                  &log.self_imitation_positive};
         for (std::size_t k = 0; k < statistics.size(); ++k) *totals[k] += summed.data_ptr<double>()[k];
         if (minibatches == 0) {
           torch::Tensor largest = torch::full({1}, ratio_error, torch::kFloat64);
@@ -564,9 +601,11 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       if (kl_stop) break;
     }
     for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss,
-                      &log.imitation_loss, &log.reversal_loss, &log.greedy_policy_loss})
+                      &log.imitation_loss, &log.reversal_loss, &log.greedy_policy_loss, &log.self_imitation_loss,
+                      &log.self_imitation_positive})
       *x /= minibatches;
     if (!greedy_advantages) log.greedy_policy_loss = std::nan("");
+    if (!self_imitates || replay.size() == 0) log.self_imitation_loss = log.self_imitation_positive = std::nan("");
 
     // ---- bookkeeping: statistics of all ranks, curriculum, log, checkpoint (rank 0 writes) ----
     torch::Tensor counts = torch::tensor({reversals, double(rollout.optimal_actions), log.flops}, torch::kFloat64);
@@ -646,6 +685,9 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         std::fprintf(stderr, " | greedy: back %.1f%%, success %.0f%%, looped %.0f%% of %d",
                      100 * log.greedy_revisit_share, 100 * log.greedy_success_rate, 100 * log.greedy_loop_rate,
                      rollout.greedy_episodes);
+      if (self_imitates)
+        std::fprintf(stderr, " | self-imitation %d states, %.0f%% pull", log.self_imitation_states,
+                     100 * log.self_imitation_positive);
       if (!std::isnan(log.validation_success)) {
         std::fprintf(stderr, " | validation %.1f%%", 100 * log.validation_success);
         if (averages) std::fprintf(stderr, ", average %.1f%%", 100 * log.validation_average_success);
@@ -659,7 +701,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
     if (checkpoint && ranks.world_size() == 1)
       save_checkpoint(options.out_dir,
                       TrainingState{update, episode_start, curriculum.save_state(), greedy_envs.save_state(),
-                                    summary.selected_update, summary.selected_success, summary.selected_average},
+                                    self_imitates ? replay.save_state() : "", summary.selected_update, summary.selected_success, summary.selected_average},
                       *policy.net, optimizer, envs, generator, selects ? selected.get() : nullptr, averages ? average.get() : nullptr);
     if (options.on_update) options.on_update(log);
   }

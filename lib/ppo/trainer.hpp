@@ -51,6 +51,10 @@ struct UpdateLog {
   double greedy_revisit_share = 0;     ///< share of the shadow's arg-max steps that went back to a recent configuration (NaN: no greedy_revisit_rows)
   double reversal_loss = 0;            ///< mean −log(1 − π(reverse | s)) over the minibatches (0: off)
   double greedy_policy_loss = 0;       ///< mean clipped objective on the shadow rows' arg-max moves (NaN: no greedy_advantage_coef)
+  // Self-imitation (self_imitation_coef).
+  double self_imitation_loss = 0;      ///< mean loss of the replay rows over the minibatches (NaN: off)
+  double self_imitation_positive = 0;  ///< share of those rows with R > V(s), the rows that pull (NaN: off)
+  int self_imitation_states = 0;       ///< states in the replay after this update's rollout
   // Model selection (select_every).
   double validation_success = 0;       ///< greedy success on the validation starts (NaN: not evaluated this update)
   double validation_average_success = 0;  ///< the same for the weight average (NaN: not evaluated, or no select_average)

@@ -172,8 +172,23 @@ TrainConfig tiny_config_with_greedy_loops() {
   return c;
 }
 
+// The tiny run with the curriculum's short starts (episodes that reach the target early on) and a
+// self-imitation replay small enough to drop states.
+TrainConfig tiny_config_with_self_imitation() {
+  TrainConfig c = tiny_config();
+  c.curriculum = true;
+  c.curriculum_max = 4;
+  c.curriculum_window = 4;
+  c.end_loops = true;
+  c.self_imitation_coef = 1;
+  c.self_imitation_rows = 4;
+  c.self_imitation_capacity = 60;
+  return c;
+}
+
 // 0: plain, 1: curriculum and demonstrations, 2: several sizes, 3: several sizes with greedy revisit rows,
-// 4: those with greedy advantages, 5: those with shadow episodes that end on loops, from random starts.
+// 4: those with greedy advantages, 5: those with shadow episodes that end on loops, from random starts,
+// 6: self-imitation.
 class TrainPaths : public ::testing::TestWithParam<int> {
  protected:
   TrainConfig config() const {
@@ -183,11 +198,12 @@ class TrainPaths : public ::testing::TestWithParam<int> {
       case 2: return tiny_config_of_sizes();
       case 3: return tiny_config_with_greedy_revisits();
       case 4: return tiny_config_with_greedy_advantages();
-      default: return tiny_config_with_greedy_loops();
+      case 5: return tiny_config_with_greedy_loops();
+      default: return tiny_config_with_self_imitation();
     }
   }
 };
-INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizesGreedy, TrainPaths, ::testing::Values(0, 1, 2, 3, 4, 5));
+INSTANTIATE_TEST_SUITE_P(PlainDemonstrationsSizesGreedy, TrainPaths, ::testing::Values(0, 1, 2, 3, 4, 5, 6));
 
 TEST_P(TrainPaths, SameSeedSameResult) {
   const std::string a = fresh_dir("seed_a"), b = fresh_dir("seed_b");
@@ -458,6 +474,50 @@ TEST(Train, GreedyRevisitRowsAreSavedAndLogTheShadowsMovesBack) {
   EXPECT_THROW(validate(c), std::invalid_argument);
   c.greedy_revisit_rows = 8;
   c.reversal_coef = 0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  fs::remove_all(off), fs::remove_all(on);
+}
+
+// Self-imitation: off and unwritten by default; on, written and read back, the replay filled from the
+// first update on (so that the resumed run of TrainPaths 6 depends on its checkpoint), kept within its
+// capacity and saved in the checkpoints, its loss logged (NaN when off); the first rollout is the same,
+// the model is not; bad weights and sizes refused.
+TEST(Train, SelfImitationIsSavedAndLearnsFromTheSuccessfulEpisodes) {
+  EXPECT_EQ(TrainConfig{}.self_imitation_coef, 0);
+  TrainConfig c = tiny_config_with_self_imitation();
+  c.self_imitation_coef = 0;
+  EXPECT_FALSE(to_json(c).contains("self_imitation_coef"));
+  EXPECT_FALSE(to_json(c).contains("self_imitation_rows"));
+  const std::string off = fresh_dir("self_imitation_off"), on = fresh_dir("self_imitation_on");
+  const TrainSummary plain = train(c, {off, false, false, {}});
+  c.self_imitation_coef = 1;
+  EXPECT_EQ(to_json(c).at("self_imitation_rows"), 4);
+  const TrainSummary with = train(c, {on, false, false, {}});
+  const TrainConfig saved = load_train_config(on);
+  EXPECT_EQ(saved.self_imitation_coef, 1);
+  EXPECT_EQ(saved.self_imitation_capacity, 60);
+  EXPECT_EQ(load_train_config(off).self_imitation_coef, 0);
+  EXPECT_EQ(plain.log[0].episodes, with.log[0].episodes);
+  EXPECT_EQ(plain.log[0].success_rate, with.log[0].success_rate);
+  EXPECT_GT(with.log[0].self_imitation_states, 0) << "level-1 starts reach the target in the first rollout";
+  for (std::size_t i = 0; i < with.log.size(); ++i) {
+    EXPECT_TRUE(std::isnan(plain.log[i].self_imitation_loss));
+    EXPECT_EQ(plain.log[i].self_imitation_states, 0);
+    EXPECT_LE(with.log[i].self_imitation_states, 60) << "update " << i + 1;
+    EXPECT_TRUE(std::isfinite(with.log[i].self_imitation_loss)) << "update " << i + 1;
+    EXPECT_GE(with.log[i].self_imitation_positive, 0);
+    EXPECT_LE(with.log[i].self_imitation_positive, 1);
+  }
+  EXPECT_TRUE(fs::exists(fs::path(on) / "checkpoints" / "update-00002" / "self-imitation.bin"));
+  EXPECT_FALSE(fs::exists(fs::path(off) / "checkpoints" / "update-00002" / "self-imitation.bin"));
+  const std::vector<UpdateLog> read = read_metrics_csv(on + "/metrics.csv", 1 << 30);
+  EXPECT_EQ(read.back().self_imitation_states, with.log.back().self_imitation_states);
+  EXPECT_NEAR(read.back().self_imitation_loss, with.log.back().self_imitation_loss, 1e-9);
+  EXPECT_TRUE(parameters_differ(off, on));
+  c.self_imitation_coef = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.self_imitation_coef = 1;
+  c.self_imitation_rows = 0;
   EXPECT_THROW(validate(c), std::invalid_argument);
   fs::remove_all(off), fs::remove_all(on);
 }

@@ -103,6 +103,9 @@ int run_train(int argc, char** argv) {
        {"greedy-random-starts", "on|off", "greedy shadow episodes start from random growth, as evaluation's, not from the curriculum (needs --greedy-revisit-rows)"},
        {"revisit-window", "W", "the reversal loss also covers moves back to the episode's last W configurations (default 1: the move straight back)"},
        {"shaping", "COEF", "reward COEF·(bound before − bound after)/N per move, the bound that of cubeswarm bound (default 0 = SPEC §3's reward; pivot2d)"},
+       {"self-imitation", "COEF", "weight of self-imitation (Oh et al. 2018): the successful training episodes' moves, where their return beat the critic's value, as extra minibatch rows (0 = off)"},
+       {"self-imitation-rows", "N", "replay rows per minibatch with --self-imitation", "16"},
+       {"self-imitation-capacity", "S", "states the self-imitation replay keeps (the oldest go first)", "20000"},
        {"select-every", "K", "model selection: every K updates and at the end, greedy success (as eval --end-loops) on validation starts; model/ is the best policy, last-model/ the final one (0 = off)"},
        {"select-episodes", "E", "validation starts of model selection (random growth of the largest target)", "200"},
        {"select-seed", "S", "seed of the validation starts (evaluation's test starts use 1000000)", "2000000"},
@@ -169,6 +172,9 @@ int run_train(int argc, char** argv) {
   if (args.has("greedy-advantage")) config.greedy_advantage_coef = args.get_double("greedy-advantage");
   if (args.has("revisit-window")) config.revisit_window = int(args.get_int("revisit-window"));
   if (args.has("shaping")) config.shaping_coef = args.get_double("shaping");
+  if (args.has("self-imitation")) config.self_imitation_coef = args.get_double("self-imitation");
+  if (args.has("self-imitation-rows")) config.self_imitation_rows = int(args.get_int("self-imitation-rows"));
+  if (args.has("self-imitation-capacity")) config.self_imitation_capacity = int(args.get_int("self-imitation-capacity"));
   if (args.has("init")) config.init_model = args.get("init");
   if (args.has("select-every")) config.select_every = int(args.get_int("select-every"));
   if (args.has("select-episodes")) config.select_episodes = int(args.get_int("select-episodes"));
