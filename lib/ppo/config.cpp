@@ -20,7 +20,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, swarm, target, epis
                                                 vf_coef, max_grad_norm, target_kl, curriculum, curriculum_max,
                                                 curriculum_window, curriculum_floor, curriculum_random_min,
                                                 curriculum_random_max, curriculum_steps_per_move, curriculum_gated, curriculum_full_budget_reward, imitation_coef,
-                                                imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, self_imitation_coef, self_imitation_rows, self_imitation_capacity, self_imitation_random_growth, select_every, select_episodes, select_seed, select_average, shaping_coef, init_model, seed, threads, checkpoint_every)
+                                                imitation_decay, imitation_greedy_rows, imitation_source, reversal_coef, revisit_window, greedy_revisit_rows, greedy_advantage_coef, greedy_end_loops, greedy_random_starts, self_imitation_coef, self_imitation_rows, self_imitation_capacity, select_every, select_episodes, select_seed, select_average, shaping_coef, init_model, seed, threads, checkpoint_every)
 
 void validate(const TrainConfig& c) {
   auto require = [](bool ok, const std::string& what) {
@@ -138,7 +138,7 @@ nlohmann::json to_json(const TrainConfig& config) {
     for (const char* key : {"select_every", "select_episodes", "select_seed"}) j.erase(key);
   if (config.select_average == 0) j.erase("select_average");
   if (config.self_imitation_coef == 0)
-    for (const char* key : {"self_imitation_coef", "self_imitation_rows", "self_imitation_capacity", "self_imitation_random_growth"}) j.erase(key);
+    for (const char* key : {"self_imitation_coef", "self_imitation_rows", "self_imitation_capacity"}) j.erase(key);
   return j;
 }
 

@@ -158,10 +158,6 @@ struct TrainConfig {
   double self_imitation_coef = 0;
   int self_imitation_rows = 16;
   int self_imitation_capacity = 20000;  ///< states kept (the oldest go first)
-  /// Only the episodes that started from random growth (evaluation's starts, SPEC §7) join the replay, not
-  /// the curriculum's perturbed targets, whose many short successes keep the policy as broad as it began
-  /// (docs/SCALING.md). Off by default (omitted with the others when self-imitation is off).
-  bool self_imitation_random_growth = false;
 
   // --- model selection ---
   /// > 0: every select_every updates, and after the last, the policy is evaluated as `eval --end-loops`

@@ -6,8 +6,8 @@
 
 namespace cubeswarm::ppo {
 
-SuccessReplay::SuccessReplay(int num_envs, int capacity, float gamma, bool random_growth_only)
-    : capacity_(capacity), gamma_(gamma), random_growth_only_(random_growth_only), open_(std::size_t(num_envs)) {
+SuccessReplay::SuccessReplay(int num_envs, int capacity, float gamma)
+    : capacity_(capacity), gamma_(gamma), open_(std::size_t(num_envs)) {
   if (num_envs < 1 || capacity < 1) throw std::invalid_argument("SuccessReplay: needs environments and capacity");
 }
 
@@ -29,7 +29,7 @@ void SuccessReplay::record(const RolloutBuffer& buffer, const std::vector<env::E
     }
     for (; next < finished.size() && finished_steps[next] == step; ++next) {
       std::vector<State>& episode = open_[std::size_t(finished[next].env)];
-      if (finished[next].success && !(random_growth_only_ && finished[next].start_moves > 0)) {
+      if (finished[next].success) {
         float later = 0;
         for (auto s = episode.rbegin(); s != episode.rend(); ++s) later = s->return_ += gamma_ * later;
         for (State& s : episode) states_.push_back(std::move(s));

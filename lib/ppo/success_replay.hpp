@@ -3,8 +3,7 @@
 // the states of the training episodes that reached the target, each with the action taken there and the
 // discounted return that followed it, R_t = Σ_k γ^k r_{t+k} (exact: the episode terminated). Episodes
 // span rollouts, so each environment's open episode is kept until it ends; one that ends without
-// reaching the target is dropped, and with `random_growth_only` so is one that started from a perturbed
-// target (the curriculum's starts, EpisodeStats::start_moves > 0). Past `capacity` states the oldest go first.
+// reaching the target is dropped. Past `capacity` states the oldest go first.
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -25,7 +24,7 @@ class SuccessReplay {
     float return_ = 0;  ///< R_t (while the episode is open: the step's reward r_t)
   };
 
-  SuccessReplay(int num_envs, int capacity, float gamma, bool random_growth_only = false);
+  SuccessReplay(int num_envs, int capacity, float gamma);
 
   /// Appends the rollout's samples (buffer [n_steps][num_envs]) to their environments' open episodes, step
   /// by step; `finished[k]` ended in rollout step `finished_steps[k]` (RolloutResult::finished) and joins
@@ -43,7 +42,6 @@ class SuccessReplay {
  private:
   int capacity_;
   float gamma_;
-  bool random_growth_only_;
   std::vector<std::vector<State>> open_;  // per environment: its current episode so far
   std::deque<State> states_;
 };

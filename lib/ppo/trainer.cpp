@@ -259,7 +259,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
   }
   // Self-imitation: the successful episodes' states (one rank: share.count is every environment).
   const bool self_imitates = config.self_imitation_coef > 0;
-  SuccessReplay replay(share.count, config.self_imitation_capacity, float(config.gamma), config.self_imitation_random_growth);
+  SuccessReplay replay(share.count, config.self_imitation_capacity, float(config.gamma));
   const Demonstrations demonstrations{labeller.get(), greedy_rows > 0 ? &greedy_envs : nullptr, &greedy_buffer,
                                       greedy_advantages};
   // Model selection: a copy of the best weights so far on the validation starts. Every rank evaluates

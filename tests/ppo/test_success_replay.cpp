@@ -23,9 +23,9 @@ RolloutBuffer rollout(int n_steps, int first_step) {
   return buffer;
 }
 
-env::EpisodeStats ended(int env, bool success, int start_moves = 0) {
+env::EpisodeStats ended(int env, bool success) {
   env::EpisodeStats e;
-  e.env = env, e.success = success, e.start_moves = start_moves;
+  e.env = env, e.success = success;
   return e;
 }
 
@@ -60,16 +60,6 @@ TEST(SuccessReplay, DropsTheOldestStatesPastItsCapacity) {
   EXPECT_EQ(replay[0].action, 11);
   EXPECT_EQ(replay[2].action, 31);
   EXPECT_FLOAT_EQ(replay[0].return_, 2.5f + 3.5f + 4.5f);
-}
-
-// Env 0's episode started from a target perturbed by 4 moves, env 1's from random growth.
-TEST(SuccessReplay, CanKeepOnlyTheEpisodesFromRandomGrowth) {
-  for (const bool only : {false, true}) {
-    SuccessReplay replay(2, 100, 1.f, only);
-    replay.record(rollout(3, 0), {ended(0, true, 4), ended(1, true, 0)}, {1, 2});
-    ASSERT_EQ(replay.size(), only ? 3 : 5);
-    EXPECT_EQ(replay[0].action, only ? 1 : 0);
-  }
 }
 
 // Saved mid-episode and loaded into a fresh replay, the next rollout gives the same replay as without.

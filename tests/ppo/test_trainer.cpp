@@ -514,9 +514,6 @@ TEST(Train, SelfImitationIsSavedAndLearnsFromTheSuccessfulEpisodes) {
   EXPECT_EQ(read.back().self_imitation_states, with.log.back().self_imitation_states);
   EXPECT_NEAR(read.back().self_imitation_loss, with.log.back().self_imitation_loss, 1e-9);
   EXPECT_TRUE(parameters_differ(off, on));
-  EXPECT_FALSE(saved.self_imitation_random_growth);
-  c.self_imitation_random_growth = true;
-  EXPECT_TRUE(train_config_from_json(to_json(c)).self_imitation_random_growth);
   c.self_imitation_coef = -1;
   EXPECT_THROW(validate(c), std::invalid_argument);
   c.self_imitation_coef = 1;

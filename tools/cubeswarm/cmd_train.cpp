@@ -105,7 +105,6 @@ int run_train(int argc, char** argv) {
        {"shaping", "COEF", "reward COEF·(bound before − bound after)/N per move, the bound that of cubeswarm bound (default 0 = SPEC §3's reward; pivot2d)"},
        {"self-imitation", "COEF", "weight of self-imitation (Oh et al. 2018): the successful training episodes' moves, where their return beat the critic's value, as extra minibatch rows (0 = off)"},
        {"self-imitation-rows", "N", "replay rows per minibatch with --self-imitation", "16"},
-       {"self-imitation-random-growth", "on|off", "only episodes from random-growth starts (evaluation's) join the self-imitation replay, not the curriculum's"},
        {"self-imitation-capacity", "S", "states the self-imitation replay keeps (the oldest go first)", "20000"},
        {"select-every", "K", "model selection: every K updates and at the end, greedy success (as eval --end-loops) on validation starts; model/ is the best policy, last-model/ the final one (0 = off)"},
        {"select-episodes", "E", "validation starts of model selection (random growth of the largest target)", "200"},
@@ -163,7 +162,6 @@ int run_train(int argc, char** argv) {
   on_off("anneal-lr", config.anneal_lr);
   on_off("greedy-end-loops", config.greedy_end_loops);
   on_off("greedy-random-starts", config.greedy_random_starts);
-  on_off("self-imitation-random-growth", config.self_imitation_random_growth);
   if (args.has("curriculum-max")) config.curriculum_max = int(args.get_int("curriculum-max"));
   if (args.has("target-kl")) config.target_kl = args.get_double("target-kl");
   if (args.has("imitation")) config.imitation_coef = args.get_double("imitation");
