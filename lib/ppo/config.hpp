@@ -153,8 +153,9 @@ struct TrainConfig {
   /// not differentiated in the first term, 0.01 Oh et al.'s value weight), with this weight. The greedy
   /// policy loops where the sampled one, whose successful episodes are loop-free with end_loops, gets
   /// through (docs/SCALING.md): this raises the arg-max toward the moves of the episodes that got through,
-  /// where they did better than the critic expected. One rank only; 0 = off (a saved config.json omits the
-  /// three keys when off).
+  /// where they did better than the critic expected. Measured, it did not: from scratch it kept the policy
+  /// broad and stopped sunshield*2's take-off (docs/SCALING.md, twenty-second session). One rank only;
+  /// 0 = off (a saved config.json omits the three keys when off).
   double self_imitation_coef = 0;
   int self_imitation_rows = 16;
   int self_imitation_capacity = 20000;  ///< states kept (the oldest go first)
