@@ -479,7 +479,8 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         for (const graph::Ensemble& o : observations) observation_ptrs.push_back(&o);
 
         // This rank's statistics of the minibatch, as its shares of them: approx KL, clip fraction,
-        // policy, value, entropy, imitation, reversal and greedy policy loss; and max |ratio − 1| over its rows.
+        // policy, value, entropy, imitation, reversal, greedy policy and self-imitation loss, and the share of
+        // replay rows that pull; and max |ratio − 1| over its rows.
         std::array<double, 10> statistics{};
         double ratio_error = 0;
         torch::Tensor loss;
