@@ -9,6 +9,7 @@
 #include <iostream>
 #include <optional>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include <torch/torch.h>
@@ -385,6 +386,10 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
                                : config.imitation_coef;
     policy.net->train();
     int minibatches = 0;
+    // The log's entries that are sums of the minibatches' statistics (in their order), then means.
+    double* const totals[] = {&log.approx_kl,     &log.clip_fraction, &log.policy_loss,        &log.value_loss,
+                              &log.entropy_loss,  &log.imitation_loss, &log.reversal_loss,     &log.greedy_policy_loss,
+                              &log.self_imitation_loss, &log.self_imitation_positive};
     bool kl_stop = false;
     gnn::GraphBatch batch;
     std::vector<graph::Ensemble> observations;
@@ -481,7 +486,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
         // This rank's statistics of the minibatch, as its shares of them: approx KL, clip fraction,
         // policy, value, entropy, imitation, reversal, greedy policy and self-imitation loss, and the share of
         // replay rows that pull; and max |ratio − 1| over its rows.
-        std::array<double, 10> statistics{};
+        std::array<double, std::extent_v<decltype(totals)>> statistics{};
         double ratio_error = 0;
         torch::Tensor loss;
         optimizer.zero_grad();
@@ -569,10 +574,6 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
 
         torch::Tensor summed = torch::tensor(std::vector<double>(statistics.begin(), statistics.end()), torch::kFloat64);
         ranks.sum(summed);
-        double* const totals[] = {&log.approx_kl,      &log.clip_fraction,  &log.policy_loss,
-                                  &log.value_loss,     &log.entropy_loss,   &log.imitation_loss,
-                                  &log.reversal_loss,  &log.greedy_policy_loss, &log.self_imitation_loss,
-                                  &log.self_imitation_positive};
         for (std::size_t k = 0; k < statistics.size(); ++k) *totals[k] += summed.data_ptr<double>()[k];
         if (minibatches == 0) {
           torch::Tensor largest = torch::full({1}, ratio_error, torch::kFloat64);
@@ -601,10 +602,7 @@ TrainSummary train(TrainConfig config, const TrainOptions& options) {
       }
       if (kl_stop) break;
     }
-    for (double* x : {&log.approx_kl, &log.clip_fraction, &log.policy_loss, &log.value_loss, &log.entropy_loss,
-                      &log.imitation_loss, &log.reversal_loss, &log.greedy_policy_loss, &log.self_imitation_loss,
-                      &log.self_imitation_positive})
-      *x /= minibatches;
+    for (double* x : totals) *x /= minibatches;
     if (!greedy_advantages) log.greedy_policy_loss = std::nan("");
     if (!self_imitates || replay.size() == 0) log.self_imitation_loss = log.self_imitation_positive = std::nan("");
 
